@@ -1,0 +1,193 @@
+"""Test support: real node processes and an in-process probe of the ROS graph.
+
+Tests of the bench start real processes and talk to them over real DDS. This module keeps
+that safe to run in parallel: every process is started in its own session and ended (SIGINT,
+then SIGTERM, then SIGKILL) when the test leaves its ``with`` block, its output goes to a
+log file, and waiting for the graph spins an executor on events, never a bare sleep.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import signal
+import subprocess
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import rclpy
+from rclpy.context import Context
+from rclpy.event_handler import SubscriptionEventCallbacks
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import QoSProfile, ReliabilityPolicy, HistoryPolicy, DurabilityPolicy
+
+
+def executable(package: str, name: str) -> str:
+    """Return the path of an executable that ``ros2 run package name`` would start."""
+    from ament_index_python.packages import get_package_prefix
+
+    path = Path(get_package_prefix(package)) / 'lib' / package / name
+    if not path.exists():
+        raise FileNotFoundError(f'{package} has no executable {name!r} ({path})')
+    return str(path)
+
+
+class ManagedProcess:
+    """A child process whose output goes to a log file and that always gets ended.
+
+    Use it as a context manager; leaving the block stops the process.
+    """
+
+    def __init__(self, argv: Sequence[str], log_path: Path, env: dict[str, str] | None = None):
+        self.argv = list(argv)
+        self.log_path = Path(log_path)
+        self.env = env
+        self.process: subprocess.Popen[bytes] | None = None
+
+    def start(self) -> ManagedProcess:
+        """Start the process."""
+        self.log_path.parent.mkdir(parents=True, exist_ok=True)
+        log = open(self.log_path, 'wb')
+        self.process = subprocess.Popen(
+            self.argv, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+            env=self.env, start_new_session=True)
+        log.close()
+        return self
+
+    @property
+    def pid(self) -> int:
+        assert self.process is not None
+        return self.process.pid
+
+    def poll(self) -> int | None:
+        """Return the exit code, or None while it runs."""
+        assert self.process is not None
+        return self.process.poll()
+
+    def output(self) -> str:
+        """Return everything the process printed so far."""
+        return self.log_path.read_text(errors='replace') if self.log_path.exists() else ''
+
+    def wait_for_output(self, pattern: str, timeout: float) -> re.Match[str]:
+        """Wait until the output matches ``pattern``; raise if the process ends first."""
+        deadline = time.monotonic() + timeout
+        while True:
+            match = re.search(pattern, self.output(), re.MULTILINE)
+            if match:
+                return match
+            if self.poll() is not None:
+                raise RuntimeError(
+                    f'{self.argv[0]} exited with {self.poll()} before printing {pattern!r}:\n'
+                    f'{self.output()[-3000:]}')
+            if time.monotonic() > deadline:
+                raise TimeoutError(
+                    f'{self.argv[0]} did not print {pattern!r} within {timeout} s:\n'
+                    f'{self.output()[-3000:]}')
+            time.sleep(0.05)
+
+    def wait(self, timeout: float) -> int:
+        """Wait for the process to end by itself and return its exit code."""
+        assert self.process is not None
+        return self.process.wait(timeout)
+
+    def signal(self, signum: int) -> None:
+        """Send a signal to the process's whole session."""
+        assert self.process is not None
+        if self.process.poll() is None:
+            try:
+                os.killpg(self.process.pid, signum)
+            except ProcessLookupError:
+                pass
+
+    def stop(self, timeout: float = 10.0) -> int:
+        """End the process: SIGINT, then SIGTERM, then SIGKILL, each after ``timeout``."""
+        assert self.process is not None
+        for signum in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
+            self.signal(signum)
+            try:
+                return self.process.wait(timeout)
+            except subprocess.TimeoutExpired:
+                continue
+        return self.process.wait()
+
+    def __enter__(self) -> ManagedProcess:
+        return self.start()
+
+    def __exit__(self, *exc_info: Any) -> None:
+        self.stop()
+
+
+def reliable_qos(depth: int = 1000) -> QoSProfile:
+    """Reliable, volatile, keep-last QoS deep enough that a test loses nothing."""
+    return QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
+                      depth=depth, durability=DurabilityPolicy.VOLATILE)
+
+
+@dataclass
+class Collector:
+    """Messages one probe subscription received, with the count of matched publishers."""
+
+    topic: str
+    messages: list[Any] = field(default_factory=list)
+    receive_times: list[float] = field(default_factory=list)
+    matched: int = 0
+
+
+class GraphProbe:
+    """An rclpy node of its own context, for a test to subscribe and publish with."""
+
+    def __init__(self, name: str = 'test_probe'):
+        self.context = Context()
+        rclpy.init(context=self.context)
+        self.node = Node(name, context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+
+    def subscribe(self, topic: str, message_class: type, qos: QoSProfile | None = None,
+                  raw: bool = False) -> Collector:
+        """Subscribe to ``topic`` and collect what arrives."""
+        collector = Collector(topic)
+
+        def on_message(message: Any) -> None:
+            collector.messages.append(message)
+            collector.receive_times.append(time.monotonic())
+
+        def on_matched(info: Any) -> None:
+            collector.matched = info.current_count
+
+        self.node.create_subscription(
+            message_class, topic, on_message, qos or reliable_qos(), raw=raw,
+            event_callbacks=SubscriptionEventCallbacks(matched=on_matched))
+        return collector
+
+    def spin_until(self, predicate: Callable[[], bool], timeout: float,
+                   what: str = 'condition') -> None:
+        """Process callbacks until ``predicate()`` holds; raise TimeoutError after ``timeout``."""
+        deadline = time.monotonic() + timeout
+        while not predicate():
+            remaining = deadline - time.monotonic()
+            if remaining <= 0:
+                raise TimeoutError(f'{what} not reached within {timeout} s')
+            self.executor.spin_once(timeout_sec=min(remaining, 0.1))
+
+    def spin_for(self, duration: float) -> None:
+        """Process callbacks for ``duration`` seconds (to collect a stream of messages)."""
+        deadline = time.monotonic() + duration
+        while (remaining := deadline - time.monotonic()) > 0:
+            self.executor.spin_once(timeout_sec=min(remaining, 0.1))
+
+    def close(self) -> None:
+        """Destroy the node and shut its context down."""
+        self.executor.shutdown()
+        self.node.destroy_node()
+        rclpy.shutdown(context=self.context)
+
+    def __enter__(self) -> GraphProbe:
+        return self
+
+    def __exit__(self, *exc_info: Any) -> None:
+        self.close()

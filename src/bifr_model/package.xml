@@ -1,0 +1,19 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>bifr_model</name>
+  <version>0.1.0</version>
+  <description>Numerics of the bifr thrust bench: flapping kinematics, the quasi-steady aerodynamic model of two- and four-wing robots, thrust normalization, the parameter fit and the bench physics. Pure numpy/scipy, no ROS import.</description>
+  <maintainer email="bifr@example.org">bifr developers</maintainer>
+  <license>Apache-2.0</license>
+
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+
+  <test_depend>python3-pytest</test_depend>
+
+  <export>
+    <build_type>ament_python</build_type>
+  </export>
+</package>
