@@ -23,6 +23,14 @@ setup(
     entry_points={
         'console_scripts': [
             'msg_probe = bifr_bench.tools.msg_probe:main',
+            'bifr = bifr_bench.cli.main:main',
+            'bench_sim = bifr_bench.nodes.bench_sim:main',
+            'load_cell = bifr_bench.nodes.load_cell:main',
+            'pendulum = bifr_bench.nodes.pendulum:main',
+            'mocap = bifr_bench.nodes.mocap:main',
+            'stroboscope = bifr_bench.nodes.stroboscope:main',
+            'estimator = bifr_bench.nodes.estimator:main',
+            'model = bifr_bench.nodes.model:main',
         ],
     },
 )

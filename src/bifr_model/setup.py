@@ -18,6 +18,8 @@ setup(
     description='Numerics of the bifr thrust bench (pure numpy/scipy).',
     license='Apache-2.0',
     entry_points={
-        'console_scripts': [],
+        'console_scripts': [
+            'bifr_model = bifr_model.cli:main',
+        ],
     },
 )
