@@ -1,0 +1,111 @@
+"""load_cell: the uni-axial load cell of the fixed test, on geometry_msgs/WrenchStamped.
+
+Publishes ``load_cell/wrench`` (thrust along the cell's axis in ``wrench.force.x``, N) and
+offers ``load_cell/tare`` (std_srvs/Trigger): the mean of the last ``tare_window`` seconds
+of readings becomes the zero.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from geometry_msgs.msg import WrenchStamped
+from std_srvs.srv import Trigger
+
+from bifr_msgs.msg import BenchState
+from bifr_bench.ros.node_main import StartupError, run_node
+from bifr_bench.ros.parameters import Parameter
+from bifr_bench.ros.qos import SENSOR_QOS
+from bifr_bench.ros.sensor_node import SensorNode
+from bifr_bench.ros.time import to_stamp
+from bifr_bench.sensors.load_cell import LoadCellModel, LoadCellSettings, Tare
+from bifr_bench.sensors.sampling import TruthSampler
+from bifr_bench.sources.lab_files import read_load_cell
+
+PARAMETERS = [
+    Parameter('rate', 1000.0, 'DAQ sampling rate, Hz', minimum=0.0, maximum=20000.0,
+              exclusive_minimum=True),
+    Parameter('mount_natural_frequency', 250.0, 'natural frequency of mount and cell, Hz',
+              minimum=0.0, maximum=1e5, exclusive_minimum=True),
+    Parameter('mount_damping_ratio', 0.05, 'damping ratio of mount and cell, 1',
+              minimum=0.0, maximum=10.0, exclusive_minimum=True),
+    Parameter('filter_cutoff', 100.0, 'cut-off of the analog low-pass before the DAQ, Hz',
+              minimum=0.0, maximum=1e4, exclusive_minimum=True),
+    Parameter('noise', 2e-3, 'standard deviation of the measurement noise, N',
+              minimum=0.0, maximum=10.0),
+    Parameter('offset', 0.05, 'reading at zero load before tare, N', minimum=-100.0,
+              maximum=100.0),
+    Parameter('drift', 1e-5, 'slow drift of the offset, N/s', minimum=-1.0, maximum=1.0),
+    Parameter('tare_window', 0.2, 'length of the average the tare takes, s', minimum=0.0,
+              maximum=60.0, exclusive_minimum=True),
+    Parameter('frame_id', 'load_cell', 'frame of the wrench (x: the cell\'s axis)'),
+]
+
+
+class LoadCellNode(SensorNode):
+    """The load cell, simulated from the mount force or replayed from a LabVIEW file."""
+
+    def __init__(self) -> None:
+        super().__init__('load_cell', PARAMETERS)
+
+    def setup_sensor(self) -> None:
+        s = self.settings
+        try:
+            sensor = LoadCellSettings(
+                rate=s['rate'], mount_natural_frequency=s['mount_natural_frequency'],
+                mount_damping_ratio=s['mount_damping_ratio'], filter_cutoff=s['filter_cutoff'],
+                noise=s['noise'], offset=s['offset'], drift=s['drift'])
+        except ValueError as error:
+            raise StartupError(str(error)) from error
+        self.model = LoadCellModel(sensor, seed=s['seed'])
+        self.sampler = TruthSampler(sensor.rate)
+        self.tare = Tare(max(1, int(round(s['tare_window'] * sensor.rate))))
+        self.publisher = self.create_publisher(WrenchStamped, 'load_cell/wrench', SENSOR_QOS)
+        self.create_service(Trigger, 'load_cell/tare', self._on_tare)
+
+    def _publish(self, stamps: np.ndarray, readings: np.ndarray) -> int:
+        self.tare.add(readings)
+        for stamp, force in zip(stamps, self.tare.apply(readings)):
+            message = WrenchStamped()
+            message.header.stamp = to_stamp(float(stamp))
+            message.header.frame_id = self.settings['frame_id']
+            message.wrench.force.x = float(force)
+            self.publisher.publish(message)
+        return len(stamps)
+
+    def publish_truth(self, times: np.ndarray, state: BenchState) -> int:
+        stamps, values = self.sampler.sample(times, np.asarray(state.mount_force))
+        return self._publish(stamps, self.model.read(stamps, values[:, 0]))
+
+    def load_file(self, path: Path) -> np.ndarray:
+        times, self._file_force = read_load_cell(path)
+        return times
+
+    def publish_replayed(self, indices: range, stamps: np.ndarray) -> int:
+        forces = self._file_force[indices.start:indices.stop]
+        good = np.isfinite(forces)
+        self.invalid_samples += int(np.count_nonzero(~good))
+        return self._publish(stamps[good], forces[good])
+
+    def _on_tare(self, request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:
+        try:
+            offset = self.tare.tare()
+        except RuntimeError as error:
+            response.success, response.message = False, str(error)
+            return response
+        response.success = True
+        response.message = f'zero set to {offset:.6g} N (mean of the last readings)'
+        self.get_logger().info(response.message)
+        return response
+
+    def extra_status(self) -> dict[str, object]:
+        return {'tare_offset_n': self.tare.offset}
+
+
+def main(args: list[str] | None = None) -> int:
+    return run_node(LoadCellNode, args)
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

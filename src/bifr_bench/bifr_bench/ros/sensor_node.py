@@ -1,0 +1,143 @@
+"""What the four sensor nodes share: the source (virtual bench or lab file), the replay
+clock, the configuration file, and diagnostics."""
+
+from __future__ import annotations
+
+import time
+from abc import abstractmethod
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from rclpy.node import Node
+
+from bifr_msgs.msg import BenchState
+from bifr_bench.config import ROBOT_MODELS, resolve_config_path, sensor_section
+from bifr_bench.ros.diagnostics import OK, STALE, WARN, DiagnosticsPublisher, RateCounter, Status
+from bifr_bench.ros.node_main import StartupError
+from bifr_bench.ros.parameters import Parameter, declare_parameters
+from bifr_bench.ros.qos import SENSOR_QOS
+from bifr_bench.ros.time import to_seconds
+from bifr_bench.sources.errors import LabFileError
+
+SOURCES = ('sim', 'csv')
+
+COMMON_PARAMETERS = [
+    Parameter('source', 'sim', 'where samples come from: "sim" (the virtual bench on '
+              '/bench/state) or "csv" (replay of a lab export at its recorded timing)',
+              choices=SOURCES),
+    Parameter('robot_model', 'A', 'robot on the bench, selects the default config_file',
+              choices=ROBOT_MODELS),
+    Parameter('config_file', '', 'per-robot configuration file (empty: the installed one of '
+              'robot_model); its sensors.<node> section gives this node\'s defaults'),
+    Parameter('csv_file', '', 'lab export replayed when source is "csv"'),
+    Parameter('seed', 0, 'seed of the sensor\'s noise', minimum=0),
+]
+
+
+class SensorNode(Node):
+    """Base of a sensor node.
+
+    Subclasses give their parameters, turn ground-truth batches into messages
+    (``publish_truth``) and replay lab files (``load_file``, ``publish_replayed``).
+
+    Args:
+        name: node name, also the section of the config file (``sensors.<name>``).
+        parameters: the sensor's own parameters.
+    """
+
+    def __init__(self, name: str, parameters: list[Parameter]):
+        super().__init__(name)
+        common = declare_parameters(self, COMMON_PARAMETERS)
+        self.config_path = resolve_config_path(common['robot_model'], common['config_file'])
+        self.settings: dict[str, Any] = {
+            **common, **declare_parameters(self, parameters,
+                                           defaults=sensor_section(self.config_path, name))}
+        self.published = RateCounter()
+        self.invalid_samples = 0
+        self.last_sample_time: float | None = None
+        self.last_sample_wall: float | None = None
+        self.configured_rate = float(self.settings.get('rate', 0.0))
+        self.setup_sensor()
+        if common['source'] == 'sim':
+            self.create_subscription(BenchState, 'bench/state', self._on_truth, SENSOR_QOS)
+        else:
+            if not common['csv_file']:
+                raise StartupError('parameter \'csv_file\' must name a file when source is '
+                                   '"csv"')
+            try:
+                self._replay_times = self.load_file(Path(common['csv_file']))
+            except LabFileError as error:
+                raise StartupError(str(error)) from error
+            times = self._replay_times
+            if len(times) > 1 and times[-1] > times[0]:
+                self.configured_rate = (len(times) - 1) / (times[-1] - times[0])
+            self._replay_index = 0
+            self._replay_start_wall = time.monotonic()
+            self._replay_start_stamp = self.get_clock().now().nanoseconds * 1e-9
+            self.create_timer(0.005, self._on_replay_timer)
+        DiagnosticsPublisher(self, self._status)
+
+    @abstractmethod
+    def setup_sensor(self) -> None:
+        """Create the publishers and sensor models from ``self.settings``."""
+
+    @abstractmethod
+    def publish_truth(self, times: np.ndarray, state: BenchState) -> int:
+        """Publish what the sensor measures of one ground-truth batch; return the count."""
+
+    @abstractmethod
+    def load_file(self, path: Path) -> np.ndarray:
+        """Read the lab export; return its sample times (s from the file's start)."""
+
+    @abstractmethod
+    def publish_replayed(self, indices: range, stamps: np.ndarray) -> int:
+        """Publish file samples ``indices`` stamped ``stamps`` (s); return the count."""
+
+    def _on_truth(self, state: BenchState) -> None:
+        count = len(state.flapping_angle)
+        if count == 0:
+            return
+        times = to_seconds(state.header.stamp) + np.arange(count) * state.sample_period
+        published = self.publish_truth(times, state)
+        self._published(published, float(times[-1]))
+
+    def _on_replay_timer(self) -> None:
+        elapsed = time.monotonic() - self._replay_start_wall
+        times = self._replay_times
+        end = int(np.searchsorted(times, times[0] + elapsed, side='right'))
+        if end > self._replay_index:
+            indices = range(self._replay_index, end)
+            stamps = self._replay_start_stamp + (times[self._replay_index:end] - times[0])
+            self._published(self.publish_replayed(indices, stamps), float(stamps[-1]))
+            self._replay_index = end
+
+    def _published(self, count: int, last_time: float) -> None:
+        if count:
+            self.published.add(count)
+            self.last_sample_time = last_time
+            self.last_sample_wall = time.monotonic()
+
+    def _status(self, period: float) -> Status:
+        rate = self.published.rate(period)
+        age = (time.monotonic() - self.last_sample_wall) if self.last_sample_wall else None
+        values: dict[str, object] = {
+            'source': self.settings['source'],
+            'configured_rate_hz': self.configured_rate,
+            'achieved_rate_hz': rate,
+            'published_samples': self.published.total,
+            'invalid_samples': self.invalid_samples,
+            'last_sample_age_s': age if age is not None else 'none yet',
+        }
+        values.update(self.extra_status())
+        if age is None or age > 1.0:
+            return Status(STALE, 'no samples' if age is None else f'no sample for {age:.1f} s',
+                          values)
+        if self.configured_rate and abs(rate - self.configured_rate) > 0.05 * self.configured_rate:
+            return Status(WARN, f'rate {rate:.1f} Hz, configured {self.configured_rate:g} Hz',
+                          values)
+        return Status(OK, 'ok', values)
+
+    def extra_status(self) -> dict[str, object]:
+        """Sensor-specific diagnostics values."""
+        return {}

@@ -1,0 +1,118 @@
+"""The load cell: a uni-axial force sensor on an aluminium mount, read through a DAQ.
+
+The chain from the mount's force to the number the DAQ delivers:
+
+1. the mount and cell, a second-order system (natural frequency f_n, damping ratio ζ) with
+   unit static gain: what the cell feels rings at f_n after a sharp change;
+2. the analog anti-aliasing low-pass in front of the DAQ, a Butterworth filter of order 2
+   at f_c;
+3. the cell's offset, a slow linear drift and white measurement noise.
+
+Both filters have unit DC gain, so the mean over whole cycles is the mean force plus offset
+and drift: the tare removes the offset.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import signal
+
+
+@dataclass(frozen=True)
+class LoadCellSettings:
+    """Parameters of the load-cell chain.
+
+    Attributes:
+        rate: DAQ sampling rate, Hz.
+        mount_natural_frequency: f_n of the mount and cell, Hz.
+        mount_damping_ratio: ζ of the mount, 1.
+        filter_cutoff: cut-off of the analog low-pass, Hz (below rate/2).
+        noise: standard deviation of the white noise, N.
+        offset: force read at zero load before tare, N.
+        drift: slow drift of the offset, N/s.
+    """
+
+    rate: float = 1000.0
+    mount_natural_frequency: float = 250.0
+    mount_damping_ratio: float = 0.05
+    filter_cutoff: float = 100.0
+    noise: float = 2e-3
+    offset: float = 0.05
+    drift: float = 1e-5
+
+    def __post_init__(self) -> None:
+        for name in ('rate', 'mount_natural_frequency', 'mount_damping_ratio', 'filter_cutoff'):
+            if not getattr(self, name) > 0:
+                raise ValueError(f'load cell {name} must be > 0, got {getattr(self, name)!r}')
+        if not self.filter_cutoff < self.rate / 2:
+            raise ValueError(f'load cell filter_cutoff = {self.filter_cutoff!r} Hz must be '
+                             f'below half the rate ({self.rate / 2:g} Hz)')
+        if not self.noise >= 0:
+            raise ValueError(f'load cell noise must be >= 0 N, got {self.noise!r}')
+
+
+class LoadCellModel:
+    """Turns the mount force, sampled at the DAQ rate, into load-cell readings.
+
+    Args:
+        settings: the chain's parameters.
+        seed: seed of the noise (same seed, same readings).
+    """
+
+    def __init__(self, settings: LoadCellSettings, seed: int = 0):
+        self.settings = settings
+        wn = 2 * np.pi * settings.mount_natural_frequency
+        mount = ([wn**2], [1.0, 2 * settings.mount_damping_ratio * wn, wn**2])
+        lowpass = signal.butter(2, 2 * np.pi * settings.filter_cutoff, analog=True)
+        numerator = np.polymul(mount[0], lowpass[0])
+        denominator = np.polymul(mount[1], lowpass[1])
+        # First-order hold: the mount force is smooth between DAQ samples.
+        b, a, _ = signal.cont2discrete((numerator, denominator), 1 / settings.rate,
+                                       method='foh')
+        self._b = np.ravel(b)
+        self._a = np.ravel(a)
+        self._state = np.zeros(max(len(self._a), len(self._b)) - 1)
+        self._rng = np.random.default_rng(seed)
+
+    def read(self, times: np.ndarray, mount_force: np.ndarray) -> np.ndarray:
+        """Readings at ``times`` (s, DAQ clock) for the mount force there (N), shape (n,)."""
+        filtered, self._state = signal.lfilter(self._b, self._a, mount_force, zi=self._state)
+        noise = self._rng.normal(0.0, self.settings.noise, len(filtered)) \
+            if self.settings.noise > 0 else 0.0
+        return filtered + self.settings.offset + self.settings.drift * np.asarray(times) + noise
+
+
+class Tare:
+    """Zeroes a force sensor: the mean of its last readings becomes the new zero.
+
+    Args:
+        window: number of readings averaged (e.g. 0.2 s at the DAQ rate).
+    """
+
+    def __init__(self, window: int):
+        if window < 1:
+            raise ValueError(f'tare window must be >= 1 reading, got {window!r}')
+        self._recent: deque[float] = deque(maxlen=window)
+        self.offset = 0.0
+
+    def add(self, readings: np.ndarray) -> None:
+        """Remember the latest raw readings."""
+        self._recent.extend(np.asarray(readings, dtype=float).tolist())
+
+    def tare(self) -> float:
+        """Set the zero to the mean of the remembered readings and return it (N).
+
+        Raises:
+            RuntimeError: no reading arrived yet.
+        """
+        if not self._recent:
+            raise RuntimeError('no load-cell reading yet to tare with')
+        self.offset = float(np.mean(self._recent))
+        return self.offset
+
+    def apply(self, readings: np.ndarray) -> np.ndarray:
+        """Return the readings with the zero subtracted."""
+        return np.asarray(readings, dtype=float) - self.offset

@@ -1,0 +1,144 @@
+"""The motion-capture tracker: six active markers seen in the tracker's own frame.
+
+Geometry (docs/interfaces.md): in the bench frame B (origin at the hinge, x̂ horizontal
+towards where the robot rises, ẑ up, ŷ = ẑ × x̂) the rod points along
+d̂(γ) = (sin γ, 0, −cos γ); markers 1 and 2 sit on it; markers 3 and 4 on the tracked
+wing's leading edge ê(φ) = cos φ·ŷ − sin φ·d̂, from its root at l·d̂ + w·ŷ; markers 5
+and 6 are fixed to the stand, 5 → 6 along +x̂. The tracker sees p_T = R·p_B + o.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+MARKER_IDS = np.arange(1, 7)
+
+
+def rotation_from_rpy(roll: float, pitch: float, yaw: float) -> np.ndarray:
+    """Rotation matrix R = Rz(yaw)·Ry(pitch)·Rx(roll), angles in rad, shape (3, 3)."""
+    cr, sr, cp, sp, cy, sy = (np.cos(roll), np.sin(roll), np.cos(pitch), np.sin(pitch),
+                              np.cos(yaw), np.sin(yaw))
+    return np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+                     [-sp, cp * sr, cp * cr]])
+
+
+@dataclass(frozen=True)
+class MocapSettings:
+    """Where the markers are and how the tracker sees them.
+
+    Attributes:
+        rate: frame rate, Hz.
+        rod_marker_distances: (s₁, s₂), m from the hinge along the rod, s₁ < s₂.
+        wing_root_offset: w, m: the wing root's lateral offset from the rod's end.
+        wing_marker_distances: (ρ₃, ρ₄), m from the wing root along the leading edge.
+        horizon_markers: positions of markers 5 and 6 in the bench frame, m, shape (2, 3).
+        tracker_rpy: roll, pitch, yaw of the bench frame in the tracker frame, rad.
+        tracker_offset: o, m: the hinge's position in the tracker frame.
+        noise: standard deviation of each coordinate, m.
+        dropout_rate: occlusions per second per marker (0: none).
+        dropout_duration: length of one occlusion, s.
+    """
+
+    rate: float = 200.0
+    rod_marker_distances: tuple[float, float] = (0.05, 0.25)
+    wing_root_offset: float = 0.01
+    wing_marker_distances: tuple[float, float] = (0.01, 0.06)
+    horizon_markers: tuple[tuple[float, float, float], ...] = (
+        (-0.10, 0.05, -0.40), (0.10, 0.05, -0.40))
+    tracker_rpy: tuple[float, float, float] = (0.05, -0.08, 0.6)
+    tracker_offset: tuple[float, float, float] = (1.2, -0.4, 0.9)
+    noise: float = 1e-4
+    dropout_rate: float = 0.0
+    dropout_duration: float = 0.05
+
+    def __post_init__(self) -> None:
+        if not self.rate > 0:
+            raise ValueError(f'mocap rate must be > 0 Hz, got {self.rate!r}')
+        s1, s2 = self.rod_marker_distances
+        if not 0 <= s1 < s2:
+            raise ValueError(f'mocap rod_marker_distances must satisfy 0 <= s1 < s2, got '
+                             f'{self.rod_marker_distances!r}')
+        r3, r4 = self.wing_marker_distances
+        if not 0 <= r3 < r4:
+            raise ValueError(f'mocap wing_marker_distances must satisfy 0 <= r3 < r4, got '
+                             f'{self.wing_marker_distances!r}')
+        if np.shape(self.horizon_markers) != (2, 3):
+            raise ValueError('mocap horizon_markers must be two points (x, y, z)')
+        if not self.noise >= 0 or not self.dropout_rate >= 0 or not self.dropout_duration > 0:
+            raise ValueError('mocap noise and dropout_rate must be >= 0, dropout_duration > 0')
+
+
+def marker_positions_bench(rod_length: float, pendulum_angle: np.ndarray,
+                           flapping_angle: np.ndarray, settings: MocapSettings) -> np.ndarray:
+    """Exact marker positions in the bench frame, m, shape (n, 6, 3).
+
+    Args:
+        rod_length: l, m.
+        pendulum_angle: γ, rad, shape (n,).
+        flapping_angle: φ, rad, shape (n,).
+        settings: marker placement.
+    """
+    gamma = np.asarray(pendulum_angle, dtype=float)
+    phi = np.asarray(flapping_angle, dtype=float)
+    n = len(gamma)
+    rod = np.stack([np.sin(gamma), np.zeros(n), -np.cos(gamma)], axis=-1)
+    lateral = np.array([0.0, 1.0, 0.0])
+    edge = np.cos(phi)[:, None] * lateral - np.sin(phi)[:, None] * rod
+    root = rod_length * rod + settings.wing_root_offset * lateral
+    s1, s2 = settings.rod_marker_distances
+    r3, r4 = settings.wing_marker_distances
+    positions = np.empty((n, 6, 3))
+    positions[:, 0] = s1 * rod
+    positions[:, 1] = s2 * rod
+    positions[:, 2] = root + r3 * edge
+    positions[:, 3] = root + r4 * edge
+    positions[:, 4:] = np.asarray(settings.horizon_markers)
+    return positions
+
+
+@dataclass
+class MocapModel:
+    """Frames as the tracker delivers them: rotated, offset, noisy, sometimes occluded.
+
+    Args:
+        settings: marker placement and tracker properties.
+        rod_length: l, m.
+        seed: seed of noise and occlusions.
+    """
+
+    settings: MocapSettings
+    rod_length: float
+    seed: int = 0
+    _rng: np.random.Generator = field(init=False, repr=False)
+    _occluded_until: np.ndarray = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        self._rng = np.random.default_rng(self.seed)
+        self._occluded_until = np.full(6, -np.inf)
+        self.rotation = rotation_from_rpy(*self.settings.tracker_rpy)
+        self.offset = np.asarray(self.settings.tracker_offset, dtype=float)
+
+    def frames(self, times: np.ndarray, pendulum_angle: np.ndarray,
+               flapping_angle: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Return (positions (n, 6, 3) in the tracker frame, m; visible (n, 6) bool).
+
+        Occluded markers have NaN positions.
+        """
+        times = np.asarray(times, dtype=float)
+        positions = marker_positions_bench(self.rod_length, pendulum_angle, flapping_angle,
+                                           self.settings) @ self.rotation.T + self.offset
+        if self.settings.noise > 0:
+            positions += self._rng.normal(0.0, self.settings.noise, positions.shape)
+        visible = np.ones((len(times), 6), dtype=bool)
+        if self.settings.dropout_rate > 0:
+            period = 1.0 / self.settings.rate
+            for k, t in enumerate(times):
+                starts = self._rng.random(6) < self.settings.dropout_rate * period
+                self._occluded_until[starts] = np.maximum(
+                    self._occluded_until[starts], t + self.settings.dropout_duration)
+                visible[k] = t >= self._occluded_until
+        positions[~visible] = np.nan
+        return positions, visible
