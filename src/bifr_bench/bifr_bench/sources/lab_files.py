@@ -126,7 +126,7 @@ def read_mocap(path: str | Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     bad = ~np.isin(ids, np.arange(1, 7))
     if np.any(bad):
         line = int(np.argmax(bad)) + 2
-        raise LabFileError(f'{path}:{line}: marker id {ids[bad][0]!r} is not one of 1..6')
+        raise LabFileError(f'{path}:{line}: marker id {ids[bad][0]:g} is not one of 1..6')
     frame_times, frame_index = np.unique(times, return_inverse=True)
     positions = np.full((len(frame_times), 6, 3), np.nan)
     positions[frame_index, ids.astype(int) - 1] = coordinates
