@@ -1,0 +1,214 @@
+"""Physics of the virtual bench: the robot on a rigid load-cell mount or on the pendulum.
+
+The robot starts at rest and spins up (:class:`~bifr_model.kinematics.SpinUp`: the flapping
+frequency ramps smoothly from 0 to f; θ = ∫2πf dt), so that on the pendulum it rises to
+its equilibrium γ₀ and then vibrates about it.
+
+Fixed mount (``setup='fixed'``): Δv ≡ 0, γ ≡ 0; the mount force is the thrust.
+
+Pendulum (``setup='oscillatory'``): with I = (m + m_r/3)l² and W = (m + m_r/2)g,
+
+    I·γ̈ = l·T(t, Δv, Δv̇) − W·l·sin γ − c·γ̇,     Δv = l·γ̇,
+    T = T_rest(t, Δv) + M_a(t)·Δv̇               (M_a ≤ 0: added mass of the wings),
+
+solved for γ̈ implicitly, (I − l²M_a)·γ̈ = l·T_rest − W·l·sin γ − c·γ̇, and integrated with
+the classical fourth-order Runge–Kutta scheme at a fixed step dt. The aerodynamic terms are
+evaluated exactly at the stage times (the kinematics are analytic in t), so the scheme is
+fourth-order accurate; with the default dt = 1 ms (≈ 170 steps per cycle at 6 Hz, ≈ 14 per
+period of the fifth thrust harmonic) halving dt changes γ₀ and the vibration amplitude by
+less than 1e-6 relative (docs/model.md, test_bench_physics.py).
+
+The mount force is what a uni-axial load cell between the robot and its mount reads along
+the thrust axis: T − m·(l·γ̈ + g·sin γ); on the fixed mount it equals T.
+
+Everything that does not depend on the state (kinematics, pitch, the thrust terms of every
+blade element) is precomputed in blocks of steps aligned to absolute step numbers, so the
+result is bitwise the same however :meth:`Bench.advance` is called.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .aerodynamics import thrust_terms
+from .config import BenchModelConfig
+from .errors import InputError
+from .geometry import blade_elements
+from .kinematics import SpinUp, flapping_profile, flapping_state
+
+Array = NDArray[np.float64]
+SETUPS = ('fixed', 'oscillatory')
+
+
+@dataclass(frozen=True)
+class BenchSamples:
+    """Samples of the bench at the end of each step, each array shape (n_steps,).
+
+    Attributes:
+        time: t (s).
+        flapping_angle: φ (rad).
+        flapping_rate: φ̇ (rad/s).
+        pendulum_angle: γ (rad), 0 on the fixed mount.
+        pendulum_rate: γ̇ (rad/s).
+        delta_v: Δv = l·γ̇ (m/s).
+        thrust: T (N), aerodynamic thrust including the added-mass part.
+        mount_force: force along the thrust axis read by a load cell at the mount (N).
+    """
+
+    time: Array
+    flapping_angle: Array
+    flapping_rate: Array
+    pendulum_angle: Array
+    pendulum_rate: Array
+    delta_v: Array
+    thrust: Array
+    mount_force: Array
+
+
+@dataclass(frozen=True)
+class _Block:
+    first_step: int
+    phi: Array          # (2K+1,) at half steps
+    phi_rate: Array
+    speed_sq: Array     # (2K+1, n_r)
+    p: Array
+    q: Array
+    offset: Array       # (2K+1,)
+    slope: Array
+    added_mass: Array
+
+
+class Bench:
+    """A real-time-capable stepper of the virtual bench.
+
+    Args:
+        config: robot, bench and model coefficients.
+        setup: ``'fixed'`` (rigid load-cell mount) or ``'oscillatory'`` (pendulum).
+        frequency: flapping frequency f after spin-up (Hz); default from the config.
+        dt: fixed time step (s).
+        spin_up_time: frequency ramp duration (s); default from the config.
+        elements: number of blade elements; default from the config.
+        block_steps: steps precomputed at once (memory ∝ block_steps × blade_elements).
+    """
+
+    def __init__(self, config: BenchModelConfig, setup: str = 'fixed',
+                 frequency: float | None = None, dt: float = 1e-3,
+                 spin_up_time: float | None = None, elements: int | None = None,
+                 block_steps: int = 256) -> None:
+        if setup not in SETUPS:
+            raise InputError(f'setup = {setup!r} is not allowed (allowed: fixed, oscillatory)')
+        f = config.bench.flapping_frequency if frequency is None else float(frequency)
+        spin = config.bench.spin_up_time if spin_up_time is None else float(spin_up_time)
+        if not np.isfinite(f) or not 0.0 < f <= 200.0:
+            raise InputError(f'frequency = {frequency!r} is outside the allowed range (0, 200] Hz')
+        if not np.isfinite(dt) or not 0.0 < dt <= 0.1 / f:
+            raise InputError(f'dt = {dt!r} is outside the allowed range (0, {0.1 / f:g}] s '
+                             f'(at least 10 steps per flapping cycle)')
+        if not np.isfinite(spin) or spin < 0.0:
+            raise InputError(f'spin_up_time = {spin_up_time!r} must be >= 0 s')
+        if not isinstance(block_steps, int) or block_steps < 1:
+            raise InputError(f'block_steps = {block_steps!r} must be a positive integer')
+        count = config.aerodynamics.blade_elements if elements is None else elements
+        self.config = config
+        self.setup = setup
+        self.frequency = f
+        self.dt = float(dt)
+        self.clock = SpinUp(f, spin)
+        self._profile = flapping_profile(config.robot)
+        self._elements = blade_elements(config.robot, count)
+        self._block_steps = block_steps
+        self._block: _Block | None = None
+        robot, bench = config.robot, config.bench
+        self._length = bench.rod_length
+        self._inertia = (robot.mass + bench.rod_mass / 3.0) * bench.rod_length**2
+        self._weight = (robot.mass + 0.5 * bench.rod_mass) * bench.gravity
+        self._damping = bench.hinge_damping
+        self.step = 0
+        self.angle = 0.0
+        self.rate = 0.0
+
+    @property
+    def time(self) -> float:
+        """Time of the current state (s)."""
+        return self.step * self.dt
+
+    def _precompute(self, block: int) -> _Block:
+        first = block * self._block_steps
+        half = np.arange(2 * first, 2 * (first + self._block_steps) + 1)
+        time = half * (0.5 * self.dt)
+        theta, omega, omega_rate = self.clock.evaluate(time)
+        phi, phi_rate, phi_accel = flapping_state(self._profile, theta, omega, omega_rate)
+        terms = thrust_terms(self.config.robot, self.config.aerodynamics, self._elements,
+                             self.config.bench.air_density, phi, phi_rate, phi_accel,
+                             theta, omega)
+        return _Block(first, phi, phi_rate,
+                      np.ascontiguousarray((terms.speed * terms.speed).T),
+                      np.ascontiguousarray(terms.p.T), np.ascontiguousarray(terms.q.T),
+                      terms.offset, terms.slope, terms.added_mass)
+
+    def _rest(self, block: _Block, j: int, delta_v: float) -> float:
+        speed = np.sqrt(delta_v * delta_v + block.speed_sq[j])
+        circulatory = float(speed @ (block.p[j] * delta_v + block.q[j]))
+        return circulatory + float(block.offset[j]) + float(block.slope[j]) * delta_v
+
+    def _accel(self, block: _Block, j: int, angle: float, rate: float) -> tuple[float, float]:
+        """γ̈ and T_rest at half-step j of the block for the state (γ, γ̇)."""
+        length = self._length
+        rest = self._rest(block, j, length * rate)
+        inertia = self._inertia - length * length * float(block.added_mass[j])
+        moment = length * rest - self._weight * length * np.sin(angle) - self._damping * rate
+        return moment / inertia, rest
+
+    def advance(self, n_steps: int) -> BenchSamples:
+        """Integrate ``n_steps`` steps and return the samples at the end of each step."""
+        if isinstance(n_steps, bool) or not isinstance(n_steps, (int, np.integer)) or n_steps < 0:
+            raise InputError(f'n_steps = {n_steps!r} must be a non-negative integer')
+        out = np.empty((8, int(n_steps)))
+        h = self.dt
+        oscillatory = self.setup == 'oscillatory'
+        length, mass, gravity = self._length, self.config.robot.mass, self.config.bench.gravity
+        for k in range(int(n_steps)):
+            block_index = self.step // self._block_steps
+            if self._block is None or self._block.first_step != block_index * self._block_steps:
+                self._block = self._precompute(block_index)
+            block = self._block
+            j = 2 * (self.step - block.first_step)
+            if oscillatory:
+                y0, v0 = self.angle, self.rate
+                a1, _ = self._accel(block, j, y0, v0)
+                a2, _ = self._accel(block, j + 1, y0 + 0.5 * h * v0, v0 + 0.5 * h * a1)
+                v2 = v0 + 0.5 * h * a1
+                a3, _ = self._accel(block, j + 1, y0 + 0.5 * h * v2, v0 + 0.5 * h * a2)
+                v3 = v0 + 0.5 * h * a2
+                a4, _ = self._accel(block, j + 2, y0 + h * v3, v0 + h * a3)
+                v4 = v0 + h * a3
+                self.angle = y0 + h / 6.0 * (v0 + 2.0 * v2 + 2.0 * v3 + v4)
+                self.rate = v0 + h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+                accel, rest = self._accel(block, j + 2, self.angle, self.rate)
+                thrust = rest + float(block.added_mass[j + 2]) * length * accel
+                mount = thrust - mass * (length * accel + gravity * np.sin(self.angle))
+            else:
+                thrust = self._rest(block, j + 2, 0.0)
+                mount = thrust
+            self.step += 1
+            out[:, k] = (self.step * h, block.phi[j + 2], block.phi_rate[j + 2], self.angle,
+                         self.rate, length * self.rate, thrust, mount)
+        return BenchSamples(*out)
+
+
+def fixed_mount_thrust(config: BenchModelConfig, time: Array, frequency: float | None = None,
+                       spin_up_time: float | None = None) -> Array:
+    """Thrust history on the rigid mount (Δv = 0) at arbitrary times (s), vectorised."""
+    f = config.bench.flapping_frequency if frequency is None else float(frequency)
+    spin = config.bench.spin_up_time if spin_up_time is None else float(spin_up_time)
+    t = np.asarray(time, dtype=float)
+    theta, omega, omega_rate = SpinUp(f, spin).evaluate(t)
+    phi, phi_rate, phi_accel = flapping_state(flapping_profile(config.robot), theta, omega,
+                                              omega_rate)
+    terms = thrust_terms(config.robot, config.aerodynamics,
+                         blade_elements(config.robot, config.aerodynamics.blade_elements),
+                         config.bench.air_density, phi, phi_rate, phi_accel, theta, omega)
+    return terms.thrust()

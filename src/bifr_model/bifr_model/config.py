@@ -1,0 +1,499 @@
+"""Robot, bench and model-coefficient configuration, loaded from and saved to YAML.
+
+A configuration file holds one robot on one bench. Three top-level sections are read here:
+
+``robot``
+    the flapping robot: model ``A`` (two wings) or ``B`` (four wings, clap-and-peel),
+    wing count N, wing length R, area S of one wing, chord distribution c(r), flapping
+    amplitude φ₀, flapping profile, mass m and section thickness a.
+``bench``
+    the test stand: pendulum rod length l and mass m_r, hinge damping c, gravity g, air
+    density ρ, flapping frequency f and spin-up time of the motor.
+``aerodynamics``
+    the coefficients of the quasi-steady model: the pitch coefficients A01…A23, B11…B23,
+    C_t, C_R, C_F, the clap-and-peel parameters and the number of blade elements.
+
+Any other top-level section (``sensors``, …) belongs to other parts of the bench and is
+ignored by :func:`load_config`; read it with :func:`read_section`. Inside the three
+sections validation is strict: an unknown key, a missing key, a wrong type or a value out of
+range raises :class:`~bifr_model.errors.ConfigError` naming ``section.key``, the value and
+the allowed range. SI units everywhere; angles in degrees only in keys ending ``_deg``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from .errors import ConfigError
+
+MODELS = ('A', 'B')
+WING_COUNT = {'A': 2, 'B': 4}
+CHORD_SHAPES = ('rectangular', 'elliptic', 'tabulated')
+PROFILE_KINDS = ('sinusoid', 'crank_rocker')
+PITCH_KEYS = ('A01', 'A02', 'A03', 'A11', 'A12', 'A13', 'A21', 'A22', 'A23',
+              'B11', 'B12', 'B13', 'B21', 'B22', 'B23')
+SECTIONS = ('robot', 'bench', 'aerodynamics')
+
+
+@dataclass(frozen=True)
+class ChordConfig:
+    """Chord distribution c(r) along the span.
+
+    Attributes:
+        shape: ``rectangular`` (c = S/R), ``elliptic`` (c = 4S/(πR)·√(1 − (r/R)²), the
+            largest chord at the root) or ``tabulated`` (piecewise linear through the table).
+        r_over_R: spanwise stations r/R of the table, increasing from 0 to 1 (tabulated only).
+        chord_over_mean: chord at those stations relative to the mean chord; the table is
+            rescaled so that the wing area is exactly S (tabulated only).
+    """
+
+    shape: str = 'rectangular'
+    r_over_R: tuple[float, ...] = ()
+    chord_over_mean: tuple[float, ...] = ()
+
+
+@dataclass(frozen=True)
+class ProfileConfig:
+    """Shape of the flapping angle over one cycle.
+
+    Attributes:
+        kind: ``sinusoid`` or ``crank_rocker`` (the four-bar linkage of both robots).
+        crank, coupler, rocker, ground: link lengths of the crank-rocker, any unit (only
+            their ratios matter: the output is rescaled to the configured stroke Φ).
+    """
+
+    kind: str = 'sinusoid'
+    crank: float = 1.0
+    coupler: float = 4.0
+    rocker: float = 2.5
+    ground: float = 4.0
+
+
+@dataclass(frozen=True)
+class RobotConfig:
+    """The flapping robot.
+
+    Attributes:
+        model: ``A`` (two wings) or ``B`` (four wings, clap-and-peel).
+        wing_count: number of wings N (2 for model A, 4 for model B).
+        wing_length: wing length R (m), root to tip.
+        wing_area: area S of one wing (m²).
+        chord: chord distribution c(r).
+        flapping_amplitude_deg: φ₀ (deg). Model A: φ = φ₀·cos(2πft), stroke Φ = 2φ₀.
+            Model B: φ = (φ₀/2)(1 + cos 2πft) measured from the clap plane, stroke Φ = φ₀.
+        flapping_profile: sinusoid or crank-rocker shape of φ(t).
+        mass: robot mass m (kg).
+        section_thickness: thickness a of the wing section (m), in m11 = ¼πρa².
+    """
+
+    model: str
+    wing_count: int
+    wing_length: float
+    wing_area: float
+    chord: ChordConfig
+    flapping_amplitude_deg: float
+    flapping_profile: ProfileConfig
+    mass: float
+    section_thickness: float
+
+    @property
+    def flapping_amplitude(self) -> float:
+        """φ₀ in rad."""
+        return math.radians(self.flapping_amplitude_deg)
+
+    @property
+    def stroke_amplitude(self) -> float:
+        """Stroke Φ of one wing (rad): 2φ₀ for model A, φ₀ for model B."""
+        return (2.0 if self.model == 'A' else 1.0) * self.flapping_amplitude
+
+    @property
+    def mean_flapping_angle(self) -> float:
+        """Mean of φ over a cycle for the reference profile (rad): 0 (A) or φ₀/2 (B)."""
+        return 0.0 if self.model == 'A' else 0.5 * self.flapping_amplitude
+
+
+@dataclass(frozen=True)
+class BenchConfig:
+    """The test stand and the operating point.
+
+    Attributes:
+        rod_length: pendulum rod length l (m), hinge to robot.
+        rod_mass: rod mass m_r (kg), uniform rod.
+        hinge_damping: viscous damping c of the hinge (N·m·s/rad).
+        gravity: g (m/s²).
+        air_density: ρ (kg/m³).
+        flapping_frequency: f (Hz) the motor runs at after spin-up.
+        spin_up_time: time (s) over which the frequency ramps from 0 to f.
+    """
+
+    rod_length: float
+    rod_mass: float
+    hinge_damping: float
+    gravity: float
+    air_density: float
+    flapping_frequency: float
+    spin_up_time: float
+
+
+@dataclass(frozen=True)
+class AerodynamicsConfig:
+    """Coefficients of the quasi-steady blade-element model.
+
+    Attributes:
+        pitch: the pitch coefficients A01…A23, B11…B23 of
+            η(r,t) = Σ a_i(r)cos(2πift) + b_i(r)sin(2πift), a_i = A_i1 r + A_i2 r² + A_i3 r³
+            (A_ij in rad/m^j, r in m).
+        translational_coefficient: C_t.
+        rotational_coefficient: C_R.
+        fling_coefficient: C_F (four-wing model).
+        interaction: whether the clap-and-peel terms are on (model B only).
+        interaction_angle_deg: φ_int (deg), opening angle from the clap plane below which a
+            wing interacts with its partner.
+        peel_chord_fraction: κ, fraction of the chord in contact with the partner wing at the
+            clap (c_eff = c·(1 − κ(1 − φ/φ_int)) inside the interaction zone).
+        blade_elements: number of spanwise blade elements.
+    """
+
+    pitch: Mapping[str, float]
+    translational_coefficient: float
+    rotational_coefficient: float
+    fling_coefficient: float = 0.0
+    interaction: bool = False
+    interaction_angle_deg: float = 0.0
+    peel_chord_fraction: float = 0.0
+    blade_elements: int = 50
+
+    @property
+    def interaction_angle(self) -> float:
+        """φ_int in rad."""
+        return math.radians(self.interaction_angle_deg)
+
+
+@dataclass(frozen=True)
+class BenchModelConfig:
+    """One robot on one bench with its model coefficients."""
+
+    robot: RobotConfig
+    bench: BenchConfig
+    aerodynamics: AerodynamicsConfig
+
+    def replace(self, **sections: Any) -> BenchModelConfig:
+        """Return a copy with whole sections replaced, validated again."""
+        new = dataclasses.replace(self, **sections)
+        return config_from_dict(config_to_dict(new))
+
+
+# --------------------------------------------------------------------------- validation
+
+@dataclass(frozen=True)
+class _Range:
+    low: float
+    high: float
+    low_open: bool = False
+    high_open: bool = False
+    unit: str = ''
+
+    def contains(self, value: float) -> bool:
+        above = value > self.low if self.low_open else value >= self.low
+        below = value < self.high if self.high_open else value <= self.high
+        return above and below
+
+    def __str__(self) -> str:
+        left = '(' if self.low_open else '['
+        right = ')' if self.high_open else ']'
+        unit = f' {self.unit}' if self.unit else ''
+        return f'{left}{self.low:g}, {self.high:g}{right}{unit}'
+
+
+def _float(section: str, data: Mapping[str, Any], key: str, allowed: _Range,
+           default: float | None = None) -> float:
+    if key not in data:
+        if default is not None:
+            return default
+        raise ConfigError(f'{section}.{key} is missing (allowed range {allowed})')
+    value = data[key]
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ConfigError(f'{section}.{key} = {value!r} is not a number '
+                          f'(allowed range {allowed})')
+    value = float(value)
+    if not math.isfinite(value) or not allowed.contains(value):
+        raise ConfigError(f'{section}.{key} = {value!r} is outside the allowed range {allowed}')
+    return value
+
+
+def _choice(section: str, data: Mapping[str, Any], key: str, allowed: Sequence[Any],
+            default: Any = None) -> Any:
+    if key not in data:
+        if default is not None:
+            return default
+        raise ConfigError(f'{section}.{key} is missing (allowed: {", ".join(map(str, allowed))})')
+    value = data[key]
+    if value not in allowed or isinstance(value, bool) != isinstance(allowed[0], bool):
+        raise ConfigError(f'{section}.{key} = {value!r} is not allowed '
+                          f'(allowed: {", ".join(map(str, allowed))})')
+    return value
+
+
+def _mapping(section: str, value: Any, keys: Sequence[str]) -> Mapping[str, Any]:
+    if not isinstance(value, Mapping):
+        raise ConfigError(f'{section} = {value!r} is not a mapping (expected keys: '
+                          f'{", ".join(keys)})')
+    unknown = [k for k in value if k not in keys]
+    if unknown:
+        raise ConfigError(f'{section}.{unknown[0]} is not a known key '
+                          f'(allowed keys: {", ".join(keys)})')
+    return value
+
+
+def _chord(data: Any, section: str) -> ChordConfig:
+    data = _mapping(section, data, ('shape', 'r_over_R', 'chord_over_mean'))
+    shape = _choice(section, data, 'shape', CHORD_SHAPES)
+    if shape != 'tabulated':
+        if 'r_over_R' in data or 'chord_over_mean' in data:
+            raise ConfigError(f'{section}.shape = {shape!r} takes no table '
+                              f'(r_over_R and chord_over_mean are for shape tabulated)')
+        return ChordConfig(shape)
+    table = []
+    for key in ('r_over_R', 'chord_over_mean'):
+        values = data.get(key)
+        if (not isinstance(values, Sequence) or isinstance(values, str) or len(values) < 2
+                or any(isinstance(v, bool) or not isinstance(v, (int, float))
+                       or not math.isfinite(v) for v in values)):
+            raise ConfigError(f'{section}.{key} = {values!r} must be a list of at least two '
+                              f'finite numbers')
+        table.append(tuple(float(v) for v in values))
+    stations, chords = table
+    if len(stations) != len(chords):
+        raise ConfigError(f'{section}.chord_over_mean has {len(chords)} values but '
+                          f'{section}.r_over_R has {len(stations)} (allowed: equal lengths)')
+    if stations[0] != 0.0 or stations[-1] != 1.0 or any(
+            b <= a for a, b in zip(stations, stations[1:])):
+        raise ConfigError(f'{section}.r_over_R = {list(stations)!r} must increase strictly '
+                          f'from 0 to 1')
+    if min(chords) < 0.0 or max(chords) <= 0.0:
+        raise ConfigError(f'{section}.chord_over_mean = {list(chords)!r} must be >= 0 and '
+                          f'not all zero')
+    return ChordConfig(shape, stations, chords)
+
+
+def _profile(data: Any, section: str) -> ProfileConfig:
+    data = _mapping(section, data, ('kind', 'crank', 'coupler', 'rocker', 'ground'))
+    kind = _choice(section, data, 'kind', PROFILE_KINDS)
+    if kind == 'sinusoid':
+        extra = [k for k in data if k != 'kind']
+        if extra:
+            raise ConfigError(f'{section}.{extra[0]} is not used by kind sinusoid '
+                              f'(link lengths are for kind crank_rocker)')
+        return ProfileConfig(kind)
+    link = _Range(0.0, 1e3, low_open=True)
+    lengths = {k: _float(section, data, k, link) for k in ('crank', 'coupler', 'rocker', 'ground')}
+    crank = lengths['crank']
+    others = sorted(v for k, v in lengths.items() if k != 'crank')
+    if crank >= others[0]:
+        raise ConfigError(f'{section}.crank = {crank!r} must be the shortest link of a '
+                          f'crank-rocker (allowed: < {others[0]:g})')
+    if crank + others[-1] > others[0] + others[1]:
+        raise ConfigError(f'{section}: crank + longest link = {crank + others[-1]:g} exceeds '
+                          f'the sum of the other two ({others[0] + others[1]:g}); '
+                          f'the linkage is not a crank-rocker (Grashof condition)')
+    return ProfileConfig(kind, **lengths)
+
+
+def _robot(data: Any) -> RobotConfig:
+    keys = ('model', 'wing_count', 'wing_length', 'wing_area', 'chord',
+            'flapping_amplitude_deg', 'flapping_profile', 'mass', 'section_thickness')
+    data = _mapping('robot', data, keys)
+    model = _choice('robot', data, 'model', MODELS)
+    count = data.get('wing_count')
+    if count != WING_COUNT[model] or isinstance(count, bool):
+        raise ConfigError(f'robot.wing_count = {count!r} is not allowed for model {model} '
+                          f'(allowed: {WING_COUNT[model]})')
+    length = _float('robot', data, 'wing_length', _Range(0.0, 2.0, low_open=True, unit='m'))
+    area = _float('robot', data, 'wing_area',
+                  _Range(0.0, length * length, low_open=True, unit='m² (mean chord <= R)'))
+    if 'chord' not in data:
+        raise ConfigError('robot.chord is missing (allowed shapes: ' + ', '.join(CHORD_SHAPES)
+                          + ')')
+    chord = _chord(data['chord'], 'robot.chord')
+    amplitude = _float('robot', data, 'flapping_amplitude_deg',
+                       _Range(0.0, 90.0, low_open=True, unit='deg'))
+    if 'flapping_profile' not in data:
+        raise ConfigError('robot.flapping_profile is missing (allowed kinds: '
+                          + ', '.join(PROFILE_KINDS) + ')')
+    profile = _profile(data['flapping_profile'], 'robot.flapping_profile')
+    mass = _float('robot', data, 'mass', _Range(0.0, 10.0, low_open=True, unit='kg'))
+    thickness = _float('robot', data, 'section_thickness',
+                       _Range(0.0, area / length, unit='m (at most the mean chord)'))
+    return RobotConfig(model, count, length, area, chord, amplitude, profile, mass, thickness)
+
+
+def _bench(data: Any) -> BenchConfig:
+    keys = ('rod_length', 'rod_mass', 'hinge_damping', 'gravity', 'air_density',
+            'flapping_frequency', 'spin_up_time')
+    data = _mapping('bench', data, keys)
+    return BenchConfig(
+        rod_length=_float('bench', data, 'rod_length', _Range(0.0, 10.0, low_open=True, unit='m')),
+        rod_mass=_float('bench', data, 'rod_mass', _Range(0.0, 10.0, unit='kg')),
+        hinge_damping=_float('bench', data, 'hinge_damping',
+                             _Range(0.0, 100.0, unit='N·m·s/rad')),
+        gravity=_float('bench', data, 'gravity', _Range(0.0, 100.0, unit='m/s²')),
+        air_density=_float('bench', data, 'air_density',
+                           _Range(0.0, 10.0, low_open=True, unit='kg/m³')),
+        flapping_frequency=_float('bench', data, 'flapping_frequency',
+                                  _Range(0.0, 200.0, low_open=True, unit='Hz')),
+        spin_up_time=_float('bench', data, 'spin_up_time', _Range(0.0, 600.0, unit='s')))
+
+
+def _aerodynamics(data: Any, model: str) -> AerodynamicsConfig:
+    keys = ('pitch', 'translational_coefficient', 'rotational_coefficient',
+            'fling_coefficient', 'interaction', 'interaction_angle_deg',
+            'peel_chord_fraction', 'blade_elements')
+    data = _mapping('aerodynamics', data, keys)
+    if 'pitch' not in data:
+        raise ConfigError('aerodynamics.pitch is missing (keys: ' + ', '.join(PITCH_KEYS) + ')')
+    pitch_data = _mapping('aerodynamics.pitch', data['pitch'], PITCH_KEYS)
+    finite = _Range(-1e12, 1e12, unit='rad/m^j')
+    pitch = {k: _float('aerodynamics.pitch', pitch_data, k, finite) for k in PITCH_KEYS}
+    interaction = _choice('aerodynamics', data, 'interaction', (False, True), default=False)
+    if interaction and model != 'B':
+        raise ConfigError(f'aerodynamics.interaction = True is not allowed for model {model} '
+                          f'(allowed: True only for model B, the four-wing robot)')
+    elements = data.get('blade_elements', 50)
+    if isinstance(elements, bool) or not isinstance(elements, int) or not 2 <= elements <= 10000:
+        raise ConfigError(f'aerodynamics.blade_elements = {elements!r} is outside the allowed '
+                          f'range: integers in [2, 10000]')
+    return AerodynamicsConfig(
+        pitch=pitch,
+        translational_coefficient=_float('aerodynamics', data, 'translational_coefficient',
+                                         _Range(0.0, 10.0)),
+        rotational_coefficient=_float('aerodynamics', data, 'rotational_coefficient',
+                                      _Range(0.0, 20.0)),
+        fling_coefficient=_float('aerodynamics', data, 'fling_coefficient',
+                                 _Range(0.0, 20.0), default=0.0),
+        interaction=interaction,
+        interaction_angle_deg=_float('aerodynamics', data, 'interaction_angle_deg',
+                                     _Range(0.0, 90.0, unit='deg'), default=0.0),
+        peel_chord_fraction=_float('aerodynamics', data, 'peel_chord_fraction',
+                                   _Range(0.0, 1.0), default=0.0),
+        blade_elements=elements)
+
+
+def config_from_dict(data: Mapping[str, Any]) -> BenchModelConfig:
+    """Validate a parsed YAML document (other top-level sections are ignored).
+
+    Raises:
+        ConfigError: naming the first offending field, its value and the allowed range.
+    """
+    if not isinstance(data, Mapping):
+        raise ConfigError(f'the configuration must be a mapping with sections '
+                          f'{", ".join(SECTIONS)}, not {type(data).__name__}')
+    for name in SECTIONS:
+        if name not in data:
+            raise ConfigError(f'section {name!r} is missing (required: {", ".join(SECTIONS)})')
+    robot = _robot(data['robot'])
+    return BenchModelConfig(robot, _bench(data['bench']),
+                            _aerodynamics(data['aerodynamics'], robot.model))
+
+
+def config_to_dict(config: BenchModelConfig) -> dict[str, Any]:
+    """The three sections as plain YAML-ready data (inverse of :func:`config_from_dict`)."""
+    robot = dataclasses.asdict(config.robot)
+    chord = config.robot.chord
+    robot['chord'] = ({'shape': chord.shape} if chord.shape != 'tabulated' else
+                      {'shape': chord.shape, 'r_over_R': list(chord.r_over_R),
+                       'chord_over_mean': list(chord.chord_over_mean)})
+    profile = config.robot.flapping_profile
+    robot['flapping_profile'] = ({'kind': 'sinusoid'} if profile.kind == 'sinusoid'
+                                 else dataclasses.asdict(profile))
+    aero = dataclasses.asdict(config.aerodynamics)
+    aero['pitch'] = {k: float(config.aerodynamics.pitch[k]) for k in PITCH_KEYS}
+    return {'robot': robot, 'bench': dataclasses.asdict(config.bench), 'aerodynamics': aero}
+
+
+def _read_yaml(path: str | Path) -> Any:
+    try:
+        text = Path(path).read_text(encoding='utf-8')
+    except OSError as exc:
+        raise ConfigError(f'cannot read configuration {str(path)!r}: {exc.strerror}') from None
+    try:
+        return yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise ConfigError(f'{str(path)!r} is not valid YAML: {exc}') from None
+
+
+def load_config(path: str | Path) -> BenchModelConfig:
+    """Load and validate the ``robot``, ``bench`` and ``aerodynamics`` sections of a file.
+
+    Other top-level sections are ignored (see :func:`read_section`).
+
+    Raises:
+        ConfigError: the file is unreadable, not YAML, or a value is invalid.
+    """
+    data = _read_yaml(path)
+    try:
+        return config_from_dict(data)
+    except ConfigError as exc:
+        raise ConfigError(f'{path}: {exc}') from None
+
+
+def read_section(path: str | Path, name: str) -> dict[str, Any]:
+    """Return one top-level section of a configuration file as a raw dict ({} if absent)."""
+    data = _read_yaml(path)
+    if not isinstance(data, Mapping):
+        raise ConfigError(f'{path}: the configuration must be a mapping of sections')
+    section = data.get(name, {})
+    if not isinstance(section, Mapping):
+        raise ConfigError(f'{path}: section {name!r} = {section!r} is not a mapping')
+    return dict(section)
+
+
+def save_config(config: BenchModelConfig, path: str | Path,
+                extra_sections: Mapping[str, Any] | None = None, header: str = '') -> None:
+    """Write a configuration as YAML (comments of the original file are not kept).
+
+    Args:
+        config: the configuration.
+        path: destination file.
+        extra_sections: further top-level sections written after the three of the model
+            (e.g. ``sensors`` copied from the input file with :func:`read_section`).
+        header: comment lines written at the top of the file (without ``#``).
+    """
+    data = config_to_dict(config)
+    for name, section in (extra_sections or {}).items():
+        if name in SECTIONS:
+            raise ConfigError(f'extra section {name!r} would overwrite a model section')
+        data[name] = section
+    lines = ''.join(f'# {line}\n' for line in header.splitlines())
+    Path(path).write_text(lines + yaml.safe_dump(data, sort_keys=False), encoding='utf-8')
+
+
+def default_config(model: str) -> BenchModelConfig:
+    """The shipped default configuration of model ``'A'`` or ``'B'``.
+
+    The values are plausible for robots of this class; the file marks every value the paper
+    does not give as an assumption.
+    """
+    if model not in MODELS:
+        raise ConfigError(f'model = {model!r} is not allowed (allowed: A, B)')
+    return config_from_dict(yaml.safe_load(default_config_path(model).read_text('utf-8')))
+
+
+def default_config_path(model: str) -> Path:
+    """Path of the shipped YAML of model ``'A'`` or ``'B'``."""
+    if model not in MODELS:
+        raise ConfigError(f'model = {model!r} is not allowed (allowed: A, B)')
+    return Path(str(resources.files('bifr_model') / 'config' / f'model_{model.lower()}.yaml'))
+
+
+__all__ = ['AerodynamicsConfig', 'BenchConfig', 'BenchModelConfig', 'ChordConfig',
+           'PITCH_KEYS', 'ProfileConfig', 'RobotConfig', 'config_from_dict', 'config_to_dict',
+           'default_config', 'default_config_path', 'load_config', 'read_section',
+           'save_config']

@@ -1,0 +1,294 @@
+"""Identification of the model coefficients from a phase-averaged load-cell thrust history.
+
+Minimises Σ_k (T_model(t_k) − T_measured(t_k))² over one cycle on a uniform phase grid,
+with the measured φ(t) (differentiated spectrally) and Δv = 0 (the load cell is rigid), by
+``scipy.optimize.least_squares`` (trust-region reflective, bounded). Parameters:
+
+* the 15 pitch coefficients, internally scaled as Â_ij = A_ij·R^j (rad, the value of that
+  term at the tip) so that all have the same magnitude; bounds |Â_ij| ≤ 1.5 rad;
+* C_t ∈ [0.05, 5], C_R ∈ [0, 10];
+* Model B with the interaction on: C_F ∈ [0, 10] and, optionally, φ_int ∈ [0, φ₀] and
+  κ ∈ [0, 1] (``fit_peel``).
+
+The Jacobian is analytic for the pitch coefficients and C_t, C_R, C_F (the model is linear
+in the three coefficients) and a central difference for φ_int and κ. The multi-start is
+deterministic: start 0 is the configuration's current coefficients, the others a scrambled
+Sobol sequence (fixed seed) in a box around it; the best result wins.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.optimize import least_squares
+from scipy.stats import qmc
+
+from .aerodynamics import section_loads
+from .config import PITCH_KEYS, AerodynamicsConfig, BenchModelConfig
+from .errors import FitError, InputError
+from .geometry import blade_elements
+from .interaction import clap_and_peel
+from .kinematics import periodic_derivatives, pitch_basis, pitch_matrix
+from .prediction import check_phase
+
+Array = NDArray[np.float64]
+ProgressCallback = Callable[[str], None]
+
+_PITCH_BOUND = 1.5
+
+
+@dataclass(frozen=True)
+class FitResult:
+    """Result of :func:`fit_thrust`.
+
+    Attributes:
+        config: the input configuration with the fitted ``aerodynamics`` section.
+        parameters: fitted values by name (A01…B23 in rad/m^j, C_t, C_R, C_F,
+            interaction_angle_deg, peel_chord_fraction).
+        rms: root-mean-square residual (N).
+        r_squared: coefficient of determination of the thrust history.
+        model_thrust: fitted model thrust on the grid (N), shape (n,).
+        evaluations: number of model evaluations (residuals and Jacobians) over all starts.
+        starts: number of starts.
+    """
+
+    config: BenchModelConfig
+    parameters: dict[str, float]
+    rms: float
+    r_squared: float
+    model_thrust: Array
+    evaluations: int
+    starts: int
+
+
+class _Problem:
+    """Residuals and Jacobian of one fit (cached per parameter vector)."""
+
+    def __init__(self, config: BenchModelConfig, phase: Array, phi: Array, rate: Array,
+                 accel: Array, period: float, thrust: Array, fit_peel: bool) -> None:
+        self.config = config
+        self.robot = config.robot
+        self.elements = blade_elements(config.robot, config.aerodynamics.blade_elements)
+        self.phi, self.rate, self.accel = phi, rate, accel
+        self.theta = 2.0 * np.pi * phase
+        self.omega = 2.0 * np.pi / period
+        self.measured = thrust
+        self.scale = float(np.sqrt(np.mean(thrust * thrust))) or 1.0
+        self.interaction = config.aerodynamics.interaction
+        self.fit_peel = fit_peel and self.interaction
+        self.names = list(PITCH_KEYS) + ['translational_coefficient', 'rotational_coefficient']
+        if self.interaction:
+            self.names.append('fling_coefficient')
+        if self.fit_peel:
+            self.names += ['interaction_angle_deg', 'peel_chord_fraction']
+        length = self.robot.wing_length
+        self.pitch_scale = np.array([length ** int(k[2]) for k in PITCH_KEYS])
+        x = self.elements.radius / length
+        weight = self.robot.wing_count * self.elements.width
+        self.powers = np.stack([weight * x, weight * x * x, weight * x**3])  # (3, n_r)
+        self.basis, self.slope = pitch_basis(self.theta)
+        # Column of each pitch key in (power, basis) order of the Jacobian assembly.
+        order = {'A0': 0, 'A1': 1, 'B1': 2, 'A2': 3, 'B2': 4}
+        self.slots = [(int(k[2]) - 1, order[k[:2]]) for k in PITCH_KEYS]
+        self.evaluations = 0
+        self._cache: tuple[bytes, Array, Array | None] | None = None
+
+    def bounds(self) -> tuple[Array, Array]:
+        low = [-_PITCH_BOUND] * 15 + [0.05, 0.0]
+        high = [_PITCH_BOUND] * 15 + [5.0, 10.0]
+        if self.interaction:
+            low.append(0.0)
+            high.append(10.0)
+        if self.fit_peel:
+            low += [0.0, 0.0]
+            high += [self.robot.flapping_amplitude_deg, 1.0]
+        return np.array(low), np.array(high)
+
+    def vector(self, aero: AerodynamicsConfig) -> Array:
+        values = [aero.pitch[k] for k in PITCH_KEYS] * self.pitch_scale
+        extra = [aero.translational_coefficient, aero.rotational_coefficient]
+        if self.interaction:
+            extra.append(aero.fling_coefficient)
+        if self.fit_peel:
+            extra += [aero.interaction_angle_deg, aero.peel_chord_fraction]
+        return np.concatenate([values, extra])
+
+    def aerodynamics(self, x: Array) -> AerodynamicsConfig:
+        pitch = dict(zip(PITCH_KEYS, (x[:15] / self.pitch_scale).tolist()))
+        aero = self.config.aerodynamics
+        changes: dict[str, object] = {'pitch': pitch, 'translational_coefficient': float(x[15]),
+                                      'rotational_coefficient': float(x[16])}
+        if self.interaction:
+            changes['fling_coefficient'] = float(x[17])
+        if self.fit_peel:
+            changes['interaction_angle_deg'] = float(x[18])
+            changes['peel_chord_fraction'] = float(x[19])
+        return replace(aero, **changes)
+
+    def thrust(self, aero: AerodynamicsConfig) -> Array:
+        loads = section_loads(self.robot, aero, self.elements, self.config.bench.air_density,
+                              self.phi, self.rate, self.accel, self.theta, self.omega)
+        weight = self.robot.wing_count * self.elements.width
+        return weight @ (np.abs(loads.speed) * loads.q + loads.rotational + loads.am_rest)
+
+    def _evaluate(self, x: Array, jacobian: bool) -> tuple[Array, Array | None]:
+        key = x.tobytes()
+        if self._cache is not None and self._cache[0] == key and (
+                self._cache[2] is not None or not jacobian):
+            return self._cache[1], self._cache[2]
+        self.evaluations += 1
+        aero = self.aerodynamics(x)
+        rho = self.config.bench.air_density
+        elements = self.elements
+        r = elements.radius[:, None]
+        c = elements.chord[:, None]
+        coefficients = np.stack([r[:, 0], r[:, 0] ** 2, r[:, 0] ** 3], axis=1)
+        matrix = coefficients @ pitch_matrix(aero.pitch)
+        eta = matrix @ self.basis
+        eta_rate = (matrix @ self.slope) * self.omega
+        sin2, cos2e = np.sin(2.0 * eta), np.cos(2.0 * eta)
+        w = r * self.rate
+        w_rate = r * self.accel
+        m11 = 0.25 * np.pi * rho * self.robot.section_thickness ** 2
+        chord_sq = c * c
+        if self.interaction:
+            peel = clap_and_peel(self.phi, self.rate, aero.interaction_angle,
+                                 aero.peel_chord_fraction)
+            fling = peel.flinging
+            m22 = 0.25 * np.pi * rho * chord_sq * peel.chord_factor ** 2
+        else:
+            fling = np.zeros(self.phi.shape, dtype=bool)
+            m22 = 0.25 * np.pi * rho * chord_sq
+        plus, minus = 0.5 * (m11 + m22), 0.5 * (m11 - m22)
+        lift = -0.5 * rho * c * np.abs(w) * w                 # × C_t sin 2η
+        rot_base = 0.5 * rho * chord_sq * w                   # × C η̇
+        rot_rate = np.where(fling, 0.0, eta_rate)
+        translational = lift * sin2
+        rotational = rot_base * rot_rate
+        fling_part = (rot_base * np.where(fling, peel.fling_rate, 0.0) if self.interaction
+                      else None)
+        weight = self.robot.wing_count * elements.width
+        added = w_rate * minus * sin2 + w * eta_rate * (plus + minus * cos2e)
+        ct, cr = aero.translational_coefficient, aero.rotational_coefficient
+        total = ct * translational + cr * rotational + added
+        if fling_part is not None:
+            total = total + aero.fling_coefficient * fling_part
+        model = weight @ total
+        residual = (model - self.measured) / self.scale
+        if not jacobian:
+            self._cache = (key, residual, None)
+            return residual, None
+        d_eta = (ct * lift + w_rate * minus) * (2.0 * cos2e) - w * eta_rate * minus * 2.0 * sin2
+        d_rate = cr * np.where(fling, 0.0, rot_base) + w * (plus + minus * cos2e)
+        u = self.powers @ d_eta                                # (3, n_t)
+        v = (self.powers @ d_rate) * self.omega
+        columns = [u[p] * self.basis[b] + v[p] * self.slope[b] for p, b in self.slots]
+        columns += [weight @ translational, weight @ rotational]
+        if fling_part is not None:
+            columns.append(weight @ fling_part)
+        jac = np.stack(columns, axis=1)
+        if self.fit_peel:
+            jac = np.concatenate([jac, self._peel_columns(x)], axis=1)
+        jac /= self.scale
+        self._cache = (key, residual, jac)
+        return residual, jac
+
+    def _peel_columns(self, x: Array) -> Array:
+        columns = []
+        for index, step in ((18, 0.05), (19, 1e-4)):
+            high, low = x.copy(), x.copy()
+            high[index] += step
+            low[index] -= step
+            self.evaluations += 2
+            columns.append((self.thrust(self.aerodynamics(high))
+                            - self.thrust(self.aerodynamics(low))) / (2.0 * step))
+        return np.stack(columns, axis=1)
+
+    def residual(self, x: Array) -> Array:
+        return self._evaluate(x, jacobian=False)[0]
+
+    def jacobian(self, x: Array) -> Array:
+        jac = self._evaluate(x, jacobian=True)[1]
+        assert jac is not None
+        return jac
+
+
+def fit_thrust(config: BenchModelConfig, phase: ArrayLike, flapping_angle: ArrayLike,
+               thrust: ArrayLike, period: float, *, starts: int = 4, seed: int = 0,
+               fit_peel: bool = True, max_harmonic: int | None = None,
+               max_evaluations: int = 400, progress: ProgressCallback | None = None
+               ) -> FitResult:
+    """Fit the model coefficients to a measured, phase-averaged thrust history.
+
+    Args:
+        config: starting configuration (robot, bench ρ and the initial coefficients).
+        phase: t/τ on a uniform grid in [0, 1), shape (n,).
+        flapping_angle: measured φ on the grid (rad, the model's reference), shape (n,).
+        thrust: measured thrust on the grid (N), shape (n,).
+        period: τ (s).
+        starts: number of starts of the multi-start (≥ 1).
+        seed: seed of the Sobol sequence of the starts (the fit is deterministic).
+        fit_peel: also fit φ_int and κ (Model B with the interaction on).
+        max_harmonic: low-pass φ to this harmonic before differentiating.
+        max_evaluations: limit of residual evaluations per start.
+        progress: called with a one-line message after each start.
+
+    Raises:
+        InputError: malformed arrays. FitError: no start converged to a finite result.
+    """
+    grid = check_phase(phase)
+    measured = np.asarray(thrust, dtype=float)
+    if measured.shape != grid.shape or not np.all(np.isfinite(measured)):
+        raise InputError(f'thrust must be finite with shape {grid.shape} like phase, '
+                         f'got shape {measured.shape}')
+    if not np.isfinite(period) or period <= 0.0:
+        raise InputError(f'period = {period!r} must be a positive number of seconds')
+    if isinstance(starts, bool) or not isinstance(starts, int) or starts < 1:
+        raise InputError(f'starts = {starts!r} must be a positive integer')
+    phi = np.asarray(flapping_angle, dtype=float)
+    if phi.shape != grid.shape:
+        raise InputError(f'flapping_angle must have shape {grid.shape}, got {phi.shape}')
+    phi, rate, accel = periodic_derivatives(phi, period, max_harmonic)
+    problem = _Problem(config, grid, phi, rate, accel, period, measured, fit_peel)
+    low, high = problem.bounds()
+    first = np.clip(problem.vector(config.aerodynamics), low, high)
+    candidates = [first]
+    if starts > 1:
+        sobol = qmc.Sobol(len(first), scramble=True, seed=seed).random(2 ** math.ceil(
+            math.log2(starts - 1)) if starts > 2 else 1)[:starts - 1]
+        half_width = 0.25 * (high - low)
+        for point in sobol:
+            candidates.append(np.clip(first + (2.0 * point - 1.0) * half_width, low, high))
+    best = None
+    for index, start in enumerate(candidates):
+        solution = least_squares(problem.residual, start, jac=problem.jacobian,
+                                 bounds=(low, high), method='trf', x_scale='jac',
+                                 max_nfev=max_evaluations, ftol=1e-12, xtol=1e-12,
+                                 gtol=1e-12)
+        if np.isfinite(solution.cost) and (best is None or solution.cost < best.cost):
+            best = solution
+        if progress is not None:
+            progress(f'start {index + 1}/{len(candidates)}: cost {solution.cost:.3e}, '
+                     f'best {best.cost if best is not None else float("nan"):.3e}, '
+                     f'{problem.evaluations} evaluations')
+    if best is None:
+        raise FitError('no start of the fit reached a finite cost')
+    aero = problem.aerodynamics(best.x)
+    model = problem.thrust(aero)
+    residual = model - measured
+    total = float(np.sum((measured - measured.mean()) ** 2))
+    r_squared = 1.0 - float(np.sum(residual ** 2)) / total if total > 0.0 else float('nan')
+    fitted = config.replace(aerodynamics=aero)
+    parameters = {name: float(v) for name, v in zip(PITCH_KEYS, aero.pitch.values())}
+    parameters['translational_coefficient'] = aero.translational_coefficient
+    parameters['rotational_coefficient'] = aero.rotational_coefficient
+    if problem.interaction:
+        parameters['fling_coefficient'] = aero.fling_coefficient
+        parameters['interaction_angle_deg'] = aero.interaction_angle_deg
+        parameters['peel_chord_fraction'] = aero.peel_chord_fraction
+    return FitResult(fitted, parameters, float(np.sqrt(np.mean(residual ** 2))), r_squared,
+                     model, problem.evaluations, len(candidates))
