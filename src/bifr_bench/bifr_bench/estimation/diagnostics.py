@@ -1,0 +1,123 @@
+"""Counters of what the estimator accepted and dropped, and the snapshot it reports.
+
+Streams: the four sensor inputs (``encoder``, ``load_cell``, ``markers``,
+``stroboscope``) and the two signals derived from marker frames (``flapping_angle``,
+``marker_pendulum_angle``). A sample is either accepted or dropped with exactly one
+reason; a gap (a longer interval than the stream's ``max_gap`` between accepted samples:
+a sensor that stopped and restarted) is an event of its own and drops nothing.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from collections import Counter
+from dataclasses import dataclass, field
+
+
+class DropReason(enum.StrEnum):
+    """Why a sample was dropped."""
+
+    NAN = 'nan'                          # a non-finite value or stamp
+    OCCLUDED = 'occluded'                # a marker the quantity needs is not visible
+    DUPLICATE_STAMP = 'duplicate_stamp'  # the stamp of the previous accepted sample
+    OUT_OF_ORDER = 'out_of_order'        # older than the previous accepted sample
+    MALFORMED = 'malformed'              # wrong shapes, unknown or repeated marker ids
+    OUT_OF_RANGE = 'out_of_range'        # a value outside its physical range (f <= 0)
+
+
+class CycleDropReason(enum.StrEnum):
+    """Why a cycle was not reported."""
+
+    PHASE_GAP = 'phase_gap'                # φ was interrupted (occlusion, markers stopped)
+    IRREGULAR_PERIOD = 'irregular_period'  # a period off the recent ones or the range
+
+
+SENSOR_STREAMS = ('encoder', 'load_cell', 'markers', 'stroboscope')
+DERIVED_STREAMS = ('flapping_angle', 'marker_pendulum_angle')
+STREAMS = SENSOR_STREAMS + DERIVED_STREAMS
+
+
+@dataclass
+class StreamCounters:
+    """Mutable tallies of one stream (the estimator's bookkeeping)."""
+
+    accepted: int = 0
+    dropped: Counter[str] = field(default_factory=Counter)
+    gaps: int = 0
+    last_stamp: float = -math.inf
+
+    def drop(self, reason: DropReason) -> None:
+        """Count one dropped sample."""
+        self.dropped[reason.value] += 1
+
+
+@dataclass(frozen=True)
+class StreamStatus:
+    """One stream at snapshot time.
+
+    Attributes:
+        accepted: samples accepted so far.
+        dropped: reason → samples dropped so far.
+        gaps: gaps/restarts seen.
+        last_stamp: s, stamp of the last accepted sample (−inf: none yet).
+        age: s, snapshot time minus last_stamp (inf: none yet).
+        stale: age exceeds the stream's timeout.
+        required: the setup needs this stream (a stale required stream is a warning).
+    """
+
+    accepted: int
+    dropped: dict[str, int]
+    gaps: int
+    last_stamp: float
+    age: float
+    stale: bool
+    required: bool
+
+    @property
+    def dropped_total(self) -> int:
+        """All samples dropped, any reason."""
+        return sum(self.dropped.values())
+
+
+@dataclass(frozen=True)
+class DiagnosticsSnapshot:
+    """The estimator's health at one time (for /diagnostics).
+
+    Attributes:
+        time: s, the snapshot's time (the clock of the stamps).
+        streams: stream name → its status (names in ``STREAMS``).
+        marker_occlusions: per marker id 1..6, frames it was not visible in, shape 6.
+        marker_invalid: per marker id, frames it was visible with a non-finite position.
+        pendulum_angle_disagreement_rms: rad: RMS of γ(markers) − γ(encoder) over the
+            last ``disagreement_window`` frames (NaN: no comparison yet).
+        pendulum_angle_disagreement_mean: rad: the mean (bias) of that difference.
+        pendulum_angle_comparisons: frames in that window.
+        cycle_frequency: Hz: mean frequency of the last K cycles (NaN: none yet).
+        stroboscope_frequency: Hz: last stroboscope reading (NaN: none).
+        frequency_disagreement: (cycle_frequency − stroboscope)/stroboscope, at the end
+            of the last cycle (NaN: no reading).
+        cycles_completed: cycles reported.
+        cycles_steady: of which steady.
+        cycles_incomplete: reported cycles a stream did not cover (not steady).
+        cycles_dropped: reason → cycles not reported.
+        mean_resets: times the running mean restarted (operating point changed).
+        warnings: human-readable problems, empty when all is well.
+    """
+
+    time: float
+    streams: dict[str, StreamStatus]
+    marker_occlusions: tuple[int, ...]
+    marker_invalid: tuple[int, ...]
+    pendulum_angle_disagreement_rms: float
+    pendulum_angle_disagreement_mean: float
+    pendulum_angle_comparisons: int
+    cycle_frequency: float
+    stroboscope_frequency: float
+    frequency_disagreement: float
+    cycles_completed: int
+    cycles_steady: int
+    cycles_incomplete: int
+    cycles_dropped: dict[str, int]
+    mean_resets: int
+    warnings: tuple[str, ...]

@@ -1,0 +1,81 @@
+"""γ and φ from a motion-capture frame (docs/interfaces.md, "Bench geometry").
+
+The tracker frame T is the bench frame rotated and offset by an unknown pose, so only
+differences of marker positions and dot products between them are used: both are
+invariant under that pose. From the six markers:
+
+- x̂ = unit(p₆ − p₅): the local horizon, along +x̂ of the bench;
+- d̂ = unit(p₂ − p₁): the rod, hinge → robot;
+- ŷ = unit(x̂ × d̂) (the hinge axis), ẑ = x̂ × ŷ;
+- γ = atan2(d̂·x̂, −d̂·ẑ): the pendulum angle, 0 hanging down, > 0 risen towards +x̂;
+- ê = unit(p₄ − p₃): the wing's leading edge; φ = atan2(ê·(−d̂), ê·ŷ).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: Marker ids (bifr_msgs/Marker): rod 1 & 2, wing leading edge 3 & 4, horizon 5 & 6.
+MARKER_IDS = (1, 2, 3, 4, 5, 6)
+#: Markers γ needs (0-based positions in a frame ordered by id).
+PENDULUM_MARKERS = (0, 1, 4, 5)
+#: Markers φ needs: the rod and the horizon give the stroke plane, 3 & 4 the edge.
+FLAPPING_MARKERS = (0, 1, 2, 3, 4, 5)
+
+
+def _unit(vector: np.ndarray) -> np.ndarray:
+    norm = np.linalg.norm(vector, axis=-1, keepdims=True)
+    with np.errstate(invalid='ignore', divide='ignore'):
+        # A zero-length baseline (coincident markers) gives NaN, never a wrong angle.
+        return np.where(norm > 0, vector / norm, np.nan)
+
+
+def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return np.einsum('...i,...i->...', a, b)
+
+
+def bench_axes(positions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The bench axes x̂, ŷ, ẑ and the rod direction d̂, expressed in the tracker frame.
+
+    Args:
+        positions: marker positions ordered by id, m, shape (..., 6, 3).
+
+    Returns:
+        (x̂, ŷ, ẑ, d̂), each of shape (..., 3); NaN where a needed marker is NaN.
+    """
+    positions = np.asarray(positions, dtype=float)
+    if positions.shape[-2:] != (6, 3):
+        raise ValueError(f'positions must have shape (..., 6, 3), got {positions.shape}')
+    x_hat = _unit(positions[..., 5, :] - positions[..., 4, :])
+    d_hat = _unit(positions[..., 1, :] - positions[..., 0, :])
+    y_hat = _unit(np.cross(x_hat, d_hat))
+    z_hat = np.cross(x_hat, y_hat)
+    return x_hat, y_hat, z_hat, d_hat
+
+
+def marker_angles(positions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Pendulum angle γ and flapping angle φ from marker frames.
+
+    Args:
+        positions: marker positions ordered by id, in any rigidly moved frame, m,
+            shape (..., 6, 3). Occluded markers are NaN.
+
+    Returns:
+        (pendulum_angle γ, flapping_angle φ), rad, each of shape (...). γ is NaN when a
+        marker of 1, 2, 5, 6 is NaN; φ when any marker is.
+    """
+    x_hat, y_hat, z_hat, d_hat = bench_axes(positions)
+    pendulum_angle = np.arctan2(_dot(d_hat, x_hat), -_dot(d_hat, z_hat))
+    edge = _unit(positions[..., 3, :] - positions[..., 2, :])
+    flapping_angle = np.arctan2(-_dot(edge, d_hat), _dot(edge, y_hat))
+    return pendulum_angle, flapping_angle
+
+
+def pendulum_angle_from_markers(positions: np.ndarray) -> np.ndarray:
+    """γ, rad, shape (...), from markers 1 & 2 against the horizon of 5 & 6."""
+    return marker_angles(positions)[0]
+
+
+def flapping_angle_from_markers(positions: np.ndarray) -> np.ndarray:
+    """φ, rad, shape (...), of the leading edge (markers 3 → 4) in the stroke plane."""
+    return marker_angles(positions)[1]
