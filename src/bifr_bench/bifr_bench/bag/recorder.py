@@ -1,0 +1,139 @@
+"""The recorder: subscribes to topics as they appear on the graph and writes raw CDR to a bag.
+
+Like ``ros2 bag record``: the graph is polled for new topics, each topic is subscribed with
+the QoS that matches its publishers, messages are stored without deserialization, stamped
+with their receive time, and the publishers' offered QoS profiles go into the bag's metadata.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from rclpy.node import Node
+from rclpy.qos import QoSProfile
+from rclpy.subscription import Subscription
+from rclpy.topic_or_service_is_hidden import topic_or_service_is_hidden
+
+from bifr_bench.bag.errors import BagError
+from bifr_bench.bag.qos import subscription_qos, to_bag_qos
+from bifr_bench.bag.writer import BagWriter
+from bifr_bench.ros.messages import MessageTypeError, get_message_class
+
+
+@dataclass(frozen=True)
+class TopicSelection:
+    """Which topics a recording takes.
+
+    Attributes:
+        topics: absolute topic names to record; empty with ``all_topics``.
+        all_topics: record every topic that appears (hidden ones only on request).
+        include_hidden: with ``all_topics``, also record hidden topics (``/_name``).
+    """
+
+    topics: tuple[str, ...] = ()
+    all_topics: bool = False
+    include_hidden: bool = False
+
+    def wants(self, topic: str) -> bool:
+        """Whether ``topic`` is to be recorded."""
+        if self.all_topics:
+            return self.include_hidden or not topic_or_service_is_hidden(topic)
+        return topic in self.topics
+
+
+class Recorder:
+    """Records the selected topics of the graph a node sees into a ``BagWriter``.
+
+    Args:
+        node: the node to subscribe with; the caller spins it.
+        writer: the open bag.
+        selection: the topics.
+        discovery_period: s between two looks at the graph for new topics.
+        flush_period: s between two flushes to disk (what a kill can lose at most).
+        on_error: called with the error when writing fails; recording then stops writing.
+    """
+
+    def __init__(self, node: Node, writer: BagWriter, selection: TopicSelection,
+                 discovery_period: float = 0.5, flush_period: float = 1.0,
+                 on_error: Callable[[BagError], None] | None = None):
+        self.node = node
+        self.writer = writer
+        self.selection = selection
+        self.on_error = on_error
+        self.error: BagError | None = None
+        self._subscriptions: dict[str, Subscription] = {}
+        self._skipped: set[str] = set()
+        self._logger = node.get_logger()
+        self.discover()
+        self._discovery_timer = node.create_timer(discovery_period, self.discover)
+        self._flush_timer = node.create_timer(flush_period, self.flush)
+
+    @property
+    def topics(self) -> list[str]:
+        """The topics subscribed so far."""
+        return sorted(self._subscriptions)
+
+    def discover(self) -> None:
+        """Subscribe to every selected topic of the graph not subscribed yet."""
+        for topic, types in self.node.get_topic_names_and_types():
+            if topic in self._subscriptions or topic in self._skipped:
+                continue
+            if not self.selection.wants(topic):
+                continue
+            if len(types) != 1:
+                self._skip(topic, f'it has {len(types)} types ({", ".join(types)})')
+                continue
+            offered = [info.qos_profile
+                       for info in self.node.get_publishers_info_by_topic(topic)]
+            if not offered:
+                continue  # only subscribers so far: wait for a publisher to learn its QoS
+            self._subscribe(topic, types[0], offered)
+
+    def _skip(self, topic: str, reason: str) -> None:
+        self._skipped.add(topic)
+        self._logger.warning(f"Not recording topic '{topic}': {reason}")
+
+    def _subscribe(self, topic: str, type_name: str, offered: Sequence[QoSProfile]) -> None:
+        try:
+            message_class = get_message_class(type_name)
+            connection = self.writer.add_topic(topic, type_name,
+                                               [to_bag_qos(p) for p in offered])
+        except (MessageTypeError, BagError) as error:
+            self._skip(topic, str(error))
+            return
+        write = self.writer.write
+
+        def on_message(data: bytes, info: dict[str, Any]) -> None:
+            if self.error is not None:
+                return
+            timestamp = info.get('received_timestamp') or time.time_ns()
+            try:
+                write(connection, timestamp, data)
+            except BagError as error:
+                self._fail(error)
+
+        self._subscriptions[topic] = self.node.create_subscription(
+            message_class, topic, on_message, subscription_qos(offered), raw=True)
+        self._logger.info(f"Subscribed to topic '{topic}' ({type_name})")
+
+    def flush(self) -> None:
+        """Put what was recorded so far on disk."""
+        if self.error is not None:
+            return
+        try:
+            self.writer.flush()
+        except BagError as error:
+            self._fail(error)
+
+    def _fail(self, error: BagError) -> None:
+        self.error = error
+        if self.on_error is not None:
+            self.on_error(error)
+
+    def stop(self) -> None:
+        """Stop discovering and flushing (the caller then drains and closes the writer)."""
+        self._discovery_timer.cancel()
+        self._flush_timer.cancel()

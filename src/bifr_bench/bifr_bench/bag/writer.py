@@ -1,0 +1,128 @@
+"""A rosbag2 (format version 9) writer of raw CDR messages that keeps what it wrote safe.
+
+rosbags writes the bag; this module adds what a recorder needs on top: clear errors for the
+user, never overwriting a bag, and a periodic ``flush`` after which everything written so far
+survives the recorder being killed (SIGKILL, power aside): an mcap chunk is closed and
+written to the file, an sqlite3 transaction is committed. ``bifr bag recover`` turns such
+a bag without ``metadata.yaml`` back into a complete one.
+
+The flush reaches into the storage objects of rosbags 0.11 (``McapWriter.close_chunk``,
+``Sqlite3Writer.conn``); the tests of the bag tools exercise it.
+"""
+
+from __future__ import annotations
+
+import errno
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from rosbags.interfaces import Connection, Qos
+from rosbags.rosbag2 import StoragePlugin, Writer, WriterError
+from rosbags.rosbag2.storage_mcap import McapWriter
+from rosbags.rosbag2.storage_sqlite3 import Sqlite3Writer
+from rosbags.typesys.store import Typestore
+
+from bifr_bench.bag.errors import BagError
+from bifr_bench.bag.typestore import ensure_type
+
+STORAGES = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}
+
+
+def os_error_message(error: OSError, path: Path) -> str:
+    """A one-line explanation of a file-system error while writing ``path``."""
+    reasons = {
+        errno.ENOSPC: 'the disk is full',
+        errno.EDQUOT: 'the disk quota is exhausted',
+        errno.EACCES: 'permission denied',
+        errno.EPERM: 'permission denied',
+        errno.EROFS: 'the file system is read-only',
+        errno.ENOENT: 'a parent directory does not exist',
+    }
+    reason = reasons.get(error.errno or 0, error.strerror or str(error))
+    where = error.filename or path
+    return f'cannot write {where}: {reason}'
+
+
+class BagWriter:
+    """Writes one new bag of raw CDR messages.
+
+    Args:
+        path: the bag directory to create; it must not exist.
+        storage: ``mcap`` or ``sqlite3``.
+        typestore: where message definitions and type hashes come from.
+
+    Raises:
+        BagError: the path exists, or cannot be created.
+    """
+
+    def __init__(self, path: Path, storage: str, typestore: Typestore):
+        if storage not in STORAGES:
+            raise BagError(f'unknown storage {storage!r} (choose from {", ".join(STORAGES)})')
+        self.path = Path(path)
+        self.storage = storage
+        self.typestore = typestore
+        if self.path.exists() or self.path.is_symlink():
+            raise BagError(f'{self.path} exists already; bifr never overwrites a bag')
+        self._writer = Writer(self.path, version=9, storage_plugin=STORAGES[storage])
+        try:
+            self._writer.open()
+        except WriterError as error:
+            raise BagError(str(error)) from error
+        except OSError as error:
+            raise BagError(os_error_message(error, self.path)) from error
+        self.counts: dict[str, int] = {}
+        self._closed = False
+
+    def add_topic(self, topic: str, type_name: str, offered: Sequence[Qos],
+                  msgdef: str | None = None, rihs01: str | None = None) -> Connection:
+        """Add a topic; its definition comes from the type store unless given."""
+        if msgdef is None or rihs01 is None:
+            ensure_type(self.typestore, type_name)
+        try:
+            connection = self._writer.add_connection(
+                topic, type_name, typestore=self.typestore, msgdef=msgdef, rihs01=rihs01,
+                offered_qos_profiles=list(offered))
+        except OSError as error:
+            raise BagError(os_error_message(error, self.path)) from error
+        self.counts.setdefault(topic, 0)
+        return connection
+
+    def write(self, connection: Connection, timestamp: int, data: bytes | memoryview) -> None:
+        """Write one serialized message received at ``timestamp`` (ns since the epoch)."""
+        try:
+            self._writer.write(connection, timestamp, data)
+        except OSError as error:
+            raise BagError(os_error_message(error, self.path)) from error
+        self.counts[connection.topic] += 1
+
+    def flush(self) -> None:
+        """Put everything written so far on disk, recoverable after a kill."""
+        storage: Any = self._writer.storage
+        try:
+            if isinstance(storage, McapWriter):
+                if storage.chunk.msgs:
+                    storage.close_chunk()
+                storage.bio.flush()
+            elif isinstance(storage, Sqlite3Writer):
+                storage.conn.commit()
+        except OSError as error:
+            raise BagError(os_error_message(error, self.path)) from error
+
+    @property
+    def message_count(self) -> int:
+        """Messages written so far, all topics."""
+        return sum(self.counts.values())
+
+    def close(self) -> None:
+        """Finish the bag: index, summary and ``metadata.yaml``. Idempotent."""
+        if self._closed:
+            return
+        self._closed = True
+        try:
+            self._writer.close()
+        except OSError as error:
+            self._writer.abort()
+            raise BagError(os_error_message(error, self.path) +
+                           '; run `bifr bag recover` on the bag to save what reached the '
+                           'disk') from error

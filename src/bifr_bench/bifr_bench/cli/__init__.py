@@ -1,0 +1,1 @@
+"""The ``bifr`` command-line tool: launch, echo, topic and bag verbs."""

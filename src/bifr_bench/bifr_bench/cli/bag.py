@@ -1,0 +1,195 @@
+"""``bifr bag``: record, play, info and recover rosbag2 bags (mcap or sqlite3)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
+
+from bifr_bench.bag.errors import BagError
+from bifr_bench.bag.info import format_summary, summarize
+from bifr_bench.bag.player import Player, PlayOptions
+from bifr_bench.bag.recorder import Recorder, TopicSelection
+from bifr_bench.bag.recover import recover
+from bifr_bench.bag.typestore import bench_typestore
+from bifr_bench.bag.writer import STORAGES, BagWriter
+from bifr_bench.cli.errors import CliError
+from bifr_bench.cli.stopping import StopRequest
+
+# rosbag2's default for ``--clock`` without a rate.
+DEFAULT_CLOCK_HZ = 40.0
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the ``bag`` verbs to ``parser``."""
+    verbs = parser.add_subparsers(dest='bag_verb', metavar='VERB', required=True)
+
+    record = verbs.add_parser('record', help='record topics into a new bag',
+                              description='Record topics into a new bag (rosbag2 format 9).')
+    record.add_argument('topics', nargs='*', metavar='TOPIC', help='topics to record')
+    record.add_argument('-a', '--all', action='store_true',
+                        help='record every topic, also those that appear later')
+    record.add_argument('--include-hidden-topics', action='store_true',
+                        help='with -a, also record hidden topics (/_name)')
+    record.add_argument('-o', '--output', type=Path,
+                        help='bag directory to create (default: rosbag2_YYYY_MM_DD-HH_MM_SS)')
+    record.add_argument('-s', '--storage', choices=sorted(STORAGES), default='mcap',
+                        help='storage format (default: mcap)')
+    record.add_argument('--polling-interval', type=float, default=100.0, metavar='MS',
+                        help='ms between two looks at the graph for new topics (default: 100)')
+    record.add_argument('--flush-interval', type=float, default=1.0, metavar='S',
+                        help='s between two flushes to disk: at most what a kill -9 loses '
+                             '(default: 1)')
+    record.set_defaults(run=run_record)
+
+    play = verbs.add_parser('play', help='play a bag back',
+                            description='Publish the messages of a bag with their recorded '
+                                        'timing and QoS.')
+    play.add_argument('bag', type=Path, help='bag directory')
+    play.add_argument('-r', '--rate', type=float, default=1.0,
+                      help='rate factor: 2 plays twice as fast (default: 1)')
+    play.add_argument('-l', '--loop', action='store_true', help='play over and over')
+    play.add_argument('--topics', nargs='+', default=[], metavar='TOPIC',
+                      help='play only these topics')
+    play.add_argument('--clock', type=float, nargs='?', const=DEFAULT_CLOCK_HZ, metavar='HZ',
+                      help='publish the bag time on /clock at HZ '
+                           f'(default without HZ: {DEFAULT_CLOCK_HZ:g})')
+    play.add_argument('--wait-for-subscribers', type=int, default=0, metavar='N',
+                      help='start only when every topic has N subscribers')
+    play.add_argument('--wait-timeout', type=float, default=30.0, metavar='S',
+                      help='s to wait for those subscribers (default: 30)')
+    play.set_defaults(run=run_play)
+
+    info = verbs.add_parser('info', help='summarize a bag', description='Summarize a bag.')
+    info.add_argument('bag', type=Path, help='bag directory')
+    info.set_defaults(run=run_info)
+
+    rescue = verbs.add_parser(
+        'recover', help='rebuild a complete bag from a killed recording',
+        description='Write a complete bag from what a killed recording left on disk '
+                    '(every flushed message); the broken bag is left untouched.')
+    rescue.add_argument('bag', type=Path, help='the unfinished bag directory')
+    rescue.add_argument('-o', '--output', type=Path,
+                        help='the new bag (default: BAG_recovered)')
+    rescue.set_defaults(run=run_recover)
+
+
+def default_bag_name() -> Path:
+    """``rosbag2_YYYY_MM_DD-HH_MM_SS``, the name ``ros2 bag record`` gives a bag."""
+    return Path(time.strftime('rosbag2_%Y_%m_%d-%H_%M_%S'))
+
+
+def _absolute(topic: str) -> str:
+    return topic if topic.startswith('/') else '/' + topic
+
+
+def run_record(args: argparse.Namespace) -> int:
+    """Record until SIGINT or SIGTERM; the bag is complete and valid either way."""
+    if not args.all and not args.topics:
+        raise CliError('name the topics to record, or give -a to record all')
+    if args.all and args.topics:
+        raise CliError('give either topics or -a, not both')
+    if args.flush_interval <= 0 or args.polling_interval <= 0:
+        raise CliError('--flush-interval and --polling-interval must be positive')
+    selection = TopicSelection(topics=tuple(_absolute(t) for t in args.topics),
+                               all_topics=args.all, include_hidden=args.include_hidden_topics)
+    path: Path = args.output or default_bag_name()
+    with StopRequest() as stop:
+        try:
+            writer = BagWriter(path, args.storage, bench_typestore())
+        except BagError as error:
+            raise CliError(str(error)) from error
+        rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
+        node = Node('bifr_bag_record')
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        failure: BagError | None = None
+        try:
+            recorder = Recorder(node, writer, selection,
+                                discovery_period=args.polling_interval / 1000.0,
+                                flush_period=args.flush_interval)
+            node.get_logger().info(f"Recording to '{path}' ({args.storage})")
+            while not stop.requested and recorder.error is None:
+                executor.spin_once(timeout_sec=0.1)
+            recorder.stop()
+            if recorder.error is None:
+                _drain(executor, writer)
+            failure = recorder.error
+        finally:
+            try:
+                writer.close()
+            except BagError as error:
+                failure = failure or error
+            executor.shutdown()
+            node.destroy_node()
+            rclpy.try_shutdown()
+    if failure is not None:
+        raise CliError(str(failure))
+    why = f' ({stop.signal_name})' if stop.signal_name else ''
+    print(f'Recorded {writer.message_count} messages on {len(writer.counts)} topics to '
+          f'{path}{why}', file=sys.stderr, flush=True)
+    return 0
+
+
+def _drain(executor: SingleThreadedExecutor, writer: BagWriter, limit: float = 5.0) -> None:
+    """Take what the subscriptions hold already, until they stay quiet for a moment."""
+    deadline = time.monotonic() + limit
+    quiet = 0
+    while quiet < 2 and time.monotonic() < deadline:
+        before = writer.message_count
+        executor.spin_once(timeout_sec=0.05)
+        quiet = quiet + 1 if writer.message_count == before else 0
+
+
+def run_play(args: argparse.Namespace) -> int:
+    """Play a bag to its end (or until SIGINT/SIGTERM, or forever with --loop)."""
+    options = PlayOptions(rate=args.rate, loop=args.loop,
+                          topics=tuple(_absolute(t) for t in args.topics),
+                          clock_hz=args.clock, wait_for_subscribers=args.wait_for_subscribers,
+                          wait_timeout=args.wait_timeout)
+    with StopRequest() as stop:
+        rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
+        node = Node('bifr_bag_play')
+        try:
+            player = Player(node, args.bag, options)
+            published = player.play(stop.event, on_start=lambda: node.get_logger().info(
+                f"Playing '{args.bag}' at rate {args.rate:g}"))
+        except BagError as error:
+            raise CliError(str(error)) from error
+        finally:
+            node.destroy_node()
+            rclpy.try_shutdown()
+    why = f' (stopped by {stop.signal_name})' if stop.signal_name else ''
+    print(f'Published {published} messages{why}', file=sys.stderr, flush=True)
+    return 0
+
+
+def run_info(args: argparse.Namespace) -> int:
+    """Print a bag's summary."""
+    try:
+        print(format_summary(summarize(args.bag)))
+    except BagError as error:
+        raise CliError(str(error)) from error
+    return 0
+
+
+def run_recover(args: argparse.Namespace) -> int:
+    """Rebuild a complete bag from an unfinished one."""
+    try:
+        recovery = recover(args.bag, args.output)
+    except BagError as error:
+        raise CliError(str(error)) from error
+    total = sum(recovery.counts.values())
+    print(f'Recovered {total} messages into {recovery.output}')
+    for topic, count in sorted(recovery.counts.items()):
+        print(f'  {topic}: {count}')
+    if recovery.lost_bytes:
+        print(f'  (the last {recovery.lost_bytes} bytes of the storage file held an unfinished '
+              'chunk and were dropped)')
+    return 0

@@ -1,0 +1,81 @@
+"""``bifr launch [PKG] FILE [name:=value ...]``: run an XML launch file, like ``ros2 launch``."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import time
+from pathlib import Path
+
+from bifr_bench.cli.errors import CliError
+from bifr_bench.cli.stopping import StopRequest
+from bifr_bench.launching.description import LaunchPlan
+from bifr_bench.launching.errors import LaunchError
+from bifr_bench.launching.executables import find_launch_file
+from bifr_bench.launching.parser import load
+from bifr_bench.launching.runner import LaunchRunner
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the options of ``launch`` to ``parser``."""
+    parser.add_argument('words', nargs='+', metavar='[PKG] FILE [name:=value]',
+                        help='a launch file (path, or package and file name) and its arguments')
+    parser.add_argument('-s', '--show-args', action='store_true',
+                        help='show the arguments the file declares and exit')
+    parser.add_argument('-p', '--print', action='store_true', dest='print_plan',
+                        help='print the command line of every process and exit')
+    parser.add_argument('--sigterm-timeout', type=float, default=5.0, metavar='S',
+                        help='s after SIGINT before a process gets SIGTERM (default: 5)')
+    parser.add_argument('--sigkill-timeout', type=float, default=5.0, metavar='S',
+                        help='s after SIGTERM before a process gets SIGKILL (default: 5)')
+    parser.set_defaults(run=run)
+
+
+def _split_words(words: list[str]) -> tuple[Path, dict[str, str]]:
+    positional = [w for w in words if ':=' not in w]
+    arguments = dict(w.split(':=', 1) for w in words if ':=' in w)
+    if len(positional) == 1:
+        return Path(positional[0]), arguments
+    if len(positional) == 2:
+        return find_launch_file(positional[0], positional[1]), arguments
+    raise CliError('give a launch file, or a package and a launch file name, then '
+                   'name:=value arguments')
+
+
+def _log_path() -> Path:
+    base = Path(os.environ.get('ROS_LOG_DIR') or
+                Path(os.environ.get('ROS_HOME', Path.home() / '.ros')) / 'log')
+    return base / f'bifr_launch_{time.strftime("%Y-%m-%d-%H-%M-%S")}_{os.getpid()}' / 'launch.log'
+
+
+def _show_args(plan: LaunchPlan) -> None:
+    print('Arguments (pass arguments as \'<name>:=<value>\'):')
+    for argument in plan.arguments:
+        print(f"\n    '{argument.name}':")
+        print(f'        {argument.description or "no description given"}')
+        if argument.choices:
+            print(f"        Valid choices are: {', '.join(argument.choices)}")
+        print(f"        (default: '{argument.default}')" if argument.default is not None
+              else '        (required)')
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the launch file until its processes end or SIGINT/SIGTERM."""
+    try:
+        path, arguments = _split_words(args.words)
+        plan = load(path, arguments)
+    except LaunchError as error:
+        raise CliError(str(error)) from error
+    if args.show_args:
+        _show_args(plan)
+        return 0
+    if args.print_plan:
+        for spec in plan.processes:
+            print(f'{spec.name}: {" ".join(spec.argv)}')
+        return 0
+    if not plan.processes:
+        raise CliError(f'{path} starts no process')
+    with StopRequest() as stop:
+        runner = LaunchRunner(plan.processes, _log_path(), args.sigterm_timeout,
+                              args.sigkill_timeout)
+        return runner.run(stop)

@@ -1,0 +1,57 @@
+"""bifr: the bench's command-line tool, in the conventions of the ros2 verbs.
+
+    bifr launch [PKG] FILE [name:=value ...]   run an XML launch file
+    bifr echo TOPIC [TYPE]                     print a topic's messages
+    bifr topic list|info|hz|echo|pub           look at the graph's topics, publish
+    bifr bag record|play|info|recover          rosbag2 bags (mcap, sqlite3)
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from bifr_bench.cli import bag, echo, launch, topic
+from bifr_bench.cli.errors import CliError
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The parser of every verb."""
+    parser = argparse.ArgumentParser(prog='bifr', description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    commands = parser.add_subparsers(dest='command', metavar='COMMAND', required=True)
+    launch.add_arguments(commands.add_parser(
+        'launch', help='run an XML launch file', description='Run an XML launch file: one '
+        'process per node, output prefixed by node name, clean shutdown on Ctrl-C/SIGTERM.'))
+    echo.add_arguments(commands.add_parser(
+        'echo', help="print a topic's messages", description="Print a topic's messages."))
+    topic.add_arguments(commands.add_parser(
+        'topic', help="look at the graph's topics", description="Look at the graph's topics."))
+    bag.add_arguments(commands.add_parser(
+        'bag', help='record, play, summarize and recover bags',
+        description='Record, play, summarize and recover rosbag2 bags.'))
+    return parser
+
+
+def main(args: list[str] | None = None) -> int:
+    """Run one ``bifr`` command; return its exit status."""
+    parser = build_parser()
+    parsed, extra = parser.parse_known_args(sys.argv[1:] if args is None else args)
+    if extra:
+        # ``name:=value`` launch arguments may follow options (``bifr launch F -p a:=1``).
+        if parsed.command != 'launch' or not all(':=' in word for word in extra):
+            parser.error(f'unrecognized arguments: {" ".join(extra)}')
+        parsed.words += extra
+    verb = ' '.join(filter(None, (parsed.command, getattr(parsed, 'topic_verb', None),
+                                  getattr(parsed, 'bag_verb', None))))
+    try:
+        return int(parsed.run(parsed))
+    except CliError as error:
+        print(f'bifr {verb}: error: {error}', file=sys.stderr, flush=True)
+        return 1
+    except KeyboardInterrupt:
+        return 130
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,231 @@
+"""``bifr topic``: list, info, hz, echo and pub, like ``ros2 topic``."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+from collections import deque
+from typing import Any
+
+import rclpy
+import yaml
+from rclpy.duration import Duration
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.topic_or_service_is_hidden import topic_or_service_is_hidden
+
+from bifr_bench.bag.qos import bench_qos, subscription_qos
+from bifr_bench.cli import echo
+from bifr_bench.cli.errors import CliError
+from bifr_bench.cli.graph import absolute_topic, wait_for_publishers
+from bifr_bench.ros.messages import MessageTypeError, dict_to_message, get_message_class
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the ``topic`` verbs to ``parser``."""
+    verbs = parser.add_subparsers(dest='topic_verb', metavar='VERB', required=True)
+
+    listing = verbs.add_parser('list', help='list the topics on the graph',
+                               description='List the topics on the graph.')
+    listing.add_argument('-t', '--show-types', action='store_true',
+                         help='show each topic type')
+    listing.add_argument('--include-hidden-topics', action='store_true',
+                         help='also list hidden topics (/_name)')
+    listing.add_argument('--spin-time', type=float, default=1.5, metavar='S',
+                         help='s to spend discovering the graph (default: 1.5)')
+    listing.set_defaults(run=run_list)
+
+    info = verbs.add_parser('info', help="a topic's type and endpoints",
+                            description="Print a topic's type and its publisher and "
+                                        'subscription counts.')
+    info.add_argument('topic')
+    info.add_argument('--spin-time', type=float, default=1.5, metavar='S',
+                      help='s to spend discovering the graph (default: 1.5)')
+    info.set_defaults(run=run_info)
+
+    hz = verbs.add_parser('hz', help="a topic's publishing rate",
+                          description='Print the rate a topic is received at, every second.')
+    hz.add_argument('topic')
+    hz.add_argument('-w', '--window', type=int, default=10000, metavar='N',
+                    help='rate over the last N messages (default: 10000)')
+    hz.add_argument('--timeout', type=float, default=10.0, metavar='S',
+                    help='s to wait for a publisher of the topic; 0: forever (default: 10)')
+    hz.set_defaults(run=run_hz)
+
+    pub = verbs.add_parser('pub', help='publish a message, once or at a rate',
+                           description='Publish a message given in YAML (or JSON), like '
+                                       '`ros2 topic pub`; reliable, keep last 1000.')
+    pub.add_argument('topic')
+    pub.add_argument('type', help='message type, e.g. std_msgs/msg/String')
+    pub.add_argument('values', nargs='?', default='{}',
+                     help="field values in YAML, e.g. \"{data: hello}\" (default: {})")
+    pub.add_argument('-r', '--rate', type=float, default=1.0, metavar='HZ',
+                     help='publishing rate, timer-paced (default: 1)')
+    pub.add_argument('-t', '--times', type=int, default=0, metavar='N',
+                     help='publish N messages, then exit (default: until Ctrl-C)')
+    pub.add_argument('-1', '--once', action='store_true', help='publish one message and exit')
+    pub.add_argument('-w', '--wait-matching-subscriptions', type=int, default=0, metavar='N',
+                     help='start publishing once N subscriptions matched (default: 0)')
+    pub.add_argument('--timeout', type=float, default=30.0, metavar='S',
+                     help='s to wait for those subscriptions (default: 30)')
+    pub.set_defaults(run=run_pub)
+
+    echo_parser = verbs.add_parser('echo', help='print the messages of a topic (= bifr echo)',
+                                   description='Print the messages of a topic.')
+    echo.add_arguments(echo_parser)
+
+
+def _spin(node: Node, seconds: float) -> None:
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    deadline = time.monotonic() + seconds
+    while (remaining := deadline - time.monotonic()) > 0:
+        executor.spin_once(timeout_sec=min(remaining, 0.1))
+    executor.shutdown()
+
+
+def run_list(args: argparse.Namespace) -> int:
+    """Print the topics (and types) the graph has after a discovery time."""
+    rclpy.init()
+    node = Node('bifr_topic_list')
+    try:
+        _spin(node, args.spin_time)
+        for name, types in sorted(node.get_topic_names_and_types()):
+            if topic_or_service_is_hidden(name) and not args.include_hidden_topics:
+                continue
+            print(f'{name} [{", ".join(types)}]' if args.show_types else name)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+def run_info(args: argparse.Namespace) -> int:
+    """Print a topic's type, publisher count and subscription count."""
+    topic = absolute_topic(args.topic)
+    rclpy.init()
+    node = Node('bifr_topic_info')
+    try:
+        _spin(node, args.spin_time)
+        types = dict(node.get_topic_names_and_types()).get(topic)
+        if not types:
+            raise CliError(f'unknown topic {topic}')
+        print(f'Type: {", ".join(types)}')
+        print(f'Publisher count: {node.count_publishers(topic)}')
+        print(f'Subscription count: {node.count_subscribers(topic)}')
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+class RateMeter:
+    """Receive times of a topic's last messages, and their rate statistics."""
+
+    def __init__(self, window: int):
+        self.times: deque[float] = deque(maxlen=window + 1)
+
+    def tick(self, *_: Any) -> None:
+        """Record one message arriving now."""
+        self.times.append(time.monotonic())
+
+    def report(self) -> str | None:
+        """``ros2 topic hz``'s two lines, or None before two messages arrived."""
+        if len(self.times) < 2:
+            return None
+        stamps = list(self.times)
+        gaps = [b - a for a, b in zip(stamps, stamps[1:])]
+        mean = sum(gaps) / len(gaps)
+        std = math.sqrt(sum((g - mean) ** 2 for g in gaps) / len(gaps))
+        return (f'average rate: {1.0 / mean:.3f}\n'
+                f'\tmin: {min(gaps):.3f}s max: {max(gaps):.3f}s std dev: {std:.5f}s '
+                f'window: {len(gaps)}')
+
+
+def run_hz(args: argparse.Namespace) -> int:
+    """Print the receive rate of a topic every second, until Ctrl-C."""
+    if args.window < 1:
+        raise CliError('--window must be at least 1')
+    topic = absolute_topic(args.topic)
+    rclpy.init()
+    node = Node('bifr_topic_hz')
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    try:
+        on_graph = wait_for_publishers(node, executor, topic, args.timeout)
+        try:
+            message_class = get_message_class(on_graph.type_name)
+        except MessageTypeError as error:
+            raise CliError(str(error)) from error
+        meter = RateMeter(args.window)
+        node.create_subscription(message_class, topic, meter.tick,
+                                 subscription_qos(on_graph.offered), raw=True)
+
+        def report() -> None:
+            text = meter.report()
+            print(text if text is not None else 'no new messages', flush=True)
+
+        node.create_timer(1.0, report)
+        while rclpy.ok():
+            executor.spin_once(timeout_sec=0.1)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+def run_pub(args: argparse.Namespace) -> int:
+    """Publish until the count is reached (then wait for the acknowledgements) or Ctrl-C."""
+    if args.rate <= 0:
+        raise CliError('--rate must be positive')
+    times = 1 if args.once else args.times
+    topic = absolute_topic(args.topic)
+    try:
+        message_class = get_message_class(args.type)
+        values = yaml.safe_load(args.values)
+        message = dict_to_message(values if values is not None else {}, message_class)
+    except (MessageTypeError, yaml.YAMLError) as error:
+        raise CliError(str(error)) from error
+    except (ValueError, TypeError, AttributeError, AssertionError) as error:
+        raise CliError(f'invalid values for {args.type}: {error}') from error
+    rclpy.init()
+    node = Node('bifr_topic_pub')
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    publisher = node.create_publisher(message_class, topic, bench_qos())
+    sent = {'count': 0}
+    try:
+        deadline = time.monotonic() + args.timeout
+        while publisher.get_subscription_count() < args.wait_matching_subscriptions:
+            if time.monotonic() > deadline:
+                raise CliError(f'{args.wait_matching_subscriptions} subscription(s) of {topic} '
+                               f'did not match within {args.timeout:g} s')
+            executor.spin_once(timeout_sec=0.02)
+
+        def publish() -> None:
+            if times and sent['count'] >= times:
+                return
+            publisher.publish(message)
+            sent['count'] += 1
+
+        publish()
+        node.create_timer(1.0 / args.rate, publish)
+        while rclpy.ok() and not (times and sent['count'] >= times):
+            executor.spin_once(timeout_sec=0.1)
+        publisher.wait_for_all_acked(Duration(seconds=10))
+        print(f'published {sent["count"]} on {topic}', flush=True)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0

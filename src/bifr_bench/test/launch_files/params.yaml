@@ -1,0 +1,3 @@
+/**:
+  ros__parameters:
+    frequency: 20.0
