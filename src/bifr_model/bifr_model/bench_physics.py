@@ -35,6 +35,7 @@ from numpy.typing import NDArray
 
 from .aerodynamics import thrust_terms
 from .config import BenchModelConfig
+from .cycles import fourier_shift
 from .errors import InputError
 from .geometry import blade_elements
 from .kinematics import SpinUp, flapping_profile, flapping_state
@@ -212,3 +213,69 @@ def fixed_mount_thrust(config: BenchModelConfig, time: Array, frequency: float |
                          blade_elements(config.robot, config.aerodynamics.blade_elements),
                          config.bench.air_density, phi, phi_rate, phi_accel, theta, omega)
     return terms.thrust()
+
+
+@dataclass(frozen=True)
+class PendulumCycle:
+    """The steady vibration of the pendulum, phase-averaged onto the grid t/τ = k/n.
+
+    Attributes:
+        phase: t/τ, shape (n,).
+        flapping_angle: φ (rad), shape (n,).
+        pendulum_angle: γ (rad), shape (n,).
+        delta_v: Δv (m/s), shape (n,).
+        thrust: T (N), shape (n,).
+        mean_angle: γ₀ (rad).
+        vibration_amplitude: half the peak-to-peak γ̃ (rad).
+        mean_thrust: T̄ over whole cycles (N).
+    """
+
+    phase: Array
+    flapping_angle: Array
+    pendulum_angle: Array
+    delta_v: Array
+    thrust: Array
+    mean_angle: float
+    vibration_amplitude: float
+    mean_thrust: float
+
+
+def pendulum_cycle(config: BenchModelConfig, samples: int = 256, cycles: int = 10,
+                   settle_time: float | None = None, frequency: float | None = None
+                   ) -> PendulumCycle:
+    """Simulate the oscillatory test to steady state and phase-average the last cycles.
+
+    The step is dt = τ/samples, so that every sample of a cycle lands on the same phase.
+
+    Args:
+        config: the configuration.
+        samples: n, samples per cycle.
+        cycles: number of cycles averaged after settling.
+        settle_time: simulated time before averaging (s); default the spin-up time + 12 s.
+        frequency: f (Hz); default from the config.
+    """
+    f = config.bench.flapping_frequency if frequency is None else float(frequency)
+    if isinstance(samples, bool) or not isinstance(samples, int) or samples < 16:
+        raise InputError(f'samples = {samples!r} must be an integer >= 16')
+    if isinstance(cycles, bool) or not isinstance(cycles, int) or cycles < 1:
+        raise InputError(f'cycles = {cycles!r} must be a positive integer')
+    settle = config.bench.spin_up_time + 12.0 if settle_time is None else float(settle_time)
+    bench = Bench(config, 'oscillatory', frequency=f, dt=1.0 / (f * samples))
+    settle_steps = samples * int(np.ceil(settle * f))
+    bench.advance(settle_steps)
+    run = bench.advance(samples * cycles)
+
+    def average(values: Array) -> Array:
+        return values.reshape(cycles, samples).mean(axis=0)
+
+    # In steady running θ = 2πf(t − T_spin/2): the grid of a cycle starting at a multiple of
+    # n steps sits at phases k/n − δ; shift it back onto k/n.
+    offset = float(np.mod(0.5 * f * bench.clock.spin_up_time, 1.0))
+    # The samples are the states at the end of each step: one step later than k/n.
+    offset = float(np.mod(offset - 1.0 / samples, 1.0))
+    shifted = {name: fourier_shift(average(getattr(run, name)), offset)
+               for name in ('flapping_angle', 'pendulum_angle', 'delta_v', 'thrust')}
+    angle = shifted['pendulum_angle']
+    return PendulumCycle(np.arange(samples) / samples, shifted['flapping_angle'], angle,
+                         shifted['delta_v'], shifted['thrust'], float(np.mean(run.pendulum_angle)),
+                         0.5 * float(angle.max() - angle.min()), float(np.mean(run.thrust)))

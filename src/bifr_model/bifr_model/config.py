@@ -455,6 +455,14 @@ def read_section(path: str | Path, name: str) -> dict[str, Any]:
     return dict(section)
 
 
+def extra_sections(path: str | Path) -> dict[str, Any]:
+    """Every top-level section of a file other than robot, bench and aerodynamics (raw)."""
+    data = _read_yaml(path)
+    if not isinstance(data, Mapping):
+        raise ConfigError(f'{path}: the configuration must be a mapping of sections')
+    return {name: section for name, section in data.items() if name not in SECTIONS}
+
+
 def save_config(config: BenchModelConfig, path: str | Path,
                 extra_sections: Mapping[str, Any] | None = None, header: str = '') -> None:
     """Write a configuration as YAML (comments of the original file are not kept).
@@ -495,5 +503,6 @@ def default_config_path(model: str) -> Path:
 
 __all__ = ['AerodynamicsConfig', 'BenchConfig', 'BenchModelConfig', 'ChordConfig',
            'PITCH_KEYS', 'ProfileConfig', 'RobotConfig', 'config_from_dict', 'config_to_dict',
-           'default_config', 'default_config_path', 'load_config', 'read_section',
+           'default_config', 'default_config_path', 'extra_sections', 'load_config',
+           'read_section',
            'save_config']
