@@ -17,7 +17,7 @@ def default_config_path(robot_model: str) -> Path:
     from ament_index_python.packages import get_package_share_directory
 
     return (Path(get_package_share_directory('bifr_bench')) / 'config'
-            / f'model_{robot_model.lower()}.yaml')
+            / f'model_{robot_model}.yaml')
 
 
 def resolve_config_path(robot_model: str, config_file: str) -> Path:
@@ -25,8 +25,8 @@ def resolve_config_path(robot_model: str, config_file: str) -> Path:
     return Path(config_file) if config_file else default_config_path(robot_model)
 
 
-def sensor_section(path: Path, sensor: str) -> dict[str, Any]:
-    """Return ``sensors.<sensor>`` of a configuration file ({} if absent).
+def node_section(path: Path, *keys: str) -> dict[str, Any]:
+    """Return the section ``keys`` (e.g. ``sensors``, ``load_cell``) of a file ({} if absent).
 
     Raises:
         StartupError: the file cannot be read or is not a mapping.
@@ -40,9 +40,11 @@ def sensor_section(path: Path, sensor: str) -> dict[str, Any]:
         raise StartupError(f'config_file {str(path)!r}: not valid YAML ({error})') from error
     if not isinstance(content, dict):
         raise StartupError(f'config_file {str(path)!r}: expected a mapping of sections')
-    section = (content.get('sensors') or {}).get(sensor) or {}
-    if not isinstance(section, dict):
-        raise StartupError(f'config_file {str(path)!r}: sensors.{sensor} is not a mapping')
+    section: Any = content
+    for key in keys:
+        section = section.get(key) or {}
+        if not isinstance(section, dict):
+            raise StartupError(f'config_file {str(path)!r}: {".".join(keys)} is not a mapping')
     return section
 
 

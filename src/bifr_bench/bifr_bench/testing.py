@@ -36,6 +36,18 @@ def executable(package: str, name: str) -> str:
     return str(path)
 
 
+def node_command(executable_name: str, parameters: dict[str, Any] | None = None,
+                 package: str = 'bifr_bench') -> list[str]:
+    """The command line that runs a node with ``-p name:=value`` for each parameter."""
+    argv = [executable(package, executable_name)]
+    if parameters:
+        argv.append('--ros-args')
+        for name, value in parameters.items():
+            text = str(value).lower() if isinstance(value, bool) else str(value)
+            argv += ['-p', f'{name}:={text}']
+    return argv
+
+
 class ManagedProcess:
     """A child process whose output goes to a log file and that always gets ended.
 

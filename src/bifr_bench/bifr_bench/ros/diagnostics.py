@@ -20,7 +20,7 @@ STALE = DiagnosticStatus.STALE
 class Status:
     """One status line: level, message and key/value details."""
 
-    level: int = OK
+    level: bytes = OK
     message: str = 'ok'
     values: dict[str, object] = field(default_factory=dict)
 
@@ -64,7 +64,7 @@ class DiagnosticsPublisher:
         message = DiagnosticArray()
         message.header.stamp = self._node.get_clock().now().to_msg()
         message.status = [DiagnosticStatus(
-            level=bytes([status.level]), name=self._node.get_fully_qualified_name(),
+            level=status.level, name=self._node.get_fully_qualified_name(),
             message=status.message, hardware_id=self._node.get_name(),
             values=[KeyValue(key=key, value=_format(value))
                     for key, value in status.values.items()])]

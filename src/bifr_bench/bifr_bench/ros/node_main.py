@@ -19,7 +19,8 @@ class StartupError(RuntimeError):
 def run_node(make_node: Callable[[], Node], args: list[str] | None = None) -> int:
     """Create the node, spin it until Ctrl-C, SIGTERM or shutdown, and clean up.
 
-    A ParameterError or StartupError during start-up is printed as one line naming the
+    A node that sets its attribute ``done`` to True ends the spin by itself (a run of
+    given duration). A ParameterError or StartupError during start-up is printed as one line naming the
     problem, and the process exits with status 2.
 
     Returns:
@@ -31,7 +32,8 @@ def run_node(make_node: Callable[[], Node], args: list[str] | None = None) -> in
         node = make_node()
         executor = SingleThreadedExecutor()
         executor.add_node(node)
-        executor.spin()
+        while not getattr(node, 'done', False):
+            executor.spin_once()
     except (ParameterError, StartupError) as error:
         print(f'error: {error}', file=sys.stderr, flush=True)
         return 2

@@ -12,7 +12,7 @@ import numpy as np
 from rclpy.node import Node
 
 from bifr_msgs.msg import BenchState
-from bifr_bench.config import ROBOT_MODELS, resolve_config_path, sensor_section
+from bifr_bench.config import ROBOT_MODELS, node_section, resolve_config_path
 from bifr_bench.ros.diagnostics import OK, STALE, WARN, DiagnosticsPublisher, RateCounter, Status
 from bifr_bench.ros.node_main import StartupError
 from bifr_bench.ros.parameters import Parameter, declare_parameters
@@ -50,9 +50,9 @@ class SensorNode(Node):
         super().__init__(name)
         common = declare_parameters(self, COMMON_PARAMETERS)
         self.config_path = resolve_config_path(common['robot_model'], common['config_file'])
+        defaults = node_section(self.config_path, 'sensors', name)
         self.settings: dict[str, Any] = {
-            **common, **declare_parameters(self, parameters,
-                                           defaults=sensor_section(self.config_path, name))}
+            **common, **declare_parameters(self, parameters, defaults=defaults)}
         self.published = RateCounter()
         self.invalid_samples = 0
         self.last_sample_time: float | None = None

@@ -1,0 +1,173 @@
+"""bench_sim: the virtual bench — the robot on the load-cell mount or on the free pendulum.
+
+Runs bifr_model's bench physics in real time (or ``time_scale`` times faster, publishing
+``/clock`` for nodes with ``use_sim_time``) and publishes the ground truth on
+``bench/state`` (bifr_msgs/BenchState, batches of ``batch_size`` samples at
+``state_rate``). The robot rests for ``start_delay`` seconds (so the load cell can be
+tared), then spins up to ``frequency`` over ``spin_up_time``.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+from rclpy.duration import Duration
+from rclpy.node import Node
+from rosgraph_msgs.msg import Clock
+
+from bifr_model.bench_physics import Bench
+from bifr_model.errors import BifrModelError
+from bifr_model.kinematics import flapping_profile, flapping_state
+
+from bifr_msgs.msg import BenchState
+from bifr_bench.config import ROBOT_MODELS, load_model_config, node_section, resolve_config_path
+from bifr_bench.ros.diagnostics import OK, WARN, DiagnosticsPublisher, Status
+from bifr_bench.ros.node_main import StartupError, run_node
+from bifr_bench.ros.parameters import Parameter, declare_parameters
+from bifr_bench.ros.qos import SENSOR_QOS
+from bifr_bench.ros.time import to_stamp
+
+SETUPS = (BenchState.SETUP_FIXED, BenchState.SETUP_OSCILLATORY)
+
+PARAMETERS = [
+    Parameter('setup', BenchState.SETUP_FIXED, 'the test: robot on the load cell ("fixed") or '
+              'on the free pendulum ("oscillatory")', choices=SETUPS),
+    Parameter('robot_model', 'A', 'robot on the bench: "A" two wings, "B" four wings',
+              choices=ROBOT_MODELS),
+    Parameter('config_file', '', 'per-robot configuration file (empty: the installed one of '
+              'robot_model)'),
+    Parameter('frequency', 6.0, 'flapping frequency f after spin-up, Hz (default: the config '
+              'file\'s bench.flapping_frequency)', minimum=0.0,
+              maximum=100.0, exclusive_minimum=True),
+    Parameter('state_rate', 1000.0, 'rate of the ground-truth samples, Hz', minimum=0.0,
+              maximum=20000.0, exclusive_minimum=True),
+    Parameter('batch_size', 10, 'ground-truth samples per BenchState message', minimum=1,
+              maximum=10000),
+    Parameter('steps_per_sample', 1, 'physics steps per ground-truth sample', minimum=1,
+              maximum=1000),
+    Parameter('start_delay', 1.0, 'time at rest before the motor starts, s', minimum=0.0,
+              maximum=3600.0),
+    Parameter('spin_up_time', 1.0, 'time the motor takes to reach the frequency, s (default: '
+              'the config file\'s bench.spin_up_time)',
+              minimum=0.0, maximum=600.0),
+    Parameter('time_scale', 1.0, 'bench seconds per wall second (1: real time; above 1 also '
+              'publishes /clock)', minimum=0.0, maximum=1000.0, exclusive_minimum=True),
+    Parameter('duration', 0.0, 'bench time after which the node stops publishing and exits, s '
+              '(0: run until stopped)', minimum=0.0, maximum=1e6),
+]
+
+
+class BenchSimNode(Node):
+    """Steps the bench physics against the wall clock and publishes the ground truth."""
+
+    def __init__(self) -> None:
+        super().__init__('bench_sim')
+        first = declare_parameters(self, PARAMETERS[1:3])
+        path = resolve_config_path(first['robot_model'], first['config_file'])
+        config = load_model_config(path)
+        # The configuration file gives the defaults; -p name:=value overrides them.
+        defaults = {'frequency': config.bench.flapping_frequency,
+                    'spin_up_time': config.bench.spin_up_time,
+                    **node_section(path, 'simulation')}
+        others = [p for p in PARAMETERS if p.name not in first]
+        self.settings = {**first, **declare_parameters(self, others, defaults=defaults)}
+        s = self.settings
+        # An explicit config_file decides the robot; robot_model only picks the default file.
+        self.robot_model = config.robot.model
+        self.sample_period = 1.0 / s['state_rate']
+        try:
+            self.bench = Bench(config, setup=s['setup'], frequency=s['frequency'],
+                               dt=self.sample_period / s['steps_per_sample'],
+                               spin_up_time=s['spin_up_time'])
+        except BifrModelError as error:
+            raise StartupError(str(error)) from error
+        # At rest the wings stand at the start of a cycle (the crank at θ = 0).
+        rest_angle = float(flapping_state(flapping_profile(config.robot), 0.0, 0.0)[0])
+        self.rest = {'flapping_angle': rest_angle, 'flapping_rate': 0.0, 'pendulum_angle': 0.0,
+                     'pendulum_rate': 0.0, 'delta_v': 0.0, 'thrust': 0.0, 'mount_force': 0.0}
+        self.publisher = self.create_publisher(BenchState, 'bench/state', SENSOR_QOS)
+        self.clock_publisher = (self.create_publisher(Clock, '/clock', 10)
+                                if s['time_scale'] != 1.0 else None)
+        self.epoch = self.get_clock().now().nanoseconds * 1e-9
+        self.start_wall = time.monotonic()
+        self.samples_done = 0
+        self.done = False
+        self.step_seconds = 0.0
+        batch_time = s['batch_size'] * self.sample_period
+        self.timer = self.create_timer(batch_time / s['time_scale'], self._on_timer)
+        DiagnosticsPublisher(self, self._status)
+        self.get_logger().info(
+            f'{s["setup"]} test of Model {self.robot_model} at {s["frequency"]:g} Hz '
+            f'({path})')
+
+    def _bench_time(self) -> float:
+        return self.samples_done * self.sample_period
+
+    def _on_timer(self) -> None:
+        s = self.settings
+        target = (time.monotonic() - self.start_wall) * s['time_scale']
+        if s['duration'] > 0:
+            target = min(target, s['duration'])
+        batch = s['batch_size']
+        # Catch up after a late timer, but never more than a few batches at once.
+        for _ in range(5):
+            if self._bench_time() + batch * self.sample_period > target + 1e-12:
+                break
+            self._publish_batch(batch)
+        if s['duration'] > 0 and self._bench_time() >= s['duration'] - 1e-12:
+            self.get_logger().info(f'ran {s["duration"]:g} s of bench time; stopping')
+            self.timer.cancel()
+            self.publisher.wait_for_all_acked(Duration(seconds=5))
+            self.done = True
+
+    def _publish_batch(self, count: int) -> None:
+        s = self.settings
+        start = time.perf_counter()
+        t0 = self._bench_time()
+        # Samples k of the batch are at t0 + k·period; the motor starts at start_delay.
+        resting = int(np.clip(np.ceil((s['start_delay'] - t0) / self.sample_period - 1e-9),
+                              0, count))
+        every = s['steps_per_sample']
+        samples = self.bench.advance((count - resting) * every) if count > resting else None
+        self.step_seconds += time.perf_counter() - start
+        message = BenchState(setup=s['setup'], robot_model=self.robot_model,
+                             sample_period=self.sample_period)
+        message.header.stamp = to_stamp(self.epoch + t0)
+        message.header.frame_id = 'bench'
+        for name, rest_value in self.rest.items():
+            values = np.full(resting, rest_value)
+            if samples is not None:
+                # advance() returns the state at the end of each step; keep every sample's.
+                values = np.concatenate((values, getattr(samples, name)[every - 1::every]))
+            setattr(message, name, values.tolist())
+        motor_time = t0 + (count - 1) * self.sample_period - s['start_delay']
+        message.flapping_frequency = float(self.bench.clock.evaluate(max(motor_time, 0.0))[1]
+                                           / (2 * np.pi)) if motor_time >= 0 else 0.0
+        self.publisher.publish(message)
+        self.samples_done += count
+        if self.clock_publisher is not None:
+            self.clock_publisher.publish(Clock(clock=to_stamp(self.epoch + self._bench_time())))
+
+    def _status(self, period: float) -> Status:
+        bench_time = self._bench_time()
+        wall = time.monotonic() - self.start_wall
+        values = {
+            'bench_time_s': bench_time,
+            'real_time_factor': bench_time / wall if wall > 0 else 0.0,
+            'physics_cost_fraction_of_real_time': self.step_seconds / bench_time
+            if bench_time > 0 else 0.0,
+            'published_samples': self.samples_done,
+        }
+        behind = wall * self.settings['time_scale'] - bench_time
+        if self.settings['duration'] == 0 and behind > 0.1:
+            return Status(WARN, f'{behind:.2f} s behind the wall clock', values)
+        return Status(OK, 'ok', values)
+
+
+def main(args: list[str] | None = None) -> int:
+    return run_node(BenchSimNode, args)
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

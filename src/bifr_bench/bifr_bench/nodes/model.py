@@ -1,0 +1,98 @@
+"""model: the quasi-steady aerodynamic model's C_T0 and C_Tv for every measured cycle.
+
+Subscribes to ``estimator/cycles`` (bifr_msgs/CycleKinematics) and publishes, for each
+cycle, ``model/prediction`` (bifr_msgs/CyclePrediction): bifr_model's ``predict_cycle``
+driven by the cycle's measured φ, without vibration (C_T0) and with its measured Δv (C_Tv).
+"""
+
+from __future__ import annotations
+
+import time
+
+from bifr_model.errors import BifrModelError
+from bifr_model.prediction import predict_cycle
+from rclpy.node import Node
+
+from bifr_msgs.msg import CycleKinematics, CyclePrediction
+from bifr_bench.config import ROBOT_MODELS, load_model_config, resolve_config_path
+from bifr_bench.ros.diagnostics import OK, WARN, DiagnosticsPublisher, Status
+from bifr_bench.ros.node_main import run_node
+from bifr_bench.ros.parameters import Parameter, declare_parameters
+from bifr_bench.ros.qos import SENSOR_QOS
+
+PARAMETERS = [
+    Parameter('robot_model', 'A', 'robot on the bench, selects the default config_file',
+              choices=ROBOT_MODELS),
+    Parameter('config_file', '', 'per-robot configuration file (empty: the installed one of '
+              'robot_model)'),
+    Parameter('model_parameters', '', 'configuration written by a fit (bifr fit, bifr_model '
+              'fit) whose model coefficients replace those of config_file (empty: none)'),
+    Parameter('max_harmonic', 10, 'harmonics of the measured φ and Δv kept before '
+              'differentiating (0: all); the measurement noise lives in the higher ones',
+              minimum=0, maximum=1000),
+]
+
+
+class ModelNode(Node):
+    """Answers every CycleKinematics with the model's CyclePrediction."""
+
+    def __init__(self) -> None:
+        super().__init__('model')
+        self.settings = declare_parameters(self, PARAMETERS)
+        s = self.settings
+        config = load_model_config(resolve_config_path(s['robot_model'], s['config_file']))
+        if s['model_parameters']:
+            fitted = load_model_config(s['model_parameters'])
+            config = config.replace(aerodynamics=fitted.aerodynamics)
+        self.config = config
+        self.publisher = self.create_publisher(CyclePrediction, 'model/prediction', SENSOR_QOS)
+        self.create_subscription(CycleKinematics, 'estimator/cycles', self._on_cycle, SENSOR_QOS)
+        self.predicted = 0
+        self.rejected = 0
+        self.last_error = ''
+        self.compute_fraction_max = 0.0
+        self.compute_fraction_last = 0.0
+        DiagnosticsPublisher(self, self._status)
+
+    def _on_cycle(self, cycle: CycleKinematics) -> None:
+        start = time.perf_counter()
+        try:
+            prediction = predict_cycle(
+                self.config, cycle.phase, cycle.flapping_angle, cycle.period,
+                cycle.delta_v if len(cycle.delta_v) else None,
+                max_harmonic=self.settings['max_harmonic'] or None)
+        except BifrModelError as error:
+            self.rejected += 1
+            self.last_error = f'cycle {cycle.cycle_index}: {error}'
+            self.get_logger().warning(self.last_error)
+            return
+        message = CyclePrediction(
+            robot_model=self.config.robot.model, cycle_index=cycle.cycle_index,
+            mean_thrust_coefficient_no_vibration=prediction.mean_ct0,
+            mean_thrust_coefficient_with_vibration=prediction.mean_ctv,
+            relative_change=prediction.relative_change,
+            phase=prediction.phase.tolist(),
+            thrust_coefficient_no_vibration=prediction.ct0.tolist(),
+            thrust_coefficient_with_vibration=prediction.ctv.tolist())
+        message.header = cycle.header
+        self.publisher.publish(message)
+        self.predicted += 1
+        self.compute_fraction_last = (time.perf_counter() - start) / cycle.period
+        self.compute_fraction_max = max(self.compute_fraction_max, self.compute_fraction_last)
+
+    def _status(self, period: float) -> Status:
+        values = {'cycles_predicted': self.predicted, 'cycles_rejected': self.rejected,
+                  'compute_fraction_of_period_last': self.compute_fraction_last,
+                  'compute_fraction_of_period_max': self.compute_fraction_max,
+                  'last_error': self.last_error or 'none'}
+        if self.compute_fraction_last > 0.1:
+            return Status(WARN, 'per-cycle compute above 10% of the period', values)
+        return Status(OK, 'ok', values)
+
+
+def main(args: list[str] | None = None) -> int:
+    return run_node(ModelNode, args)
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

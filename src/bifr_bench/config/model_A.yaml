@@ -1,0 +1,92 @@
+# bifr bench configuration — Model A: robot, bench, aerodynamics (read by bifr_model) and the
+# settings of the virtual bench and the sensor nodes (read by bifr_bench's nodes as their
+# parameter defaults; a -p name:=value on the command line overrides them).
+#
+# SI units; degrees only in keys ending _deg. Sections other than robot, bench and
+# aerodynamics (e.g. sensors) may be added to this file; bifr_model ignores them.
+# "ASSUMPTION" marks every value the paper does not give: plausible for a ~5 g
+# tethered (battery-less) crank-rocker flapping robot of this class, to be replaced by measured values.
+robot:
+  model: A
+  wing_count: 2                 # N (paper)
+  wing_length: 0.15             # R [m]            ASSUMPTION
+  wing_area: 0.0090             # S of one wing [m²]  ASSUMPTION (mean chord 60 mm)
+  chord:
+    shape: elliptic             # c(r)             ASSUMPTION
+  flapping_amplitude_deg: 40.0  # φ₀; φ = φ₀·p(2πft), stroke Φ = 2φ₀ = 80°  ASSUMPTION
+  flapping_profile:             # both robots use a crank-rocker (paper); link ratios ASSUMPTION
+    kind: crank_rocker
+    crank: 1.0
+    coupler: 4.0
+    rocker: 2.5
+    ground: 4.0
+  mass: 0.005                   # m [kg], tethered on the bench  ASSUMPTION
+  section_thickness: 0.0005     # a in m11 = ¼πρa² [m] (leading-edge spar)  ASSUMPTION
+bench:
+  rod_length: 0.40              # l [m]            ASSUMPTION
+  rod_mass: 0.003               # m_r [kg], carbon rod  ASSUMPTION
+  hinge_damping: 0.002          # c [N·m·s/rad]    ASSUMPTION
+  gravity: 9.81                 # g [m/s²]
+  air_density: 1.2              # ρ [kg/m³] (sea level, 20 °C)
+  flapping_frequency: 6.0       # f [Hz] (the paper's operating point)
+  spin_up_time: 2.0             # motor ramp 0 → f [s]  ASSUMPTION
+aerodynamics:
+  # Pitch η(r,t) = a0 + a1 cos 2πft + b1 sin 2πft + a2 cos 4πft + b2 sin 4πft,
+  # a_i = A_i1 r + A_i2 r² + A_i3 r³ [A_ij in rad/m^j, r in m]. ASSUMPTION: a passive pitch
+  # growing to ≈ 45° at the tip, opposite in sign to φ̇ (b1 > 0), slightly advanced (a1 > 0);
+  # replace by the fitted values (bifr_model fit).
+  pitch:
+    A01: 0.0
+    A02: 0.0
+    A03: 0.0
+    A11: 0.8
+    A12: 0.0
+    A13: 0.0
+    A21: 0.0
+    A22: 0.0
+    A23: 0.0
+    B11: 2.6
+    B12: 17.4
+    B13: 0.0
+    B21: 0.0
+    B22: 2.0
+    B23: 0.0
+  translational_coefficient: 1.2   # C_t  ASSUMPTION (Berman & Wang 2007 use ~1.2–1.8)
+  rotational_coefficient: 3.14     # C_R  ASSUMPTION (π, Berman & Wang 2007)
+  fling_coefficient: 0.0           # C_F, four-wing model only
+  interaction: false               # two wings: no clap-and-peel
+  interaction_angle_deg: 0.0
+  peel_chord_fraction: 0.0
+  blade_elements: 50
+simulation:                     # bench_sim
+  state_rate: 1000.0            # ground-truth samples [Hz]
+  batch_size: 10                # samples per BenchState message
+  steps_per_sample: 1           # physics steps per ground-truth sample
+  start_delay: 1.0              # robot at rest before the motor starts [s] (time to tare)
+sensors:
+  load_cell:
+    rate: 1000.0                    # DAQ rate [Hz]
+    mount_natural_frequency: 250.0  # aluminium block + cell [Hz]  ASSUMPTION
+    mount_damping_ratio: 0.05       # ASSUMPTION
+    filter_cutoff: 100.0            # analog low-pass before the DAQ [Hz]  ASSUMPTION
+    noise: 0.002                    # [N] ASSUMPTION
+    offset: 0.05                    # zero before tare [N] ASSUMPTION
+    drift: 1.0e-5                   # [N/s] ASSUMPTION
+    tare_window: 0.2                # [s]
+  pendulum:
+    rate: 1000.0                    # [Hz]
+    counts_per_revolution: 65536    # 16-bit absolute encoder  ASSUMPTION
+  mocap:
+    rate: 200.0                     # [Hz]
+    noise: 1.0e-4                   # 0.1 mm (paper)
+    dropout_rate: 0.0               # occlusions per second per marker
+    dropout_duration: 0.05          # [s]
+    rod_marker_distances: [0.05, 0.30]           # markers 1, 2 from the hinge [m]
+    wing_root_offset: 0.01                       # [m]
+    wing_marker_distances: [0.01, 0.08]          # markers 3, 4 from the wing root [m]
+    horizon_markers: [-0.10, 0.05, -0.55, 0.10, 0.05, -0.55]   # markers 5, 6 in the bench frame [m]
+    tracker_rpy_deg: [3.0, -4.5, 34.0]           # tracker pose  ASSUMPTION
+    tracker_offset: [1.2, -0.4, 0.9]             # [m] ASSUMPTION
+  stroboscope:
+    rate: 2.0                       # [Hz]
+    resolution: 0.01                # [Hz]

@@ -1,0 +1,92 @@
+# bifr bench configuration — Model B: robot, bench, aerodynamics (read by bifr_model) and the
+# settings of the virtual bench and the sensor nodes (read by bifr_bench's nodes as their
+# parameter defaults; a -p name:=value on the command line overrides them).
+#
+# SI units; degrees only in keys ending _deg. Sections other than robot, bench and
+# aerodynamics (e.g. sensors) may be added to this file; bifr_model ignores them.
+# "ASSUMPTION" marks every value the paper does not give: plausible for a ~6 g
+# tethered (battery-less) crank-rocker clap-and-peel robot of this class, to be replaced by measured values.
+robot:
+  model: B
+  wing_count: 4                 # N (paper)
+  wing_length: 0.14             # R [m]            ASSUMPTION
+  wing_area: 0.0084             # S of one wing [m²]  ASSUMPTION (mean chord 60 mm)
+  chord:
+    shape: tabulated            # c(r): broad root, rounded tip  ASSUMPTION
+    r_over_R:        [0.0, 0.25, 0.5, 0.75, 0.9, 1.0]
+    chord_over_mean: [1.15, 1.15, 1.12, 1.0, 0.8, 0.5]
+  flapping_amplitude_deg: 40.0  # φ₀; φ = (φ₀/2)(1 + p(2πft)) from the clap plane, Φ = φ₀
+                                # (about half the stroke of Model A, paper)  ASSUMPTION
+  flapping_profile:             # crank-rocker (paper); link ratios ASSUMPTION
+    kind: crank_rocker
+    crank: 1.0
+    coupler: 4.0
+    rocker: 2.5
+    ground: 4.0
+  mass: 0.006                   # m [kg], tethered on the bench  ASSUMPTION
+  section_thickness: 0.0005     # a in m11 = ¼πρa² [m] (leading-edge spar)  ASSUMPTION
+bench:
+  rod_length: 0.40              # l [m]            ASSUMPTION
+  rod_mass: 0.003               # m_r [kg], carbon rod  ASSUMPTION
+  hinge_damping: 0.002          # c [N·m·s/rad]    ASSUMPTION
+  gravity: 9.81                 # g [m/s²]
+  air_density: 1.2              # ρ [kg/m³] (sea level, 20 °C)
+  flapping_frequency: 6.0       # f [Hz] (the paper's operating point)
+  spin_up_time: 2.0             # motor ramp 0 → f [s]  ASSUMPTION
+aerodynamics:
+  # Pitch η(r,t), see model_a.yaml. ASSUMPTION: ≈ 40° at the tip, b1 > 0, slightly advanced.
+  pitch:
+    A01: 0.0
+    A02: 0.0
+    A03: 0.0
+    A11: 0.8
+    A12: 0.0
+    A13: 0.0
+    A21: 0.0
+    A22: 0.0
+    A23: 0.0
+    B11: 2.5
+    B12: 17.8
+    B13: 0.0
+    B21: 0.0
+    B22: 2.0
+    B23: 0.0
+  translational_coefficient: 1.2   # C_t  ASSUMPTION
+  rotational_coefficient: 3.14     # C_R  ASSUMPTION (π)
+  fling_coefficient: 2.0           # C_F  ASSUMPTION
+  interaction: true                # clap-and-peel on (docs/model.md: η_fling, c_eff)
+  interaction_angle_deg: 15.0      # φ_int: zone of interaction from the clap plane  ASSUMPTION
+  peel_chord_fraction: 0.5         # κ: chord fraction on the partner wing at the clap  ASSUMPTION
+  blade_elements: 50
+simulation:                     # bench_sim
+  state_rate: 1000.0            # ground-truth samples [Hz]
+  batch_size: 10                # samples per BenchState message
+  steps_per_sample: 1           # physics steps per ground-truth sample
+  start_delay: 1.0              # robot at rest before the motor starts [s] (time to tare)
+sensors:
+  load_cell:
+    rate: 1000.0                    # DAQ rate [Hz]
+    mount_natural_frequency: 250.0  # aluminium block + cell [Hz]  ASSUMPTION
+    mount_damping_ratio: 0.05       # ASSUMPTION
+    filter_cutoff: 100.0            # analog low-pass before the DAQ [Hz]  ASSUMPTION
+    noise: 0.002                    # [N] ASSUMPTION
+    offset: 0.05                    # zero before tare [N] ASSUMPTION
+    drift: 1.0e-5                   # [N/s] ASSUMPTION
+    tare_window: 0.2                # [s]
+  pendulum:
+    rate: 1000.0                    # [Hz]
+    counts_per_revolution: 65536    # 16-bit absolute encoder  ASSUMPTION
+  mocap:
+    rate: 200.0                     # [Hz]
+    noise: 1.0e-4                   # 0.1 mm (paper)
+    dropout_rate: 0.0               # occlusions per second per marker
+    dropout_duration: 0.05          # [s]
+    rod_marker_distances: [0.05, 0.30]           # markers 1, 2 from the hinge [m]
+    wing_root_offset: 0.01                       # [m]
+    wing_marker_distances: [0.01, 0.08]          # markers 3, 4 from the wing root [m]
+    horizon_markers: [-0.10, 0.05, -0.55, 0.10, 0.05, -0.55]   # markers 5, 6 in the bench frame [m]
+    tracker_rpy_deg: [3.0, -4.5, 34.0]           # tracker pose  ASSUMPTION
+    tracker_offset: [1.2, -0.4, 0.9]             # [m] ASSUMPTION
+  stroboscope:
+    rate: 2.0                       # [Hz]
+    resolution: 0.01                # [Hz]

@@ -1,0 +1,29 @@
+<!--
+  The oscillatory test: the robot at the end of the free pendulum. Mean thrust from the
+  mean pendulum angle, T = (m + m_r/2) g sin(gamma_0); vibration from the encoder and mocap.
+    bifr launch bifr_bench oscillatory_test.launch.xml robot_model:=B frequency:=8.0
+  record:=true also records every topic to the bag at bag:=PATH.
+-->
+<launch>
+  <arg name="robot_model" default="A" description="robot on the bench: A (two wings) or B (four wings)"/>
+  <arg name="frequency" default="6.0" description="flapping frequency after spin-up, Hz"/>
+  <arg name="source" default="sim" description="sensor source: sim (virtual bench) or csv (lab files)"/>
+  <arg name="config_file" default="$(find-pkg-share bifr_bench)/config/model_$(var robot_model).yaml"
+       description="per-robot configuration"/>
+  <arg name="seed" default="0" description="seed of the virtual bench and the sensor noise"/>
+  <arg name="duration" default="0.0" description="bench time after which bench_sim stops, s (0: until stopped)"/>
+  <arg name="record" default="false" description="record every topic to a bag"/>
+  <arg name="bag" default="oscillatory_test_$(var robot_model)" description="bag path when record:=true"/>
+
+  <include file="$(find-pkg-share bifr_bench)/launch/bench.launch.xml">
+    <arg name="setup" value="oscillatory"/>
+    <arg name="robot_model" value="$(var robot_model)"/>
+    <arg name="frequency" value="$(var frequency)"/>
+    <arg name="source" value="$(var source)"/>
+    <arg name="config_file" value="$(var config_file)"/>
+    <arg name="seed" value="$(var seed)"/>
+    <arg name="duration" value="$(var duration)"/>
+    <arg name="load_cell" value="false"/>
+  </include>
+  <executable cmd="bifr bag record -a -o $(var bag)" name="recorder" if="$(var record)"/>
+</launch>
