@@ -154,3 +154,33 @@ def oscillatory_run(duration: float = 10.0, seed: int = 1) -> Run:
 def fixed_run(duration: float = 8.0, seed: int = 2) -> Run:
     """Load cell, 1 s at rest (tare), then f ramping to 6 Hz, mean thrust 0.07 N."""
     return Run('fixed', duration, 6.0, 0.0, 1.0, 0.0, 0.07, 0.15, 1.0, 0.3, seed)
+
+
+@dataclass
+class Collected:
+    """Everything a sequence of outputs carried, concatenated."""
+
+    cycles: list
+    means: list
+    delta_v_time: np.ndarray
+    delta_v: np.ndarray
+    delta_v_angle: np.ndarray
+    diagnostics: list
+
+
+def collect(outputs: list) -> Collected:
+    """Concatenate the outputs of an estimator run."""
+    batches = [o.delta_v for o in outputs if o.delta_v is not None]
+    return Collected(
+        cycles=[c for o in outputs for c in o.cycles],
+        means=[m for o in outputs for m in o.mean_thrust],
+        delta_v_time=np.concatenate([b.time for b in batches]) if batches else np.empty(0),
+        delta_v=np.concatenate([b.delta_v for b in batches]) if batches else np.empty(0),
+        delta_v_angle=(np.concatenate([b.pendulum_angle for b in batches]) if batches
+                       else np.empty(0)),
+        diagnostics=[o.diagnostics for o in outputs])
+
+
+def true_mean_thrust(gamma_0: float) -> float:
+    """(m + m_r/2)·g·sin γ₀, N."""
+    return (ROBOT_MASS + ROD_MASS / 2) * 9.80665 * np.sin(gamma_0)

@@ -1,0 +1,57 @@
+"""The fixed test end to end: tare, spin-up of the frequency, mean of the load cell."""
+
+import numpy as np
+import pytest
+
+import estimation_signals as sig
+from bifr_bench.estimation import run_offline
+
+
+@pytest.fixture(scope='module')
+def run():
+    return sig.fixed_run(duration=8.0)
+
+
+@pytest.fixture(scope='module')
+def result(run):
+    return sig.collect(run_offline(sig.settings('fixed', tare_duration=0.8),
+                                   load_cell=run.load_cell, markers=run.markers,
+                                   stroboscope=run.stroboscope))
+
+
+def test_mean_thrust_is_the_true_mean_force_after_the_tare(result):
+    final = result.means[-1]
+    assert final.thrust == pytest.approx(0.07, rel=0.01)
+    assert final.thrust == pytest.approx(0.07, rel=3e-3)   # measured: ~1e-3
+    assert final.mean_pendulum_angle == 0.0 and final.setup == 'fixed'
+    assert final.flapping_frequency == pytest.approx(6.0, rel=0.005)
+    assert final.thrust_coefficient == pytest.approx(sig.thrust_coefficient(0.07, 6.0), rel=0.01)
+
+
+def test_without_tare_the_offset_is_in_the_mean_and_a_known_offset_removes_it(run):
+    outputs = run_offline(sig.settings('fixed'), load_cell=run.load_cell, markers=run.markers)
+    assert sig.collect(outputs).means[-1].thrust == pytest.approx(0.07 + 0.15, rel=0.01)
+    outputs = run_offline(sig.settings('fixed', load_cell_offset=0.15), load_cell=run.load_cell,
+                          markers=run.markers)
+    assert sig.collect(outputs).means[-1].thrust == pytest.approx(0.07, rel=0.01)
+
+
+def test_fixed_test_is_steady_once_the_frequency_is(run, result):
+    steady = [c for c in result.cycles if c.steady]
+    assert not result.cycles[0].steady
+    assert result.cycles[0].frequency < 5.7        # still spinning up
+    for cycle in steady:
+        assert cycle.frequency == pytest.approx(6.0, rel=0.01)
+    assert result.means[-1].cycle_count == len(steady) >= 25
+
+
+def test_thrust_profile_and_cycle_means(run, result):
+    starts = run.cycle_starts()
+    for cycle in (c for c in result.cycles if c.steady):
+        k = int(np.argmin(np.abs(starts - cycle.start_time)))
+        times = starts[k] + cycle.phase * (starts[k + 1] - starts[k])
+        truth = run.force(times)
+        assert np.sqrt(np.mean((cycle.thrust - truth) ** 2)) < 0.03 * 0.07
+        assert cycle.mean_thrust == pytest.approx(0.07, rel=0.01)
+        np.testing.assert_array_equal(cycle.delta_v, 0.0)
+        assert cycle.mean_pendulum_angle == 0.0
