@@ -94,6 +94,7 @@ class Run:
                         if self.ramp > 0 else self.frequency)
         self._theta = 2 * np.pi * np.concatenate(
             ([0.0], np.cumsum(0.5 * (rate[1:] + rate[:-1]) * np.diff(self._fine))))
+        self._rate = rate
         t = np.arange(0.0, self.duration, 1e-3)
         self.encoder = (t, np.round(self.pendulum_angle(t) / (2 * np.pi / COUNTS))
                         * (2 * np.pi / COUNTS))
@@ -114,7 +115,7 @@ class Run:
 
     def frequency_at(self, t: np.ndarray) -> np.ndarray:
         """Instantaneous flapping frequency, Hz."""
-        return np.gradient(self._theta, self._fine)[np.searchsorted(self._fine, t)] / (2 * np.pi)
+        return np.interp(t, self._fine, self._rate)
 
     def cycle_starts(self) -> np.ndarray:
         """True maxima of φ (θ = 2πk after the rest), s."""
