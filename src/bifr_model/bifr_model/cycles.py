@@ -41,7 +41,8 @@ def resample_cycle(phase: ArrayLike, values: ArrayLike, samples: int) -> Array:
     p, x = p[order], x[order]
     if np.any(np.diff(p) <= 0.0):
         k = int(np.flatnonzero(np.diff(p) <= 0.0)[0])
-        raise InputError(f'two samples share the phase {p[k]!r}; phase-average them first')
+        raise InputError(f'two samples share the phase {float(p[k])!r}; '
+                         f'phase-average them first')
     grid = np.arange(samples) / samples
     if p.size == samples and np.allclose(p, grid, rtol=0.0, atol=1e-9):
         return x

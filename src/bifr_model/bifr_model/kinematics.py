@@ -212,7 +212,7 @@ def _finite_vector(values: ArrayLike, name: str) -> Array:
         raise InputError(f'{name} must be a 1-D array of at least 2 samples, got shape {x.shape}')
     bad = np.flatnonzero(~np.isfinite(x))
     if bad.size:
-        raise InputError(f'{name}[{bad[0]}] = {x[bad[0]]!r} is not finite')
+        raise InputError(f'{name}[{bad[0]}] = {float(x[bad[0]])!r} is not finite')
     return x
 
 
@@ -244,12 +244,12 @@ class SampledSignal:
         step = np.diff(time)
         if np.any(step <= 0):
             k = int(np.flatnonzero(step <= 0)[0]) + 1
-            raise InputError(f'time[{k}] = {time[k]!r} does not increase '
-                             f'(time[{k - 1}] = {time[k - 1]!r})')
+            raise InputError(f'time[{k}] = {float(time[k])!r} does not increase '
+                             f'(time[{k - 1}] = {float(time[k - 1])!r})')
         if self.period is not None:
             if not np.isfinite(self.period) or time[-1] >= time[0] + self.period:
                 raise InputError(f'period = {self.period!r} must exceed the span of the '
-                                 f'samples ({time[-1] - time[0]!r} s)')
+                                 f'samples ({float(time[-1] - time[0])!r} s)')
             knots = np.append(time, time[0] + self.period)
             spline = make_interp_spline(knots, np.append(values, values[0]), k=5,
                                         bc_type='periodic')

@@ -65,12 +65,13 @@ def check_phase(phase: ArrayLike) -> Array:
         raise InputError('phase contains a value that is not finite')
     n = grid.size
     if not 0.0 <= grid[0] < 1.0 / n + 1e-12:
-        raise InputError(f'phase[0] = {grid[0]!r} must lie in [0, 1/n) (n = {n})')
+        raise InputError(f'phase[0] = {float(grid[0])!r} must lie in [0, 1/n) (n = {n})')
     expected = grid[0] + np.arange(n) / n
     worst = int(np.argmax(np.abs(grid - expected)))
     if abs(grid[worst] - expected[worst]) > 1e-9:
-        raise InputError(f'phase[{worst}] = {grid[worst]!r} is off the uniform grid '
-                         f'(expected {expected[worst]!r}); resample the cycle to k/n')
+        raise InputError(f'phase[{worst}] = {float(grid[worst])!r} is off the uniform '
+                         f'grid (expected {float(expected[worst])!r}); resample the cycle '
+                         f'to k/n')
     return grid
 
 
@@ -80,7 +81,7 @@ def _samples(values: ArrayLike, name: str, size: int) -> Array:
         raise InputError(f'{name} must have shape ({size},) like phase, got {x.shape}')
     bad = np.flatnonzero(~np.isfinite(x))
     if bad.size:
-        raise InputError(f'{name}[{bad[0]}] = {x[bad[0]]!r} is not finite')
+        raise InputError(f'{name}[{bad[0]}] = {float(x[bad[0]])!r} is not finite')
     return x
 
 
