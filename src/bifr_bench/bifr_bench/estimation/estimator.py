@@ -111,6 +111,11 @@ class Estimator:
         """s: delay of the Δv stream behind the encoder (compensated in its stamps)."""
         return self._differentiator.latency
 
+    @property
+    def delta_v_noise_gain(self) -> float:
+        """m/s per rad: standard deviation of Δv per unit of white noise on γ, l·‖h‖₂."""
+        return self.settings.rod_length * self._differentiator.noise_gain
+
     def add_encoder(self, stamp: float, pendulum_angle: float) -> bool:
         """Feed one encoder sample.
 

@@ -48,7 +48,8 @@ class EstimatorSettings:
 
     Differentiator (on the encoder's γ):
         encoder_sample_period: s: the uniform grid the encoder is resampled on.
-        differentiator_window: samples of the Savitzky–Golay window (odd).
+        differentiator_window: N, samples of the Savitzky–Golay window (odd, <= 201);
+            the latency is (N − 1)/2 samples.
         differentiator_order: polynomial order of the Savitzky–Golay fit.
 
     Cycles:
@@ -131,8 +132,9 @@ class EstimatorSettings:
         _positive('gravity', self.gravity, 'm/s²')
         _positive('encoder_sample_period', self.encoder_sample_period, 's')
         _integer('differentiator_order', self.differentiator_order, 2, 6)
+        # The window bounds the latency ((N − 1)/2 samples) and sets the noise gain.
         _integer('differentiator_window', self.differentiator_window,
-                 self.differentiator_order + 2)
+                 self.differentiator_order + 2, 201)
         if self.differentiator_window % 2 == 0:
             raise SettingsError('differentiator_window', self.differentiator_window,
                                 'an odd number of samples')
