@@ -59,12 +59,14 @@ class _Topic:
     qos: str | bytes
 
 
-def recover(source: Path | str, output: Path | str | None = None) -> Recovery:
+def recover(source: Path | str, output: Path | str | None = None,
+            dry_run: bool = False) -> Recovery:
     """Write a complete bag from what an unfinished recording left on disk.
 
     Args:
         source: the bag directory (without ``metadata.yaml``).
         output: the new bag; default ``SOURCE_recovered``. It must not exist.
+        dry_run: only count what can be recovered; write nothing.
 
     Raises:
         BagError: the source is complete already, holds no storage file, or is unreadable.
@@ -79,20 +81,17 @@ def recover(source: Path | str, output: Path | str | None = None) -> Recovery:
     if len(mcaps) + len(databases) != 1:
         raise BagError(f'{source} holds {len(mcaps)} .mcap and {len(databases)} .db3 files; '
                        'bifr recovers a bag of exactly one storage file')
-    if mcaps:
-        writer = BagWriter(output, 'mcap', bench_typestore())
-        recovery = Recovery(source, output)
-        try:
+    recovery = Recovery(source, output)
+    writer = None if dry_run else BagWriter(output, 'mcap' if mcaps else 'sqlite3',
+                                            bench_typestore())
+    try:
+        if mcaps:
             with mcaps[0].open('rb') as stream:
                 _copy(_mcap_records(stream, recovery), writer, recovery)
-        finally:
-            writer.close()
-    else:
-        writer = BagWriter(output, 'sqlite3', bench_typestore())
-        recovery = Recovery(source, output)
-        try:
+        else:
             _copy(_sqlite_records(databases[0]), writer, recovery)
-        finally:
+    finally:
+        if writer is not None:
             writer.close()
     return recovery
 
@@ -100,10 +99,18 @@ def recover(source: Path | str, output: Path | str | None = None) -> Recovery:
 _Record = tuple[int, _Topic | None, int, bytes]
 
 
-def _copy(records: Iterator[_Record], writer: BagWriter, recovery: Recovery) -> None:
+def _copy(records: Iterator[_Record], writer: BagWriter | None, recovery: Recovery) -> None:
+    """Write the records into ``writer`` (or only count them without one)."""
     connections: dict[int, Connection] = {}
+    topics: dict[int, str] = {}
     for key, topic, timestamp, data in records:
-        if topic is not None:
+        if writer is None:
+            if topic is not None:
+                topics[key] = topic.name
+                recovery.counts.setdefault(topic.name, 0)
+            elif key in topics:
+                recovery.counts[topics[key]] += 1
+        elif topic is not None:
             qos = get_qos(topic.qos) if isinstance(topic.qos, bytes) else parse_qos(topic.qos)
             known = topic.msgdef and topic.rihs01
             connections[key] = writer.add_topic(

@@ -77,6 +77,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     rescue.add_argument('bag', type=Path, help='the unfinished bag directory')
     rescue.add_argument('-o', '--output', type=Path,
                         help='the new bag (default: BAG_recovered)')
+    rescue.add_argument('--dry-run', action='store_true',
+                        help='only count what can be recovered; write nothing')
     rescue.set_defaults(run=run_recover)
 
 
@@ -182,11 +184,12 @@ def run_info(args: argparse.Namespace) -> int:
 def run_recover(args: argparse.Namespace) -> int:
     """Rebuild a complete bag from an unfinished one."""
     try:
-        recovery = recover(args.bag, args.output)
+        recovery = recover(args.bag, args.output, dry_run=args.dry_run)
     except BagError as error:
         raise CliError(str(error)) from error
     total = sum(recovery.counts.values())
-    print(f'Recovered {total} messages into {recovery.output}')
+    print(f'Recoverable: {total} messages' if args.dry_run else
+          f'Recovered {total} messages into {recovery.output}')
     for topic, count in sorted(recovery.counts.items()):
         print(f'  {topic}: {count}')
     if recovery.lost_bytes:

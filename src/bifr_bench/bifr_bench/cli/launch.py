@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import shlex
 import time
 from pathlib import Path
 
@@ -71,7 +72,7 @@ def run(args: argparse.Namespace) -> int:
         return 0
     if args.print_plan:
         for spec in plan.processes:
-            print(f'{spec.name}: {" ".join(spec.argv)}')
+            print(f'{spec.name}: {shlex.join(spec.argv)}')
         return 0
     if not plan.processes:
         raise CliError(f'{path} starts no process')

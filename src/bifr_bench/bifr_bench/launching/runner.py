@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import ctypes
 import os
+import shlex
 import signal
 import subprocess
 import sys
@@ -102,7 +103,7 @@ class LaunchRunner:
                 stderr=subprocess.PIPE, env=env, cwd=spec.cwd, start_new_session=True,
                 preexec_fn=_die_with_launcher)
         except OSError as error:
-            self.say('ERROR', label, f"failed to start '{' '.join(spec.argv)}': "
+            self.say('ERROR', label, f"failed to start '{shlex.join(spec.argv)}': "
                                      f'{error.strerror} ({spec.source})')
             self._failed = True
             return None
@@ -132,7 +133,7 @@ class LaunchRunner:
             detail += f' ({signal.Signals(-code).name})'
         level = 'INFO' if stopping else 'ERROR'
         self.say(level, running.label, f"process has died [pid {pid}, {detail}, cmd "
-                                       f"'{' '.join(running.spec.argv)}']")
+                                       f"'{shlex.join(running.spec.argv)}']")
         if not stopping:
             self._failed = True
 

@@ -1,0 +1,185 @@
+"""bifr bag record / play / info, and the offline reader: what goes in comes out."""
+
+from __future__ import annotations
+
+import signal
+from pathlib import Path
+
+import pytest
+import yaml
+from bifr_msgs.msg import Marker, MarkerFrame
+from geometry_msgs.msg import WrenchStamped
+from rosgraph_msgs.msg import Clock
+
+from bifr_bench.bag import BagError, read_messages
+from bifr_bench.testing import GraphProbe, ManagedProcess, executable, reliable_qos
+
+BIFR = executable('bifr_bench', 'bifr')
+WRENCH, MARKERS = '/load_cell/wrench', '/mocap/markers'
+
+
+def _wrench(index: int) -> WrenchStamped:
+    message = WrenchStamped()
+    message.header.stamp.sec, message.header.stamp.nanosec = index // 1000, index % 1000 * 10**6
+    message.header.frame_id = 'load_cell'
+    message.wrench.force.z = 0.001 * index
+    message.wrench.torque.x = -0.5 * index
+    return message
+
+
+def _markers(index: int) -> MarkerFrame:
+    frame = MarkerFrame()
+    frame.header.frame_id = 'tracker'
+    frame.header.stamp.sec = index
+    for marker_id in range(1, 7):
+        marker = Marker(id=marker_id, visible=marker_id != index % 7)
+        marker.position.x, marker.position.z = 0.01 * marker_id, 0.1 * index
+        frame.markers.append(marker)
+    return frame
+
+
+def publish(probe: GraphProbe, wrenches: int, frames: int) -> dict[str, list[object]]:
+    """Publish distinct messages on two topics once a subscriber (the recorder) matched."""
+    sent: dict[str, list[object]] = {WRENCH: [_wrench(i) for i in range(wrenches)],
+                                     MARKERS: [_markers(i) for i in range(frames)]}
+    publishers = {WRENCH: probe.node.create_publisher(WrenchStamped, WRENCH, reliable_qos()),
+                  MARKERS: probe.node.create_publisher(MarkerFrame, MARKERS, reliable_qos())}
+    probe.spin_until(lambda: all(p.get_subscription_count() for p in publishers.values()),
+                     timeout=20, what='the recorder subscribing')
+    for topic, messages in sent.items():
+        for message in messages:
+            publishers[topic].publish(message)
+    for publisher in publishers.values():
+        assert publisher.wait_for_all_acked()
+    return sent
+
+
+def recorded(bag: Path) -> dict[str, list[object]]:
+    result: dict[str, list[object]] = {}
+    for topic, _, message in read_messages(bag):
+        result.setdefault(topic, []).append(message)
+    return result
+
+
+def record(bag: Path, log: Path, *options: str) -> ManagedProcess:
+    return ManagedProcess([BIFR, 'bag', 'record', '-o', str(bag), *options, WRENCH, MARKERS], log)
+
+
+def test_record_play_record_gives_the_same_messages(tmp_path: Path, log_dir: Path) -> None:
+    first, second = tmp_path / 'first', tmp_path / 'second'
+    with GraphProbe() as probe:
+        with record(first, log_dir / 'record1.log') as recorder:
+            recorder.wait_for_output('Recording to', timeout=20)
+            sent = publish(probe, wrenches=300, frames=60)
+            assert recorder.stop() == 0, recorder.output()
+    assert recorded(first) == sent
+
+    with record(second, log_dir / 'record2.log', '-s', 'sqlite3') as recorder:
+        recorder.wait_for_output('Recording to', timeout=20)
+        with ManagedProcess([BIFR, 'bag', 'play', str(first), '--wait-for-subscribers', '1'],
+                            log_dir / 'play.log') as player:
+            assert player.wait(timeout=60) == 0, player.output()
+            assert 'Published 360 messages' in player.output()
+        assert recorder.stop() == 0, recorder.output()
+    assert recorded(second) == sent
+    assert (second / 'second.db3').exists() and (first / 'first.mcap').exists()
+
+
+def test_metadata_is_rosbag2_version_9_with_qos_and_type_hashes(tmp_path: Path,
+                                                                  log_dir: Path) -> None:
+    bag = tmp_path / 'bag'
+    with GraphProbe() as probe:
+        with record(bag, log_dir / 'record.log') as recorder:
+            recorder.wait_for_output('Recording to', timeout=20)
+            publish(probe, wrenches=10, frames=2)
+            assert recorder.stop() == 0, recorder.output()
+    info = yaml.safe_load((bag / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+    assert info['version'] == 9 and info['storage_identifier'] == 'mcap'
+    assert info['relative_file_paths'] == ['bag.mcap'] and info['message_count'] == 12
+    topics = {t['topic_metadata']['name']: t for t in info['topics_with_message_count']}
+    wrench = topics[WRENCH]['topic_metadata']
+    assert wrench['type'] == 'geometry_msgs/msg/WrenchStamped'
+    assert wrench['type_description_hash'] == _installed_hash('geometry_msgs', 'WrenchStamped')
+    assert topics[MARKERS]['topic_metadata']['type_description_hash'] == \
+        _installed_hash('bifr_msgs', 'MarkerFrame')
+    (qos,) = wrench['offered_qos_profiles']  # one publisher: the probe's reliable, volatile
+    assert qos['reliability'] == 'reliable' and qos['durability'] == 'volatile'
+    assert qos['deadline'] == {'sec': 9223372036, 'nsec': 854775807}  # infinite, as rosbag2
+
+
+def _installed_hash(package: str, name: str) -> str:
+    """The RIHS01 hash rosidl generated for an installed message (its .json description)."""
+    import json
+
+    from ament_index_python.packages import get_package_share_directory
+
+    path = Path(get_package_share_directory(package)) / 'msg' / f'{name}.json'
+    return json.loads(path.read_text())['type_hashes'][0]['hash_string']
+
+
+def test_info_summarizes_the_bag(tmp_path: Path, log_dir: Path) -> None:
+    bag = tmp_path / 'bag'
+    with GraphProbe() as probe:
+        with record(bag, log_dir / 'record.log', '-s', 'sqlite3') as recorder:
+            recorder.wait_for_output('Recording to', timeout=20)
+            publish(probe, wrenches=25, frames=5)
+            assert recorder.stop() == 0
+    with ManagedProcess([BIFR, 'bag', 'info', str(bag)], log_dir / 'info.log') as info:
+        assert info.wait(timeout=30) == 0, info.output()
+        text = info.output()
+    assert 'Storage id:        sqlite3' in text and 'Messages:          30' in text
+    assert f'Topic: {WRENCH} | Type: geometry_msgs/msg/WrenchStamped | Count: 25' in text
+    assert 'Type: bifr_msgs/msg/MarkerFrame       | Count: 5' in text
+
+
+def test_play_loops_at_rate_publishes_clock_and_selects_topics(tmp_path: Path,
+                                                               log_dir: Path) -> None:
+    bag = tmp_path / 'bag'
+    with GraphProbe() as probe:
+        with record(bag, log_dir / 'record.log') as recorder:
+            recorder.wait_for_output('Recording to', timeout=20)
+            publish(probe, wrenches=50, frames=5)
+            assert recorder.stop() == 0
+        stamps = [t for _, t, _ in read_messages(bag)]
+        wrenches = probe.subscribe(WRENCH, WrenchStamped)
+        markers = probe.subscribe(MARKERS, MarkerFrame)
+        clock = probe.subscribe('/clock', Clock)
+        with ManagedProcess([BIFR, 'bag', 'play', str(bag), '--loop', '--rate', '0.5',
+                             '--topics', WRENCH, '--clock', '200',
+                             '--wait-for-subscribers', '1'], log_dir / 'play.log') as player:
+            probe.spin_until(lambda: len(wrenches.messages) >= 120, timeout=60,
+                             what='two and a half loops')
+            player.signal(signal.SIGINT)
+            assert player.wait(timeout=20) == 0, player.output()
+    assert markers.messages == []
+    assert wrenches.messages[:50] == [_wrench(i) for i in range(50)]
+    assert wrenches.messages[50:100] == [_wrench(i) for i in range(50)]
+    assert clock.messages, 'no /clock message'
+    ticks = [c.clock.sec * 10**9 + c.clock.nanosec for c in clock.messages]
+    assert all(min(stamps) <= t <= max(stamps) for t in ticks)
+
+
+def test_record_never_overwrites_and_reports_unwritable_paths(tmp_path: Path,
+                                                              log_dir: Path) -> None:
+    existing = tmp_path / 'existing'
+    existing.mkdir()
+    (existing / 'keep.txt').write_text('precious')
+    with ManagedProcess([BIFR, 'bag', 'record', '-a', '-o', str(existing)],
+                        log_dir / 'exists.log') as recorder:
+        assert recorder.wait(timeout=30) == 1
+        assert 'exists already; bifr never overwrites a bag' in recorder.output()
+    assert (existing / 'keep.txt').read_text() == 'precious'
+    blocker = tmp_path / 'a_file'
+    blocker.write_text('')
+    with ManagedProcess([BIFR, 'bag', 'record', '-a', '-o', str(blocker / 'bag')],
+                        log_dir / 'unwritable.log') as recorder:
+        assert recorder.wait(timeout=30) == 1
+        assert f'cannot write {blocker}' in recorder.output(), recorder.output()
+
+
+def test_reader_errors_are_clear(tmp_path: Path) -> None:
+    with pytest.raises(BagError, match='does not exist'):
+        list(read_messages(tmp_path / 'nothing'))
+    (tmp_path / 'unfinished').mkdir()
+    with pytest.raises(BagError, match='bifr bag recover'):
+        list(read_messages(tmp_path / 'unfinished'))

@@ -1,0 +1,97 @@
+"""bifr echo and bifr topic: live values, CSV, field selection, clear errors."""
+
+from __future__ import annotations
+
+import re
+import subprocess
+import time
+from pathlib import Path
+
+import yaml
+
+from bifr_bench.testing import ManagedProcess, executable
+
+BIFR = executable('bifr_bench', 'bifr')
+WRENCH = ('/load_cell/wrench', 'geometry_msgs/msg/WrenchStamped',
+          '{header: {frame_id: lc}, wrench: {force: {x: 1.5, z: -2.25}, torque: {y: 0.125}}}')
+FRAME = ('/mocap/markers', 'bifr_msgs/msg/MarkerFrame',
+         '{markers: [{id: 1, position: {x: 0.5}, visible: true}, {id: 2, visible: false}]}')
+
+
+def bifr(*args: str, timeout: float = 60) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([BIFR, *args], capture_output=True, text=True, timeout=timeout)
+
+
+def publisher(topic: tuple[str, str, str], log: Path, rate: str = '20') -> ManagedProcess:
+    return ManagedProcess([BIFR, 'topic', 'pub', *topic, '--rate', rate], log)
+
+
+def test_echo_once_csv_and_fields_on_live_topics(log_dir: Path) -> None:
+    with publisher(WRENCH, log_dir / 'wrench.log'), publisher(FRAME, log_dir / 'frame.log'):
+        once = bifr('echo', WRENCH[0], '--once')
+        assert once.returncode == 0, once.stderr
+        text, separator = once.stdout.rsplit('---', 1)
+        assert separator == '\n'
+        assert yaml.safe_load(text) == {
+            'header': {'stamp': {'sec': 0, 'nanosec': 0}, 'frame_id': 'lc'},
+            'wrench': {'force': {'x': 1.5, 'y': 0.0, 'z': -2.25},
+                       'torque': {'x': 0.0, 'y': 0.125, 'z': 0.0}}}
+        assert text.startswith('header:\n  stamp:\n    sec: 0\n')  # field order, block style
+
+        csv = bifr('echo', WRENCH[0], WRENCH[1], '--once', '--csv')
+        assert csv.returncode == 0, csv.stderr
+        assert csv.stdout == '0,0,lc,1.5,0.0,-2.25,0.0,0.125,0.0\n'
+
+        field = bifr('echo', WRENCH[0], '--once', '--field', 'wrench.force.z')
+        assert field.stdout == '-2.25\n---\n', field.stderr
+        field_csv = bifr('echo', WRENCH[0], '--once', '--csv', '--field', 'wrench.torque')
+        assert field_csv.stdout == '0.0,0.125,0.0\n', field_csv.stderr
+
+        markers = bifr('echo', FRAME[0], '--once', '--field', 'markers')
+        assert markers.returncode == 0, markers.stderr
+        listed = yaml.safe_load(markers.stdout.rsplit('---', 1)[0])
+        assert [m['id'] for m in listed] == [1, 2]
+        assert listed[0]['position']['x'] == 0.5 and listed[1]['visible'] is False
+
+
+def test_unknown_field_and_unknown_topic_are_clear_errors(log_dir: Path) -> None:
+    with publisher(WRENCH, log_dir / 'wrench.log'):
+        wrong = bifr('echo', WRENCH[0], '--once', '--field', 'wrench.forces.x')
+        assert wrong.returncode == 1 and wrong.stdout == ''
+        assert "invalid field 'wrench.forces.x': wrench has no field 'forces' " \
+               '(fields: force, torque)' in wrong.stderr
+        scalar = bifr('echo', WRENCH[0], '--once', '--field', 'header.frame_id.x')
+        assert scalar.returncode == 1 and 'not a message' in scalar.stderr
+    missing = bifr('echo', '/no_such_topic', '--timeout', '1')
+    assert missing.returncode == 1
+    assert 'no publisher of /no_such_topic appeared within 1 s' in missing.stderr
+    bad_type = bifr('echo', '/x', 'geometry_msgs/msg/NoSuchType')
+    assert bad_type.returncode == 1 and 'is not installed' in bad_type.stderr
+
+
+def _until(command: tuple[str, ...], expected: str, timeout: float = 30) -> str:
+    """Run a listing command again until its output holds ``expected`` (discovery)."""
+    deadline = time.monotonic() + timeout
+    while True:
+        result = bifr(*command)
+        assert result.returncode == 0, result.stderr
+        if expected in result.stdout or time.monotonic() > deadline:
+            return result.stdout
+
+
+def test_topic_list_info_and_hz(log_dir: Path) -> None:
+    with publisher(WRENCH, log_dir / 'wrench.log', rate='50'):
+        listing = _until(('topic', 'list', '-t'), WRENCH[0])
+        assert f'{WRENCH[0]} [{WRENCH[1]}]' in listing.splitlines()
+        info = _until(('topic', 'info', WRENCH[0]), 'Publisher count: 1')
+        assert info.splitlines()[:2] == [f'Type: {WRENCH[1]}', 'Publisher count: 1']
+        with ManagedProcess([BIFR, 'topic', 'hz', WRENCH[0]], log_dir / 'hz.log') as hz:
+            rates = []
+            while len(rates) < 3:
+                hz.wait_for_output(r'(average rate: [\d.]+\n.*\n){%d}' % (len(rates) + 1),
+                                   timeout=30)
+                rates = [float(r) for r in re.findall(r'average rate: ([\d.]+)', hz.output())]
+            assert 40 < rates[-1] < 60, hz.output()
+            assert re.search(r'min: [\d.]+s max: [\d.]+s std dev: [\d.]+s window: \d+',
+                             hz.output())
+            assert hz.stop() == 0
