@@ -23,7 +23,8 @@ quadrant. With w = rφ̇, |v|² = Δv² + w² and the projection onto e simplifi
 (sη = sin η, cη = cos η), i.e. T = Σ |v|(PΔv + Q) + A + BΔv + M_aΔv̇ over the elements:
 the added-mass part is linear in Δv̇ with M_a = −Σ(m11 cη² + m22 sη²)dr ≤ 0, which the
 pendulum integrator moves to its inertia. The four-wing model replaces ½C_R c²η̇ by
-½C_F c²η̇_fling while η̇_fling > 0 and c by c_eff in m22 (:mod:`bifr_model.interaction`).
+½C_F c²η̇_fling while η̇_fling > 0 (blended over a small opening angle, see
+:mod:`bifr_model.interaction`) and c by c_eff in m22.
 Total thrust = N × the spanwise integral.
 """
 
@@ -149,9 +150,10 @@ def section_loads(robot: RobotConfig, aerodynamics: AerodynamicsConfig,
     chord_sq = c * c
     if aerodynamics.interaction:
         peel = clap_and_peel(flapping_angle, flapping_rate, aerodynamics.interaction_angle,
-                             aerodynamics.peel_chord_fraction)
-        rotation = np.where(peel.flinging, aerodynamics.fling_coefficient * peel.fling_rate,
-                            rotation)
+                             aerodynamics.peel_chord_fraction, aerodynamics.fling_transition)
+        weight = peel.fling_weight
+        rotation = (weight * (aerodynamics.fling_coefficient * peel.fling_rate)
+                    + (1.0 - weight) * rotation)
         m22 = 0.25 * np.pi * rho * chord_sq * peel.chord_factor**2
     else:
         m22 = 0.25 * np.pi * rho * chord_sq

@@ -159,6 +159,8 @@ class AerodynamicsConfig:
             wing interacts with its partner.
         peel_chord_fraction: κ, fraction of the chord in contact with the partner wing at the
             clap (c_eff = c·(1 − κ(1 − φ/φ_int)) inside the interaction zone).
+        fling_transition_deg: δ (deg), opening angle over which the fling circulation is
+            blended in and out at both ends of the zone (0: the paper's sharp switch).
         blade_elements: number of spanwise blade elements.
     """
 
@@ -169,12 +171,18 @@ class AerodynamicsConfig:
     interaction: bool = False
     interaction_angle_deg: float = 0.0
     peel_chord_fraction: float = 0.0
+    fling_transition_deg: float = 0.0
     blade_elements: int = 50
 
     @property
     def interaction_angle(self) -> float:
         """φ_int in rad."""
         return math.radians(self.interaction_angle_deg)
+
+    @property
+    def fling_transition(self) -> float:
+        """δ in rad."""
+        return math.radians(self.fling_transition_deg)
 
 
 @dataclass(frozen=True)
@@ -355,7 +363,7 @@ def _bench(data: Any) -> BenchConfig:
 def _aerodynamics(data: Any, model: str) -> AerodynamicsConfig:
     keys = ('pitch', 'translational_coefficient', 'rotational_coefficient',
             'fling_coefficient', 'interaction', 'interaction_angle_deg',
-            'peel_chord_fraction', 'blade_elements')
+            'peel_chord_fraction', 'fling_transition_deg', 'blade_elements')
     data = _mapping('aerodynamics', data, keys)
     if 'pitch' not in data:
         raise ConfigError('aerodynamics.pitch is missing (keys: ' + ', '.join(PITCH_KEYS) + ')')
@@ -370,6 +378,11 @@ def _aerodynamics(data: Any, model: str) -> AerodynamicsConfig:
     if isinstance(elements, bool) or not isinstance(elements, int) or not 2 <= elements <= 10000:
         raise ConfigError(f'aerodynamics.blade_elements = {elements!r} is outside the allowed '
                           f'range: integers in [2, 10000]')
+    interaction_angle = _float('aerodynamics', data, 'interaction_angle_deg',
+                               _Range(0.0, 90.0, unit='deg'), default=0.0)
+    transition = _float('aerodynamics', data, 'fling_transition_deg',
+                        _Range(0.0, 0.5 * interaction_angle,
+                               unit='deg (at most half of interaction_angle_deg)'), default=0.0)
     return AerodynamicsConfig(
         pitch=pitch,
         translational_coefficient=_float('aerodynamics', data, 'translational_coefficient',
@@ -379,10 +392,10 @@ def _aerodynamics(data: Any, model: str) -> AerodynamicsConfig:
         fling_coefficient=_float('aerodynamics', data, 'fling_coefficient',
                                  _Range(0.0, 20.0), default=0.0),
         interaction=interaction,
-        interaction_angle_deg=_float('aerodynamics', data, 'interaction_angle_deg',
-                                     _Range(0.0, 90.0, unit='deg'), default=0.0),
+        interaction_angle_deg=interaction_angle,
         peel_chord_fraction=_float('aerodynamics', data, 'peel_chord_fraction',
                                    _Range(0.0, 1.0), default=0.0),
+        fling_transition_deg=transition,
         blade_elements=elements)
 
 

@@ -7,8 +7,8 @@ with the measured φ(t) (differentiated spectrally) and Δv = 0 (the load cell i
 * the 15 pitch coefficients, internally scaled as Â_ij = A_ij·R^j (rad, the value of that
   term at the tip) so that all have the same magnitude; bounds |Â_ij| ≤ 1.5 rad;
 * C_t ∈ [0.05, 5], C_R ∈ [0, 10];
-* Model B with the interaction on: C_F ∈ [0, 10] and, optionally, φ_int ∈ [0, φ₀] and
-  κ ∈ [0, 1] (``fit_peel``).
+* Model B with the interaction on: C_F ∈ [0, 10] and, optionally, φ_int ∈ [2δ, φ₀] and
+  κ ∈ [0, 1] (``fit_peel``; δ, the blend width of the fling switch, stays fixed).
 
 The Jacobian is analytic for the pitch coefficients and C_t, C_R, C_F (the model is linear
 in the three coefficients) and a central difference for φ_int and κ. The multi-start is
@@ -104,7 +104,8 @@ class _Problem:
             low.append(0.0)
             high.append(10.0)
         if self.fit_peel:
-            low += [0.0, 0.0]
+            # the fling blend must fit twice into the zone (config validation)
+            low += [2.0 * self.config.aerodynamics.fling_transition_deg, 0.0]
             high += [self.robot.flapping_amplitude_deg, 1.0]
         return np.array(low), np.array(high)
 
@@ -157,20 +158,18 @@ class _Problem:
         chord_sq = c * c
         if self.interaction:
             peel = clap_and_peel(self.phi, self.rate, aero.interaction_angle,
-                                 aero.peel_chord_fraction)
-            fling = peel.flinging
+                                 aero.peel_chord_fraction, aero.fling_transition)
+            share = peel.fling_weight
             m22 = 0.25 * np.pi * rho * chord_sq * peel.chord_factor ** 2
         else:
-            fling = np.zeros(self.phi.shape, dtype=bool)
+            share = np.zeros(self.phi.shape)
             m22 = 0.25 * np.pi * rho * chord_sq
         plus, minus = 0.5 * (m11 + m22), 0.5 * (m11 - m22)
         lift = -0.5 * rho * c * np.abs(w) * w                 # × C_t sin 2η
         rot_base = 0.5 * rho * chord_sq * w                   # × C η̇
-        rot_rate = np.where(fling, 0.0, eta_rate)
         translational = lift * sin2
-        rotational = rot_base * rot_rate
-        fling_part = (rot_base * np.where(fling, peel.fling_rate, 0.0) if self.interaction
-                      else None)
+        rotational = rot_base * ((1.0 - share) * eta_rate)
+        fling_part = (rot_base * (share * peel.fling_rate) if self.interaction else None)
         weight = self.robot.wing_count * elements.width
         added = w_rate * minus * sin2 + w * eta_rate * (plus + minus * cos2e)
         ct, cr = aero.translational_coefficient, aero.rotational_coefficient
@@ -183,7 +182,7 @@ class _Problem:
             self._cache = (key, residual, None)
             return residual, None
         d_eta = (ct * lift + w_rate * minus) * (2.0 * cos2e) - w * eta_rate * minus * 2.0 * sin2
-        d_rate = cr * np.where(fling, 0.0, rot_base) + w * (plus + minus * cos2e)
+        d_rate = cr * rot_base * (1.0 - share) + w * (plus + minus * cos2e)
         u = self.powers @ d_eta                                # (3, n_t)
         v = (self.powers @ d_rate) * self.omega
         columns = [u[p] * self.basis[b] + v[p] * self.slope[b] for p, b in self.slots]

@@ -47,9 +47,16 @@ def oracle_thrust(config: BenchModelConfig, elements: BladeElements, phi: np.nda
             rotational = 0.5 * aero.rotational_coefficient * c * c * eta_dot
             if aero.interaction:
                 angle, phi_int = phi[k], math.radians(aero.interaction_angle_deg)
+                delta = math.radians(aero.fling_transition_deg)
                 fling_rate = 2.0 * phi_rate[k] if 0.0 <= angle < phi_int else 0.0
                 if fling_rate > 0.0:
-                    rotational = 0.5 * aero.fling_coefficient * c * c * fling_rate
+                    def smootherstep(x: float) -> float:
+                        x = min(max(x, 0.0), 1.0)
+                        return 10 * x**3 - 15 * x**4 + 6 * x**5
+                    share = (smootherstep(angle / delta) * smootherstep((phi_int - angle) / delta)
+                             if delta > 0 else 1.0)
+                    rotational = (share * 0.5 * aero.fling_coefficient * c * c * fling_rate
+                                  + (1 - share) * rotational)
                 opening = min(max(angle / phi_int, 0.0), 1.0) if phi_int > 0 else 1.0
                 c_eff = c * (1.0 - aero.peel_chord_fraction * (1.0 - opening))
             gamma = (-0.5 * aero.translational_coefficient * c * speed * math.sin(2 * alpha)

@@ -19,8 +19,23 @@ def test_fling_only_while_the_pair_opens_inside_the_zone() -> None:
     assert np.allclose(state.fling_rate[inside], 2 * rate[inside])
     opening = (theta > np.pi) & inside
     closing = (theta < np.pi) & inside
-    assert np.all(state.flinging[opening[:-1].nonzero()[0][1:]])
-    assert not np.any(state.flinging[closing])
+    assert np.all(state.fling_weight[opening[:-1].nonzero()[0][1:]] == 1.0)
+    assert not np.any(state.fling_weight[closing])
+
+
+def test_blended_switch_is_smooth_and_only_where_the_pair_opens() -> None:
+    phi_int, delta = np.radians(15.0), np.radians(3.0)
+    phi = np.linspace(-0.01, 0.4, 40001)
+    opening = clap_and_peel(phi, np.ones_like(phi), phi_int, 0.5, delta)
+    closing = clap_and_peel(phi, -np.ones_like(phi), phi_int, 0.5, delta)
+    assert not np.any(closing.fling_weight)
+    weight = opening.fling_weight
+    assert weight[phi <= 0].max() == 0.0 and weight[phi >= phi_int].max() == 0.0
+    middle = (phi >= delta) & (phi <= phi_int - delta)
+    assert np.all(weight[middle] == 1.0)
+    assert np.max(np.abs(np.diff(weight))) < 2e-3      # no jump
+    sharp = clap_and_peel(phi, np.ones_like(phi), phi_int, 0.5, 0.0).fling_weight
+    assert set(np.unique(sharp)) == {0.0, 1.0}
 
 
 def test_effective_chord_is_continuous_and_peeled_at_the_clap() -> None:

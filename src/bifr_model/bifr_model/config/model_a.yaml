@@ -54,4 +54,5 @@ aerodynamics:
   interaction: false               # two wings: no clap-and-peel
   interaction_angle_deg: 0.0
   peel_chord_fraction: 0.0
+  fling_transition_deg: 0.0
   blade_elements: 50

@@ -54,4 +54,5 @@ aerodynamics:
   interaction: true                # clap-and-peel on (docs/model.md: η_fling, c_eff)
   interaction_angle_deg: 15.0      # φ_int: zone of interaction from the clap plane  ASSUMPTION
   peel_chord_fraction: 0.5         # κ: chord fraction on the partner wing at the clap  ASSUMPTION
+  fling_transition_deg: 3.0        # δ: blend of the fling switch (0 = the paper's sharp switch)
   blade_elements: 50
