@@ -35,6 +35,27 @@ for name in names:
     importlib.import_module(name)
 assert not any(n.split(".")[0] in BLOCKED for n in sys.modules), "a ROS module got imported"
 print("imported", len(names) + 1, "modules")
+
+# ... and the model evaluated: a cycle from the analytic kinematics, the same cycle from
+# sampled φ (the model node's path), and a few steps of the virtual pendulum.
+import numpy as np
+from bifr_model.bench_physics import Bench
+from bifr_model.config import default_config
+from bifr_model.kinematics import flapping_profile
+from bifr_model.prediction import model_cycle, predict_cycle, uniform_phase
+for model in "AB":
+    config = default_config(model)
+    cycle = model_cycle(config, 64)
+    phase = uniform_phase(64)
+    phi = flapping_profile(config.robot).evaluate(2 * np.pi * phase)[0]
+    measured = predict_cycle(config, phase, phi, 1 / config.bench.flapping_frequency,
+                             0.01 * np.sin(2 * np.pi * phase))
+    assert abs(measured.mean_ct0 - cycle.mean_ct0) < 1e-9 * abs(cycle.mean_ct0)
+    assert measured.mean_ctv != measured.mean_ct0
+    samples = Bench(config, "oscillatory").advance(50)
+    assert np.all(np.isfinite(samples.thrust))
+    print("model", model, "mean C_T0", cycle.mean_ct0)
+assert not any(n.split(".")[0] in BLOCKED for n in sys.modules), "a ROS module got imported"
 '''
 
 
@@ -44,6 +65,7 @@ def test_bifr_model_needs_no_ros() -> None:
         capture_output=True, text=True, timeout=120)
     assert result.returncode == 0, result.stderr
     assert 'imported' in result.stdout
+    assert 'model A mean C_T0' in result.stdout and 'model B mean C_T0' in result.stdout
 
 
 def test_no_ros_import_in_sources() -> None:
