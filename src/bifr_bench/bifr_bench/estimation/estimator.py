@@ -168,8 +168,9 @@ class Estimator:
                 self._tare_count += 1
             else:
                 self._tare = self._tare_sum / self._tare_count if self._tare_count else 0.0
-        self._load_cell.append(stamp, force)
-        self._advance()
+        if not self._oscillatory:   # the pendulum's thrust is from γ: the cell is unused
+            self._load_cell.append(stamp, force)
+            self._advance()
         return True
 
     def add_markers(self, stamp: float, ids: Sequence[int] | np.ndarray | None,

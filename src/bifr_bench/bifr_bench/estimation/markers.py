@@ -23,15 +23,22 @@ PENDULUM_MARKERS = (0, 1, 4, 5)
 FLAPPING_MARKERS = (0, 1, 2, 3, 4, 5)
 
 
+# Component permutations for a cross product; np.cross costs ~100 µs per frame here.
+_NEXT, _PREVIOUS = [1, 2, 0], [2, 0, 1]
+
+
 def _unit(vector: np.ndarray) -> np.ndarray:
-    norm = np.linalg.norm(vector, axis=-1, keepdims=True)
-    with np.errstate(invalid='ignore', divide='ignore'):
-        # A zero-length baseline (coincident markers) gives NaN, never a wrong angle.
-        return np.where(norm > 0, vector / norm, np.nan)
+    norm = np.sqrt(np.sum(vector * vector, axis=-1, keepdims=True))
+    # A zero-length baseline (coincident markers) gives NaN, never a wrong angle.
+    return np.divide(vector, norm, out=np.full(vector.shape, np.nan), where=norm > 0)
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return a[..., _NEXT] * b[..., _PREVIOUS] - a[..., _PREVIOUS] * b[..., _NEXT]
 
 
 def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    return np.einsum('...i,...i->...', a, b)
+    return np.sum(a * b, axis=-1)
 
 
 def bench_axes(positions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -48,8 +55,8 @@ def bench_axes(positions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarra
         raise ValueError(f'positions must have shape (..., 6, 3), got {positions.shape}')
     x_hat = _unit(positions[..., 5, :] - positions[..., 4, :])
     d_hat = _unit(positions[..., 1, :] - positions[..., 0, :])
-    y_hat = _unit(np.cross(x_hat, d_hat))
-    z_hat = np.cross(x_hat, y_hat)
+    y_hat = _unit(_cross(x_hat, d_hat))
+    z_hat = _cross(x_hat, y_hat)
     return x_hat, y_hat, z_hat, d_hat
 
 

@@ -108,7 +108,8 @@ class MeanThrustAccumulator:
         if abs(frequency - mean_frequency) > settings.steady_frequency_tolerance * mean_frequency:
             return False
         if settings.setup == 'oscillatory':
-            return abs(pendulum_angle - self.pendulum_angle.mean) <= settings.steady_angle_tolerance
+            change = abs(pendulum_angle - self.pendulum_angle.mean)
+            return change <= settings.steady_angle_tolerance
         return True
 
     def add(self, cycle_index: int, end_time: float, period: float, pendulum_angle: float,

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -122,6 +122,6 @@ class EstimatorOutput:
     """
 
     delta_v: DeltaVBatch | None
-    cycles: tuple[Cycle, ...] = field(default=())
-    mean_thrust: tuple[MeanThrustEstimate, ...] = field(default=())
-    diagnostics: DiagnosticsSnapshot | None = None
+    cycles: tuple[Cycle, ...]
+    mean_thrust: tuple[MeanThrustEstimate, ...]
+    diagnostics: DiagnosticsSnapshot

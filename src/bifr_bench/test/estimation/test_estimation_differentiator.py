@@ -39,8 +39,7 @@ def test_pass_band_matches_a_measured_sinusoid():
     t = np.arange(0.0, 2.0, 1e-3)
     for frequency in (12.0, 24.0):
         differentiator.reset()
-        times, _, rate = feed(differentiator, t + 10 * frequency, np.sin(2 * np.pi * frequency * t))
-        times = times - 10 * frequency
+        _, _, rate = feed(differentiator, t, np.sin(2 * np.pi * frequency * t))
         expected = differentiator.derivative_gain(frequency) * 2 * np.pi * frequency
         assert np.max(np.abs(rate)) == pytest.approx(expected, rel=2e-3)
         differentiator.output.clear()
