@@ -1,0 +1,126 @@
+"""Speed and memory of the bifr_model aerodynamic model and fit (prints, does not assert).
+
+Run:  source tools/env.sh && python bench/bench_model.py
+
+1. One cycle, 50 blade elements × 256 phase samples: time of one thrust history with Δv
+   (vectorised), the speed-up over the per-element, per-time-step loop oracle of the tests,
+   and the cost in units of one ``numpy.sin`` pass over a (50, 256) array.
+2. The full fit on a 256-sample synthetic history (17 parameters for Model A, 20 for B).
+3. Peak memory of one evaluation (tracemalloc; numpy reports its buffers to it).
+
+Ratios are measured in one run, on this machine, with whatever OPENBLAS_CORETYPE is set.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import importlib.util
+import os
+import platform
+import sys
+import time
+import timeit
+import tracemalloc
+from pathlib import Path
+
+import numpy as np
+
+from bifr_model.aerodynamics import thrust_terms
+from bifr_model.config import PITCH_KEYS, default_config
+from bifr_model.fit import fit_thrust
+from bifr_model.geometry import blade_elements
+from bifr_model.kinematics import flapping_profile, flapping_state, periodic_derivatives
+from bifr_model.prediction import model_cycle, predict_cycle, uniform_phase
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _oracle():
+    path = ROOT / 'src' / 'bifr_model' / 'test' / 'test_aerodynamics.py'
+    spec = importlib.util.spec_from_file_location('bifr_model_oracle', path)
+    module = importlib.util.module_from_spec(spec)
+    assert spec.loader is not None
+    spec.loader.exec_module(module)
+    return module.oracle_thrust
+
+
+def _best(function, repeat: int = 7, number: int = 20) -> float:
+    return min(timeit.repeat(function, repeat=repeat, number=number)) / number
+
+
+def main() -> None:
+    print('bifr_model benchmark —', ' '.join(sys.argv))
+    print(f'python {platform.python_version()}, numpy {np.__version__}, '
+          f'{os.cpu_count()} cpus, OPENBLAS_CORETYPE={os.environ.get("OPENBLAS_CORETYPE", "")!r}')
+    print('reproduce: source tools/env.sh && python bench/bench_model.py\n')
+
+    config = default_config('B')
+    n, f = 256, config.bench.flapping_frequency
+    elements = blade_elements(config.robot, 50)
+    phase = uniform_phase(n)
+    theta = 2 * np.pi * phase
+    phi, rate, accel = flapping_state(flapping_profile(config.robot), theta, 2 * np.pi * f)
+    delta_v = 0.05 * np.sin(theta + 0.4)
+    _, dv_rate, _ = periodic_derivatives(delta_v, 1 / f)
+    args = (config.robot, config.aerodynamics, elements, config.bench.air_density, phi, rate,
+            accel, theta, 2 * np.pi * f)
+
+    def vectorised() -> np.ndarray:
+        return thrust_terms(*args).thrust(delta_v, dv_rate)
+
+    grid = np.random.default_rng(0).uniform(-1, 1, (50, n))
+    sin_pass = _best(lambda: np.sin(grid), number=200)
+    model_time = _best(vectorised)
+    oracle = _oracle()
+    start = time.perf_counter()
+    reference = oracle(config, elements, phi, rate, accel, theta, 2 * np.pi * f, delta_v, dv_rate)
+    oracle_time = time.perf_counter() - start
+    error = np.max(np.abs(vectorised() - reference)) / np.max(np.abs(reference))
+    measured = _best(lambda: predict_cycle(config, phase, phi, 1 / f, delta_v))
+    print('1. one cycle, Model B (four wings, interaction on), 50 elements x 256 samples')
+    print(f'   vectorised thrust history with dv: {model_time * 1e6:8.1f} us')
+    print(f'   loop oracle:                       {oracle_time * 1e3:8.1f} ms   '
+          f'speed-up {oracle_time / model_time:6.0f}x   (max rel. difference {error:.1e})')
+    print(f'   numpy.sin over (50, 256):          {sin_pass * 1e6:8.1f} us   '
+          f'cost {model_time / sin_pass:5.1f} sin passes (goal <= 25)')
+    print(f'   predict_cycle (C_T0 and C_Tv from sampled phi, dv; FFT derivatives): '
+          f'{measured * 1e6:.1f} us')
+
+    print('\n2. full fit on a 256-sample synthetic history (starts=4)')
+    for model in ('A', 'B'):
+        base = default_config(model)
+        rng = np.random.default_rng(11)
+        length = base.robot.wing_length
+        pitch = {k: base.aerodynamics.pitch[k] * 1.15 + rng.normal(scale=0.05) / length ** int(k[2])
+                 for k in PITCH_KEYS}
+        changes = dict(pitch=pitch, translational_coefficient=1.5, rotational_coefficient=2.2)
+        if model == 'B':
+            changes.update(fling_coefficient=2.8, peel_chord_fraction=0.6)
+        truth = base.replace(aerodynamics=dataclasses.replace(base.aerodynamics, **changes))
+        history = model_cycle(truth, n).thrust0
+        angle = flapping_profile(base.robot).evaluate(theta)[0]
+        start = time.perf_counter()
+        result = fit_thrust(base, phase, angle, history, 1 / f)
+        elapsed = time.perf_counter() - start
+        print(f'   Model {model}: {len(result.parameters)} parameters, {elapsed:5.2f} s, '
+              f'{result.evaluations} model evaluations, R² = {result.r_squared:.7f}, '
+              f'RMS {result.rms:.2e} N (goal < 3 s)')
+
+    print('\n3. memory of one evaluation (tracemalloc peak)')
+    for count, samples in ((50, 256), (100, 256), (50, 512)):
+        elements_k = blade_elements(config.robot, count)
+        grid_phase = uniform_phase(samples)
+        th = 2 * np.pi * grid_phase
+        state = flapping_state(flapping_profile(config.robot), th, 2 * np.pi * f)
+        dv = 0.05 * np.sin(th)
+        tracemalloc.start()
+        thrust_terms(config.robot, config.aerodynamics, elements_k, config.bench.air_density,
+                     *state, th, 2 * np.pi * f).thrust(dv, dv)
+        _, peak = tracemalloc.get_traced_memory()
+        tracemalloc.stop()
+        print(f'   {count:4d} elements x {samples} samples: peak {peak / 1e6:6.2f} MB '
+              f'= {peak / (count * samples):5.0f} bytes per element-sample')
+
+
+if __name__ == '__main__':
+    main()
