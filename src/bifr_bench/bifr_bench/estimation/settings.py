@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import numbers
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -15,18 +16,28 @@ ROBOT_MODELS = ('A', 'B')
 ThrustCoefficient = Callable[[float, float], float]
 
 
+def _is_real(value: object) -> bool:
+    return (isinstance(value, numbers.Real) and not isinstance(value, bool)
+            and math.isfinite(value))
+
+
 def _positive(name: str, value: float, unit: str) -> None:
-    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+    if not (_is_real(value) and value > 0):
         raise SettingsError(name, value, f'a finite number > 0 {unit}'.rstrip())
 
 
 def _non_negative(name: str, value: float, unit: str) -> None:
-    if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
+    if not (_is_real(value) and value >= 0):
         raise SettingsError(name, value, f'a finite number >= 0 {unit}'.rstrip())
 
 
+def _open_interval(name: str, value: float, low: float, high: float) -> None:
+    if not (_is_real(value) and low < value < high):
+        raise SettingsError(name, value, f'in ({low}, {high})')
+
+
 def _integer(name: str, value: int, low: int, high: int | None = None) -> None:
-    if (not isinstance(value, int) or isinstance(value, bool) or value < low
+    if (not isinstance(value, numbers.Integral) or isinstance(value, bool) or value < low
             or (high is not None and value > high)):
         allowed = f'an integer >= {low}' if high is None else f'an integer in [{low}, {high}]'
         raise SettingsError(name, value, allowed)
@@ -140,22 +151,18 @@ class EstimatorSettings:
                                 'an odd number of samples')
         _integer('phase_grid_size', self.phase_grid_size, 8)
         _integer('flapping_harmonics', self.flapping_harmonics, 1, 20)
-        if not 0 < self.hysteresis_fraction < 0.5:
-            raise SettingsError('hysteresis_fraction', self.hysteresis_fraction,
-                                'in (0, 0.5)')
+        _open_interval('hysteresis_fraction', self.hysteresis_fraction, 0.0, 0.5)
         _positive('min_hysteresis', self.min_hysteresis, 'rad')
         _positive('min_frequency', self.min_frequency, 'Hz')
         _positive('max_frequency', self.max_frequency, 'Hz')
         if not self.max_frequency > self.min_frequency:
             raise SettingsError('max_frequency', self.max_frequency,
                                 f'> min_frequency = {self.min_frequency} Hz')
-        if not 0 < self.max_period_deviation < 1:
-            raise SettingsError('max_period_deviation', self.max_period_deviation, 'in (0, 1)')
+        _open_interval('max_period_deviation', self.max_period_deviation, 0.0, 1.0)
         _integer('steady_cycles', self.steady_cycles, 2)
         _positive('steady_angle_tolerance', self.steady_angle_tolerance, 'rad')
         _positive('steady_frequency_tolerance', self.steady_frequency_tolerance, '')
-        if not (isinstance(self.load_cell_offset, (int, float))
-                and math.isfinite(self.load_cell_offset)):
+        if not _is_real(self.load_cell_offset):
             raise SettingsError('load_cell_offset', self.load_cell_offset, 'a finite number N')
         _non_negative('tare_duration', self.tare_duration, 's')
         for name in ('encoder_max_gap', 'load_cell_max_gap', 'marker_max_gap'):

@@ -79,6 +79,8 @@ class Run:
     rest: float
     ramp: float
     seed: int
+    step_time: float = np.inf      # s: the operating point changes here…
+    gamma_1: float = 0.0           # rad: …to this mean angle (oscillatory test)
     encoder: tuple[np.ndarray, np.ndarray] = field(init=False)
     load_cell: tuple[np.ndarray, np.ndarray] = field(init=False)
     markers: tuple[np.ndarray, np.ndarray, np.ndarray] = field(init=False)
@@ -130,7 +132,10 @@ class Run:
         """γ, rad (0 in the fixed test)."""
         if self.setup == 'fixed':
             return np.zeros_like(t)
-        return (self.gamma_0 * (1 - np.exp(-t / self.rise_time))
+        after = np.clip(t - self.step_time, 0, None)
+        step = np.where(t < self.step_time, 0.0,
+                        (self.gamma_1 - self.gamma_0) * (1 - np.exp(-after / self.rise_time)))
+        return (self.gamma_0 * (1 - np.exp(-t / self.rise_time)) + step
                 + self.vibration * np.sin(2 * self.theta(t) + 0.7))
 
     def delta_v(self, t: np.ndarray) -> np.ndarray:

@@ -106,3 +106,19 @@ def test_marker_angle_agrees_with_the_encoder_within_the_sensor_noise(result):
     assert diagnostics.pendulum_angle_disagreement_rms == pytest.approx(expected, rel=0.25)
     assert abs(diagnostics.pendulum_angle_disagreement_mean) < 3 * expected / np.sqrt(200)
     assert diagnostics.warnings == ()
+
+
+def test_a_new_operating_point_starts_a_new_mean():
+    # The motor is turned up at 6 s: the pendulum rises from 0.3 to 0.34 rad.
+    run = sig.Run('oscillatory', 12.0, 6.0, 0.3, 0.4, 5e-3, 0.0, 0.0, 0.0, 0.0, 3,
+                  step_time=6.0, gamma_1=0.34)
+    result = sig.collect(run_offline(sig.settings(), encoder=run.encoder, markers=run.markers))
+    assert result.diagnostics[-1].mean_resets == 1
+    before = [m for m in result.means if m.stamp < 6.0][-1]
+    final = result.means[-1]
+    assert before.thrust == pytest.approx(sig.true_mean_thrust(0.3), rel=0.01)
+    assert final.thrust == pytest.approx(sig.true_mean_thrust(0.34), rel=0.01)
+    # The new mean holds exactly the steady cycles of the new point; the transition is
+    # not steady.
+    assert final.cycle_count == sum(1 for c in result.cycles if c.steady and c.start_time > 6.0)
+    assert all(not c.steady for c in result.cycles if 6.0 < c.start_time < 6.0 + 4 * 0.4)

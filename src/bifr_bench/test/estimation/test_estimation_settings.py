@@ -12,7 +12,8 @@ from estimation_signals import settings
     ('setup', 'free'), ('robot_model', 'C'), ('rod_length', 0.0), ('robot_mass', -1.0),
     ('rod_mass', float('nan')), ('thrust_coefficient', 3.0), ('differentiator_window', 30),
     ('differentiator_window', 3), ('differentiator_window', 203), ('phase_grid_size', 4),
-    ('hysteresis_fraction', 0.5),
+    ('hysteresis_fraction', 0.5), ('hysteresis_fraction', 'a quarter'), ('rod_length', True),
+    ('load_cell_offset', float('inf')), ('max_period_deviation', 1.0),
     ('max_frequency', 0.5), ('steady_cycles', 1), ('steady_cycles', 2.5),
     ('encoder_max_gap', 1e-4), ('tare_duration', -1.0), ('staleness_timeout', 0.0),
 ])
