@@ -55,3 +55,24 @@ def test_thrust_profile_and_cycle_means(run, result):
         assert cycle.mean_thrust == pytest.approx(0.07, rel=0.01)
         np.testing.assert_array_equal(cycle.delta_v, 0.0)
         assert cycle.mean_pendulum_angle == 0.0
+
+
+def test_load_cell_stopping_for_two_seconds_and_restarting(run, result):
+    keep = (run.load_cell[0] < 4.0) | (run.load_cell[0] >= 6.0)
+    outputs = run_offline(sig.settings('fixed', tare_duration=0.8),
+                          load_cell=(run.load_cell[0][keep], run.load_cell[1][keep]),
+                          markers=run.markers, stroboscope=run.stroboscope)
+    faulty = sig.collect(outputs)
+    final = faulty.diagnostics[-1]
+    assert final.streams['load_cell'].gaps == 1 and final.streams['load_cell'].dropped == {}
+    assert any(d.streams['load_cell'].stale for d in faulty.diagnostics if 4.6 < d.time < 6.0)
+    incomplete = {c.index for c in faulty.cycles if np.isnan(c.mean_thrust)}
+    assert final.cycles_incomplete == len(incomplete) > 0
+    for cycle in faulty.cycles:
+        touched = cycle.end_time > 4.0 and cycle.start_time < 6.0
+        assert (cycle.index in incomplete) == touched and not (touched and cycle.steady)
+    reference = {c.index: c for c in result.cycles}
+    for cycle in (c for c in faulty.cycles if c.start_time > 6.0):
+        assert cycle.mean_thrust == reference[cycle.index].mean_thrust
+    assert faulty.means[-1].thrust == pytest.approx(0.07, rel=0.01)
+    assert final.mean_resets == 0

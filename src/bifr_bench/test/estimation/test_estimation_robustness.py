@@ -159,12 +159,12 @@ def test_encoder_stopping_for_two_seconds_and_restarting(run, clean):
     assert final.streams['encoder'].dropped == {}
     # Cycles the outage touched are reported incomplete and not steady; none other is.
     latency = 0.015
-    incomplete = [c for c in result.cycles if math.isnan(c.mean_pendulum_angle)
-                  or np.isnan(c.delta_v).any()]
+    incomplete = {c.index for c in result.cycles if math.isnan(c.mean_pendulum_angle)
+                  or np.isnan(c.delta_v).any()}
     assert incomplete and final.cycles_incomplete == len(incomplete)
     for cycle in result.cycles:
         touched = cycle.end_time > 4.0 - latency and cycle.start_time < 6.0 + latency
-        assert (cycle in incomplete) == touched
+        assert (cycle.index in incomplete) == touched
         if touched:
             assert not cycle.steady
     assert final.cycles_dropped == {}
