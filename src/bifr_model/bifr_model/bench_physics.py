@@ -33,14 +33,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
-from .aerodynamics import thrust_terms
+from .aerodynamics import ThrustTerms, thrust_terms
 from .config import BenchModelConfig
 from .cycles import fourier_shift
 from .errors import InputError
-from .geometry import blade_elements
-from .kinematics import SpinUp, flapping_profile, flapping_state
+from .geometry import BladeElements, blade_elements
+from .kinematics import FourierProfile, SpinUp, flapping_profile, flapping_state
 
 Array = NDArray[np.float64]
 SETUPS = ('fixed', 'oscillatory')
@@ -141,12 +141,8 @@ class Bench:
     def _precompute(self, block: int) -> _Block:
         first = block * self._block_steps
         half = np.arange(2 * first, 2 * (first + self._block_steps) + 1)
-        time = half * (0.5 * self.dt)
-        theta, omega, omega_rate = self.clock.evaluate(time)
-        phi, phi_rate, phi_accel = flapping_state(self._profile, theta, omega, omega_rate)
-        terms = thrust_terms(self.config.robot, self.config.aerodynamics, self._elements,
-                             self.config.bench.air_density, phi, phi_rate, phi_accel,
-                             theta, omega)
+        phi, phi_rate, terms = _terms_at(self.config, self._profile, self._elements,
+                                         self.clock, half * (0.5 * self.dt))
         return _Block(first, phi, phi_rate,
                       np.ascontiguousarray((terms.speed * terms.speed).T),
                       np.ascontiguousarray(terms.p.T), np.ascontiguousarray(terms.q.T),
@@ -202,19 +198,36 @@ class Bench:
         return BenchSamples(*out)
 
 
-def fixed_mount_thrust(config: BenchModelConfig, time: Array, frequency: float | None = None,
-                       spin_up_time: float | None = None) -> Array:
-    """Thrust history on the rigid mount (Δv = 0) at arbitrary times (s), vectorised."""
+def _terms_at(config: BenchModelConfig, profile: FourierProfile, elements: BladeElements,
+              clock: SpinUp, time: Array) -> tuple[Array, Array, ThrustTerms]:
+    theta, omega, omega_rate = clock.evaluate(time)
+    phi, phi_rate, phi_accel = flapping_state(profile, theta, omega, omega_rate)
+    terms = thrust_terms(config.robot, config.aerodynamics, elements,
+                         config.bench.air_density, phi, phi_rate, phi_accel, theta, omega)
+    return phi, phi_rate, terms
+
+
+def bench_thrust_terms(config: BenchModelConfig, time: ArrayLike,
+                       frequency: float | None = None, spin_up_time: float | None = None
+                       ) -> ThrustTerms:
+    """Thrust terms T = T_rest(t, Δv) + M_a(t)·Δv̇ at bench times t (s), all blade elements.
+
+    The kinematics are the configured, analytic ones with the motor spin-up; vectorised over
+    any number of instants (shape (n_t,)). ``.thrust(Δv, Δv̇)``, ``.rest(Δv)`` and
+    ``.added_mass`` give T, T_rest and M_a.
+    """
     f = config.bench.flapping_frequency if frequency is None else float(frequency)
     spin = config.bench.spin_up_time if spin_up_time is None else float(spin_up_time)
-    t = np.asarray(time, dtype=float)
-    theta, omega, omega_rate = SpinUp(f, spin).evaluate(t)
-    phi, phi_rate, phi_accel = flapping_state(flapping_profile(config.robot), theta, omega,
-                                              omega_rate)
-    terms = thrust_terms(config.robot, config.aerodynamics,
-                         blade_elements(config.robot, config.aerodynamics.blade_elements),
-                         config.bench.air_density, phi, phi_rate, phi_accel, theta, omega)
-    return terms.thrust()
+    t = np.atleast_1d(np.asarray(time, dtype=float))
+    elements = blade_elements(config.robot, config.aerodynamics.blade_elements)
+    return _terms_at(config, flapping_profile(config.robot), elements, SpinUp(f, spin), t)[2]
+
+
+def fixed_mount_thrust(config: BenchModelConfig, time: ArrayLike,
+                       frequency: float | None = None, spin_up_time: float | None = None
+                       ) -> Array:
+    """Thrust history on the rigid mount (Δv = 0) at times t (s), vectorised."""
+    return bench_thrust_terms(config, time, frequency, spin_up_time).thrust()
 
 
 @dataclass(frozen=True)

@@ -8,7 +8,8 @@ import functools
 import numpy as np
 import pytest
 
-from bifr_model.bench_physics import Bench, BenchSamples, fixed_mount_thrust, pendulum_cycle
+from bifr_model.bench_physics import (Bench, BenchSamples, bench_thrust_terms, fixed_mount_thrust,
+                                      pendulum_cycle)
 from bifr_model.config import BenchModelConfig, default_config
 from bifr_model.errors import InputError
 from bifr_model.normalization import thrust_scale
@@ -81,6 +82,18 @@ def test_halving_the_step_changes_mean_angle_and_vibration_little(model: str) ->
     coarse, fine = _steady_run(model, 167), _steady_run(model, 334)
     for quantity in (lambda s: s.pendulum_angle.mean(), lambda s: s.pendulum_angle.std()):
         assert quantity(fine) == pytest.approx(quantity(coarse), rel=5e-5)
+
+
+def test_instantaneous_terms_give_the_pendulum_thrust() -> None:
+    config = _config('B')
+    run = _steady_run('B', 167)
+    dt = 1.0 / (F * 167)
+    k = np.arange(10, 20)
+    terms = bench_thrust_terms(config, run.time[k], frequency=F)
+    accel = (run.pendulum_rate[k + 1] - run.pendulum_rate[k - 1]) / (2 * dt)
+    thrust = terms.rest(run.delta_v[k]) + terms.added_mass * config.bench.rod_length * accel
+    assert np.allclose(thrust, run.thrust[k], rtol=0, atol=1e-3 * np.abs(run.thrust).max())
+    assert np.all(terms.added_mass < 0)
 
 
 def test_robot_starts_at_rest_and_rises() -> None:
