@@ -16,7 +16,7 @@ from bifr_bench.estimation import Estimator, run_offline
 
 @pytest.fixture(scope='module')
 def run():
-    return sig.oscillatory_run(duration=10.0, seed=11)
+    return sig.oscillatory_run(duration=8.0, seed=11)
 
 
 def streams(run):
@@ -68,12 +68,12 @@ def test_clean_run_drops_nothing(clean):
 
 def test_nan_samples_are_dropped_and_counted(run, clean):
     encoder_t, encoder_g = run.encoder[0], run.encoder[1].copy()
-    encoder_g[[4000, 4500, 4501, 7000]] = np.nan
+    encoder_g[[3000, 4500, 4501, 6000]] = np.nan
     encoder_t = encoder_t.copy()
-    encoder_t[8000] = np.nan                       # a NaN stamp is a NaN sample too
+    encoder_t[6500] = np.nan                       # a NaN stamp is a NaN sample too
     times, positions, visible = (a.copy() for a in run.markers)
     positions[[900, 1300], 1] = np.nan             # marker 2 visible, position NaN
-    positions[1500, 3, 2] = np.inf
+    positions[1100, 3, 2] = np.inf
     strobe_t, strobe_f = run.stroboscope[0], run.stroboscope[1].copy()
     strobe_f[5] = np.nan
     result = estimate(encoder=(encoder_t, encoder_g), markers=(times, positions, visible),
@@ -85,7 +85,7 @@ def test_nan_samples_are_dropped_and_counted(run, clean):
     assert dropped(result, 'marker_pendulum_angle') == {'nan': 2}
     assert dropped(result, 'stroboscope') == {'nan': 1}
     assert result.diagnostics[-1].streams['encoder'].gaps == 0   # bridged, not a gap
-    assert_same_cycles_after(result, clean, after=8.1)
+    assert_same_cycles_after(result, clean, after=6.6)
     assert_final_mean_correct(result)
     # Single missing samples are interpolated: the cycles around them stay accurate.
     reference = by_index(clean.cycles)
