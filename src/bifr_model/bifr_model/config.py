@@ -227,11 +227,15 @@ def _float(section: str, data: Mapping[str, Any], key: str, allowed: _Range,
         if default is not None:
             return default
         raise ConfigError(f'{section}.{key} is missing (allowed range {allowed})')
-    value = data[key]
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ConfigError(f'{section}.{key} = {value!r} is not a number '
-                          f'(allowed range {allowed})')
-    value = float(value)
+    raw = data[key]
+    try:
+        # PyYAML reads exponent notation without a dot (9e-3) as a string: accept it.
+        if isinstance(raw, bool) or not isinstance(raw, (int, float, str)):
+            raise TypeError
+        value = float(raw)
+    except (TypeError, ValueError, OverflowError):
+        raise ConfigError(f'{section}.{key} = {raw!r} is not a number '
+                          f'(allowed range {allowed})') from None
     if not math.isfinite(value) or not allowed.contains(value):
         raise ConfigError(f'{section}.{key} = {value!r} is outside the allowed range {allowed}')
     return value

@@ -74,6 +74,8 @@ BAD = [
     ('A', 'robot', 'wing_length', 'long', "robot.wing_length = 'long' is not a number"),
     ('A', 'robot', 'wing_length', float('nan'), 'robot.wing_length = nan'),
     ('A', 'robot', 'wing_length', True, 'robot.wing_length = True is not a number'),
+    ('A', 'robot', 'wing_length', 10**400, 'robot.wing_length = 1000000'),
+    ('A', 'robot', 'wing_length', '1e9', 'robot.wing_length = 1000000000.0 is outside'),
     ('A', 'robot', 'wing_length', _DELETE, 'robot.wing_length is missing'),
     ('A', 'robot', 'wing_area', 1.0, 'robot.wing_area = 1.0 is outside the allowed range'),
     ('A', 'robot', 'wing_count', 4, 'robot.wing_count = 4 is not allowed for model A'),
@@ -114,6 +116,14 @@ def test_bad_value_gives_documented_error(model: str, section: str, key: str, va
     with pytest.raises(ConfigError) as info:
         config_from_dict(_with(model, section, key, value))
     assert message in str(info.value)
+
+
+def test_exponent_notation_without_a_dot_is_a_number(tmp_path: Path) -> None:
+    path = tmp_path / 'robot.yaml'
+    text = default_config_path('A').read_text().replace('wing_area: 0.0090', 'wing_area: 9e-3')
+    path.write_text(text)
+    assert yaml.safe_load(text)['robot']['wing_area'] == '9e-3'     # PyYAML's reading
+    assert load_config(path).robot.wing_area == 9e-3
 
 
 def test_error_names_allowed_range() -> None:
