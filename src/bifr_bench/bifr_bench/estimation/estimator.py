@@ -48,8 +48,17 @@ _TRIM_MARGIN = 0.1
 class Estimator:
     """Online estimator of the bench: one instance per experiment run.
 
+    Feed each stream in its stamp order (disorder is dropped and counted) with the
+    ``add_*`` methods; call ``poll`` regularly (it hands out the queued results and lets
+    old samples be forgotten) and ``finish`` at the end of a recording. Stamps are sample
+    times on one clock, s. Not thread-safe: call from one thread (an rclpy node's
+    single-threaded executor).
+
     Args:
         settings: validated settings (bench constants, methods, robustness limits).
+
+    Raises:
+        TypeError: ``settings`` is not an ``EstimatorSettings``.
     """
 
     def __init__(self, settings: EstimatorSettings):
