@@ -1,6 +1,7 @@
 """One code path: the live feeding order and ``run_offline`` give identical numbers."""
 
 import numpy as np
+import pytest
 
 import estimation_signals as sig
 from bifr_bench.estimation import Estimator, run_offline
@@ -96,3 +97,18 @@ def test_poll_timing_changes_no_number():
     for a, b in zip(often.means, rarely.means, strict=True):
         assert_identical(a, b)
     assert_identical(often.delta_v, rarely.delta_v)
+
+
+def test_run_offline_rejects_malformed_recordings_and_accepts_none():
+    t = np.arange(10) * 1e-3
+    with pytest.raises(ValueError, match='encoder'):
+        run_offline(sig.settings(), encoder=(t, np.zeros(9)))
+    with pytest.raises(ValueError, match='tuple of 2'):
+        run_offline(sig.settings(), encoder=(t,))
+    with pytest.raises(ValueError, match=r'\(n, 6, 3\)'):
+        run_offline(sig.settings(), markers=(t, np.zeros((10, 5, 3)), np.ones((10, 5), bool)))
+    with pytest.raises(ValueError, match='poll_period'):
+        run_offline(sig.settings(), poll_period=0.0)
+    (only,) = run_offline(sig.settings())
+    assert only.delta_v is None and only.cycles == () and only.mean_thrust == ()
+    assert 'encoder: no sample yet' in only.diagnostics.warnings
