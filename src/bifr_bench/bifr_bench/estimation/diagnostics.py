@@ -121,3 +121,40 @@ class DiagnosticsSnapshot:
     cycles_dropped: dict[str, int]
     mean_resets: int
     warnings: tuple[str, ...]
+
+    @property
+    def ok(self) -> bool:
+        """No warning (the node's DiagnosticStatus level OK, else WARN)."""
+        return not self.warnings
+
+    def key_values(self) -> dict[str, str]:
+        """Flat, ordered key → text pairs for a diagnostic_msgs/KeyValue list.
+
+        Keys are dotted (``encoder.dropped.nan``, ``cycles.steady``); floats are written
+        with six significant digits, counters as integers.
+        """
+        values: dict[str, str] = {}
+        for name, status in self.streams.items():
+            values[f'{name}.accepted'] = str(status.accepted)
+            for reason, count in sorted(status.dropped.items()):
+                values[f'{name}.dropped.{reason}'] = str(count)
+            values[f'{name}.gaps'] = str(status.gaps)
+            values[f'{name}.age'] = f'{status.age:.6g}'
+            values[f'{name}.stale'] = str(status.stale).lower()
+        for k, (occluded, invalid) in enumerate(zip(self.marker_occlusions,
+                                                    self.marker_invalid), start=1):
+            values[f'marker_{k}.occluded'] = str(occluded)
+            values[f'marker_{k}.invalid'] = str(invalid)
+        values['pendulum_angle.disagreement_rms'] = f'{self.pendulum_angle_disagreement_rms:.6g}'
+        values['pendulum_angle.disagreement_mean'] = \
+            f'{self.pendulum_angle_disagreement_mean:.6g}'
+        values['flapping_frequency.cycles'] = f'{self.cycle_frequency:.6g}'
+        values['flapping_frequency.stroboscope'] = f'{self.stroboscope_frequency:.6g}'
+        values['flapping_frequency.disagreement'] = f'{self.frequency_disagreement:.6g}'
+        values['cycles.completed'] = str(self.cycles_completed)
+        values['cycles.steady'] = str(self.cycles_steady)
+        values['cycles.incomplete'] = str(self.cycles_incomplete)
+        for reason, count in sorted(self.cycles_dropped.items()):
+            values[f'cycles.dropped.{reason}'] = str(count)
+        values['mean_resets'] = str(self.mean_resets)
+        return values

@@ -239,3 +239,17 @@ def test_garbage_is_counted_never_raised():
     assert diagnostics.marker_occlusions == (0, 0, 0, 0, 0, 1)
     assert diagnostics.streams['flapping_angle'].accepted == 1
     assert diagnostics.streams['flapping_angle'].dropped == {'occluded': 1}
+
+
+def test_diagnostics_flatten_for_the_node(run):
+    result = estimate(encoder=run.encoder, markers=run.markers)
+    final = result.diagnostics[-1]
+    values = final.key_values()
+    assert not final.ok                      # no stroboscope
+    assert values['encoder.accepted'] == str(run.encoder[0].size)
+    assert values['stroboscope.stale'] == 'true' and values['stroboscope.age'] == 'inf'
+    assert values['cycles.completed'] == str(final.cycles_completed)
+    assert values['marker_3.occluded'] == '0'
+    assert float(values['pendulum_angle.disagreement_rms']) == pytest.approx(
+        final.pendulum_angle_disagreement_rms, rel=1e-5)
+    assert all(isinstance(k, str) and isinstance(v, str) for k, v in values.items())
