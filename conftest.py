@@ -56,3 +56,15 @@ def log_dir(request: pytest.FixtureRequest) -> Path:
                                                   for c in name)
     path.mkdir(parents=True, exist_ok=True)
     return path
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """Run the real-time tests (marked ``slow``) one after another on a single worker.
+
+    Each starts a whole node graph at kilohertz rates; two at once on a 2-core machine would
+    starve each other and measure the machine instead of the bench. The other tests run
+    beside them on the other worker (``--dist loadgroup``).
+    """
+    for item in items:
+        if item.get_closest_marker('slow'):
+            item.add_marker(pytest.mark.xdist_group('realtime'))

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import math
+import time
 from pathlib import Path
 
 import numpy as np
@@ -12,14 +13,20 @@ from geometry_msgs.msg import WrenchStamped
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
-from bifr_bench.ros.time import to_seconds
+from bifr_bench.ros.time import to_nanoseconds, to_seconds
 from bifr_bench.testing import GraphProbe, ManagedProcess, node_command
-from bifr_model.config import default_config
+from bifr_bench.config import default_config_path
+from bifr_model.config import load_config
 from bifr_model.prediction import model_cycle
 from bifr_model.normalization import thrust_scale
 from bifr_msgs.msg import BenchState, MarkerFrame, StroboscopeFrequency
 
 pytestmark = pytest.mark.slow
+
+
+def _bench_config(model: str):
+    """The configuration the nodes run with (the installed per-robot file)."""
+    return load_config(default_config_path(model))
 
 
 def _truth_columns(messages: list[BenchState], name: str) -> tuple[np.ndarray, np.ndarray]:
@@ -55,14 +62,14 @@ def test_every_topic_at_its_rate_with_monotonic_stamps(log_dir: Path) -> None:
                 'stroboscope/frequency': (StroboscopeFrequency, 2.0),
                 'bench/state': (BenchState, 100.0)}
     with GraphProbe() as probe, _graph(log_dir, 'oscillatory', 'A', {'start_delay': 0.0}):
-        collectors = {topic: probe.subscribe('/' + topic, cls) for topic, (cls, _) in
-                      expected.items()}
+        collectors = {topic: probe.subscribe('/' + topic, cls, raw=True)
+                      for topic, (cls, _) in expected.items()}
         probe.spin_until(lambda: all(c.messages for c in collectors.values()), 30,
                          'a first message on every topic')
         probe.spin_for(6.0)
     for topic, (_, rate) in expected.items():
         collector = collectors[topic]
-        stamps = np.array([to_seconds(m.header.stamp) for m in collector.messages])
+        stamps = np.array([to_seconds(m.header.stamp) for m in collector.decoded()])
         assert np.all(np.diff(stamps) > 0), f'{topic}: stamps not increasing'
         received = np.array(collector.receive_times)
         window = (received >= received[0] + 1.0) & (received <= received[-1])
@@ -79,18 +86,20 @@ def test_every_topic_at_its_rate_with_monotonic_stamps(log_dir: Path) -> None:
 def test_fixed_test_mean_load_cell_force_after_tare(log_dir: Path) -> None:
     model, frequency = 'A', 6.0
     with GraphProbe() as probe, _graph(log_dir, 'fixed', model,
-                                       {'start_delay': 4.0, 'spin_up_time': 1.0},
+                                       {'autostart': False, 'spin_up_time': 1.0},
                                        sensors=('load_cell',)):
-        wrench = probe.subscribe('/load_cell/wrench', WrenchStamped)
+        wrench = probe.subscribe('/load_cell/wrench', WrenchStamped, raw=True)
         state = probe.subscribe('/bench/state', BenchState)
         tare = probe.node.create_client(Trigger, '/load_cell/tare')
-        probe.spin_until(lambda: len(wrench.messages) > 300 and tare.service_is_ready(), 30,
-                         'readings at rest and the tare service')
-        future = tare.call_async(Trigger.Request())
-        probe.spin_until(future.done, 10, 'the tare')
-        assert future.result().success, future.result().message
-        assert state.messages[-1].flapping_frequency == 0.0, 'the tare must happen at rest'
-        tared_after = to_seconds(wrench.messages[-1].header.stamp)
+        start_motor = probe.node.create_client(Trigger, '/bench_sim/start_motor')
+        probe.spin_until(lambda: len(wrench.messages) > 300 and tare.service_is_ready()
+                         and start_motor.service_is_ready(), 30,
+                         'readings at rest and the services')
+        for client in (tare, start_motor):
+            future = client.call_async(Trigger.Request())
+            probe.spin_until(future.done, 10, f'the call of {client.srv_name}')
+            assert future.result().success, future.result().message
+        tared_after = time.monotonic()
 
         def full_speed_since() -> float:
             full = [to_seconds(m.header.stamp) for m in state.messages
@@ -98,16 +107,104 @@ def test_fixed_test_mean_load_cell_force_after_tare(log_dir: Path) -> None:
             return full[-1] - full[0] if full else 0.0
 
         probe.spin_until(lambda: full_speed_since() > 5.0, 40, '5 s at full speed')
-    times = np.array([to_seconds(m.header.stamp) for m in wrench.messages])
-    force = np.array([m.wrench.force.x for m in wrench.messages])
+    readings = wrench.decoded()
+    times = np.array([to_seconds(m.header.stamp) for m in readings])
+    assert np.max(np.diff(times)) < 1.5e-3, 'no load-cell reading lost'
+    force = np.array([m.wrench.force.x for m in readings])
+    # Readings received after the tare's answer are tared.
+    tared = np.array(wrench.receive_times) > tared_after
     full_speed = min(to_seconds(m.header.stamp) for m in state.messages
                      if m.flapping_frequency >= frequency - 1e-9)
-    steady = _whole_cycles(times, full_speed + 0.5, frequency) & (times > tared_after)
+    steady = _whole_cycles(times, full_speed + 0.5, frequency) & tared
     assert np.count_nonzero(steady) > 4000
-    config = default_config(model)
+    config = _bench_config(model)
     cycle = model_cycle(config, frequency=frequency)
     expected = cycle.mean_ct0 * thrust_scale(config.robot, config.bench.air_density, frequency)
     assert np.mean(force[steady]) == pytest.approx(expected, rel=0.01)
+
+
+@pytest.mark.parametrize('model', ['A', 'B'])
+def test_oscillatory_moment_balance_and_periodic_vibration(log_dir: Path, model: str) -> None:
+    config = _bench_config(model)
+    frequency = config.bench.flapping_frequency
+    settle = 8.0    # s after the motor starts: 2 s spin-up, then the transient decays (≈1 s)
+    with GraphProbe() as probe, _graph(log_dir, 'oscillatory', model, {'start_delay': 0.0},
+                                       sensors=('pendulum', 'mocap')):
+        encoder = probe.subscribe('/pendulum/joint_states', JointState, raw=True)
+        markers = probe.subscribe('/mocap/markers', MarkerFrame, raw=True)
+        state = probe.subscribe('/bench/state', BenchState)
+        probe.spin_until(lambda: bool(state.messages), 30, 'the bench state')
+        epoch = _epoch(state.messages)
+        probe.spin_until(lambda: to_seconds(state.messages[-1].header.stamp)
+                         > epoch + settle + 3.2, 60, '3 s of steady vibration')
+    encoder_messages, marker_messages = encoder.decoded(), markers.decoded()
+    truth_t, thrust = _truth_columns(state.messages, 'thrust')
+    _, truth_gamma = _truth_columns(state.messages, 'pendulum_angle')
+    _, truth_phi = _truth_columns(state.messages, 'flapping_angle')
+    steady_truth = _whole_cycles(truth_t, epoch + settle, frequency)
+    times = np.array([to_seconds(m.header.stamp) for m in encoder_messages])
+    assert np.max(np.diff(times)) < 1.5e-3, 'no encoder sample lost'
+    gamma = np.array([m.position[0] for m in encoder_messages])
+    steady = _whole_cycles(times, epoch + settle, frequency)
+    weight = (config.robot.mass + config.bench.rod_mass / 2) * config.bench.gravity
+    mean_thrust = np.mean(thrust[steady_truth])
+    assert weight * np.mean(np.sin(gamma[steady])) == pytest.approx(mean_thrust, rel=0.01)
+    # Periodic at the flapping frequency: one period later, the same angle.
+    vibration = gamma[steady] - np.mean(gamma[steady])
+    assert np.ptp(vibration) > 20 * 2 * np.pi / 65536, 'the vibration is well above a count'
+    later = times[steady] + 1.0 / frequency
+    inside = later <= times[-1]
+    one_period_later = np.interp(later[inside], times, gamma) - np.mean(gamma[steady])
+    assert np.std(one_period_later - vibration[inside]) < 0.05 * np.std(vibration)
+
+    # Mocap geometry, in the tracker's frame.
+    positions = np.array([[[k.position.x, k.position.y, k.position.z] for k in m.markers]
+                          for m in marker_messages])
+    frame_t = np.array([to_seconds(m.header.stamp) for m in marker_messages])
+    rod = np.linalg.norm(positions[:, 1] - positions[:, 0], axis=1)
+    assert np.std(rod) < 3e-4 and np.mean(rod) == pytest.approx(0.25, abs=2e-4)
+    horizon = positions[:, 4:6]
+    assert np.max(np.std(horizon, axis=0)) < 2e-4
+    x = positions[:, 5] - positions[:, 4]
+    x /= np.linalg.norm(x, axis=1, keepdims=True)
+    d = positions[:, 1] - positions[:, 0]
+    d /= np.linalg.norm(d, axis=1, keepdims=True)
+    y = np.cross(x, d)
+    y /= np.linalg.norm(y, axis=1, keepdims=True)
+    e = positions[:, 3] - positions[:, 2]
+    e /= np.linalg.norm(e, axis=1, keepdims=True)
+    phi = np.arctan2(np.sum(e * -d, axis=1), np.sum(e * y, axis=1))
+    expected_phi = np.interp(frame_t, truth_t, truth_phi)
+    covered = (frame_t >= truth_t[0]) & (frame_t <= truth_t[-1])
+    # 0.1 mm noise on markers 70 mm apart: a few mrad.
+    assert np.sqrt(np.mean((phi - expected_phi)[covered] ** 2)) < 5e-3
+    assert covered.sum() > 500
+
+
+def _epoch(states: list[BenchState]) -> float:
+    """Stamp of the motor's start."""
+    return to_seconds(states[0].header.stamp) - states[0].motor_time
+
+
+def test_csv_source_replays_a_lab_file_with_its_timing(log_dir: Path) -> None:
+    from ament_index_python.packages import get_package_share_directory
+    from bifr_bench.sources.lab_files import read_encoder
+
+    path = Path(get_package_share_directory('bifr_bench')) / 'examples' / 'encoder.csv'
+    file_times, file_angles = read_encoder(path)
+    with GraphProbe() as probe:
+        encoder = probe.subscribe('/pendulum/joint_states', JointState)
+        with ManagedProcess(node_command('pendulum', {'source': 'csv', 'csv_file': path,
+                                                'wait_for_subscribers': 1}),
+                            log_dir / 'pendulum.log'):
+            probe.spin_until(lambda: len(encoder.messages) == len(file_times), 30,
+                             'every sample of the file')
+    stamps = np.array([to_nanoseconds(m.header.stamp) for m in encoder.messages])
+    np.testing.assert_allclose((stamps - stamps[0]) * 1e-9, file_times - file_times[0],
+                               atol=1e-9)
+    np.testing.assert_array_equal([m.position[0] for m in encoder.messages], file_angles)
+    received = np.array(encoder.receive_times)
+    assert received[-1] - received[0] == pytest.approx(file_times[-1] - file_times[0], rel=0.1)
 
 
 def test_bad_parameters_stop_the_node_with_a_named_error(log_dir: Path, tmp_path: Path) -> None:

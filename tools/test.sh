@@ -13,7 +13,7 @@ export ROS_LOG_DIR="$root/build/ros-log"
 export ROS_DOMAIN_ID="${ROS_DOMAIN_ID:-$(( ($$ % 200) + 1 ))}"
 cd "$root"
 set +e
-python -m pytest -n 2 "$@"
+python -m pytest -n 2 --dist loadgroup "$@"
 status=$?
 set -e
 if [ "$status" -eq 5 ]; then

@@ -141,12 +141,26 @@ def reliable_qos(depth: int = 1000) -> QoSProfile:
 
 @dataclass
 class Collector:
-    """Messages one probe subscription received, with the count of matched publishers."""
+    """Messages one probe subscription received, with the count of matched publishers.
+
+    A raw collector keeps the serialized bytes (cheap enough to keep up with kilohertz
+    topics); ``decoded()`` deserializes them afterwards.
+    """
 
     topic: str
+    message_class: type
+    raw: bool = False
     messages: list[Any] = field(default_factory=list)
     receive_times: list[float] = field(default_factory=list)
     matched: int = 0
+
+    def decoded(self) -> list[Any]:
+        """The messages, deserialized."""
+        if not self.raw:
+            return self.messages
+        from rclpy.serialization import deserialize_message
+
+        return [deserialize_message(data, self.message_class) for data in self.messages]
 
 
 class GraphProbe:
@@ -162,7 +176,7 @@ class GraphProbe:
     def subscribe(self, topic: str, message_class: type, qos: QoSProfile | None = None,
                   raw: bool = False) -> Collector:
         """Subscribe to ``topic`` and collect what arrives."""
-        collector = Collector(topic)
+        collector = Collector(topic, message_class, raw)
 
         def on_message(message: Any) -> None:
             collector.messages.append(message)

@@ -57,6 +57,7 @@ aerodynamics:
   interaction: false               # two wings: no clap-and-peel
   interaction_angle_deg: 0.0
   peel_chord_fraction: 0.0
+  fling_transition_deg: 0.0
   blade_elements: 50
 simulation:                     # bench_sim
   state_rate: 1000.0            # ground-truth samples [Hz]
@@ -71,8 +72,8 @@ sensors:
     filter_cutoff: 100.0            # analog low-pass before the DAQ [Hz]  ASSUMPTION
     noise: 0.002                    # [N] ASSUMPTION
     offset: 0.05                    # zero before tare [N] ASSUMPTION
-    drift: 1.0e-5                   # [N/s] ASSUMPTION
-    tare_window: 0.2                # [s]
+    drift: 2.0e-6                   # [N/s] ASSUMPTION
+    tare_window: 1.0                # [s]
   pendulum:
     rate: 1000.0                    # [Hz]
     counts_per_revolution: 65536    # 16-bit absolute encoder  ASSUMPTION

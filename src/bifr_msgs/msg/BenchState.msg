@@ -11,6 +11,7 @@ string setup                  # "fixed" | "oscillatory"
 string robot_model            # "A" (two wings) | "B" (four wings, clap-and-peel)
 float64 flapping_frequency    # f, Hz: the robot's current flapping frequency
 float64 sample_period         # s: time between consecutive samples
+float64 motor_time            # s: time since the motor started, at the first sample (< 0: at rest)
 
 float64[] flapping_angle      # phi, rad: flapping angle of the wing carrying markers 3 & 4
 float64[] flapping_rate       # d(phi)/dt, rad/s

@@ -15,6 +15,7 @@ import numpy as np
 from rclpy.duration import Duration
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
+from std_srvs.srv import Trigger
 
 from bifr_model.bench_physics import Bench
 from bifr_model.errors import BifrModelError
@@ -46,8 +47,10 @@ PARAMETERS = [
               maximum=10000),
     Parameter('steps_per_sample', 1, 'physics steps per ground-truth sample', minimum=1,
               maximum=1000),
-    Parameter('start_delay', 1.0, 'time at rest before the motor starts, s', minimum=0.0,
-              maximum=3600.0),
+    Parameter('start_delay', 1.0, 'time at rest before the motor starts by itself, s',
+              minimum=0.0, maximum=3600.0),
+    Parameter('autostart', True, 'start the motor after start_delay; false: rest until the '
+              'bench_sim/start_motor service is called'),
     Parameter('spin_up_time', 1.0, 'time the motor takes to reach the frequency, s (default: '
               'the config file\'s bench.spin_up_time)',
               minimum=0.0, maximum=600.0),
@@ -89,13 +92,16 @@ class BenchSimNode(Node):
         self.publisher = self.create_publisher(BenchState, 'bench/state', SENSOR_QOS)
         self.clock_publisher = (self.create_publisher(Clock, '/clock', 10)
                                 if s['time_scale'] != 1.0 else None)
-        self.epoch = self.get_clock().now().nanoseconds * 1e-9
+        self.epoch_ns = self.get_clock().now().nanoseconds
         self.start_wall = time.monotonic()
         self.samples_done = 0
         self.done = False
         self.step_seconds = 0.0
         batch_time = s['batch_size'] * self.sample_period
         self.timer = self.create_timer(batch_time / s['time_scale'], self._on_timer)
+        # Bench time at which the motor starts (None: waiting for the start_motor service).
+        self.motor_start: float | None = s['start_delay'] if s['autostart'] else None
+        self.create_service(Trigger, 'bench_sim/start_motor', self._on_start_motor)
         DiagnosticsPublisher(self, self._status)
         self.get_logger().info(
             f'{s["setup"]} test of Model {self.robot_model} at {s["frequency"]:g} Hz '
@@ -125,29 +131,43 @@ class BenchSimNode(Node):
         s = self.settings
         start = time.perf_counter()
         t0 = self._bench_time()
-        # Samples k of the batch are at t0 + k·period; the motor starts at start_delay.
-        resting = int(np.clip(np.ceil((s['start_delay'] - t0) / self.sample_period - 1e-9),
-                              0, count))
+        # Samples k of the batch are at t0 + k·period; the motor starts at motor_start.
+        resting = count if self.motor_start is None else int(np.clip(
+            np.ceil((self.motor_start - t0) / self.sample_period - 1e-9), 0, count))
         every = s['steps_per_sample']
         samples = self.bench.advance((count - resting) * every) if count > resting else None
         self.step_seconds += time.perf_counter() - start
         message = BenchState(setup=s['setup'], robot_model=self.robot_model,
                              sample_period=self.sample_period)
-        message.header.stamp = to_stamp(self.epoch + t0)
+        message.header.stamp = to_stamp(t0, self.epoch_ns)
         message.header.frame_id = 'bench'
+        message.motor_time = t0 - self.motor_start if self.motor_start is not None else -1.0
         for name, rest_value in self.rest.items():
             values = np.full(resting, rest_value)
             if samples is not None:
                 # advance() returns the state at the end of each step; keep every sample's.
                 values = np.concatenate((values, getattr(samples, name)[every - 1::every]))
             setattr(message, name, values.tolist())
-        motor_time = t0 + (count - 1) * self.sample_period - s['start_delay']
-        message.flapping_frequency = float(self.bench.clock.evaluate(max(motor_time, 0.0))[1]
+        motor_time = message.motor_time + (count - 1) * self.sample_period
+        message.flapping_frequency = float(self.bench.clock.evaluate(motor_time)[1]
                                            / (2 * np.pi)) if motor_time >= 0 else 0.0
         self.publisher.publish(message)
         self.samples_done += count
         if self.clock_publisher is not None:
-            self.clock_publisher.publish(Clock(clock=to_stamp(self.epoch + self._bench_time())))
+            clock = to_stamp(self._bench_time(), self.epoch_ns)
+            self.clock_publisher.publish(Clock(clock=clock))
+
+    def _on_start_motor(self, request: Trigger.Request,
+                        response: Trigger.Response) -> Trigger.Response:
+        if self.motor_start is not None:
+            response.success = False
+            response.message = f'the motor already started at bench time {self.motor_start:g} s'
+            return response
+        self.motor_start = self._bench_time()
+        response.success = True
+        response.message = f'motor started at bench time {self.motor_start:g} s'
+        self.get_logger().info(response.message)
+        return response
 
     def _status(self, period: float) -> Status:
         bench_time = self._bench_time()

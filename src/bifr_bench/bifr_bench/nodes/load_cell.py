@@ -18,7 +18,6 @@ from bifr_bench.ros.node_main import StartupError, run_node
 from bifr_bench.ros.parameters import Parameter
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.ros.sensor_node import SensorNode
-from bifr_bench.ros.time import to_stamp
 from bifr_bench.sensors.load_cell import LoadCellModel, LoadCellSettings, Tare
 from bifr_bench.sensors.sampling import TruthSampler
 from bifr_bench.sources.lab_files import read_load_cell
@@ -36,8 +35,8 @@ PARAMETERS = [
               minimum=0.0, maximum=10.0),
     Parameter('offset', 0.05, 'reading at zero load before tare, N', minimum=-100.0,
               maximum=100.0),
-    Parameter('drift', 1e-5, 'slow drift of the offset, N/s', minimum=-1.0, maximum=1.0),
-    Parameter('tare_window', 0.2, 'length of the average the tare takes, s', minimum=0.0,
+    Parameter('drift', 2e-6, 'slow drift of the offset, N/s', minimum=-1.0, maximum=1.0),
+    Parameter('tare_window', 1.0, 'length of the average the tare takes, s', minimum=0.0,
               maximum=60.0, exclusive_minimum=True),
     Parameter('frame_id', 'load_cell', 'frame of the wrench (x: the cell\'s axis)'),
 ]
@@ -68,7 +67,7 @@ class LoadCellNode(SensorNode):
         self.tare.add(readings)
         for stamp, force in zip(stamps, self.tare.apply(readings)):
             message = WrenchStamped()
-            message.header.stamp = to_stamp(float(stamp))
+            message.header.stamp = self.stamp(float(stamp))
             message.header.frame_id = self.settings['frame_id']
             message.wrench.force.x = float(force)
             self.publisher.publish(message)

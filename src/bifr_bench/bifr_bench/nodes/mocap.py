@@ -17,7 +17,6 @@ from bifr_bench.ros.node_main import StartupError, run_node
 from bifr_bench.ros.parameters import Parameter
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.ros.sensor_node import SensorNode
-from bifr_bench.ros.time import to_stamp
 from bifr_bench.sensors.mocap import MARKER_IDS, MocapModel, MocapSettings
 from bifr_bench.sensors.sampling import TruthSampler
 from bifr_bench.sources.lab_files import read_mocap
@@ -78,7 +77,7 @@ class MocapNode(SensorNode):
         self.occluded += np.count_nonzero(~visible, axis=0)
         for stamp, frame_positions, frame_visible in zip(stamps, positions, visible):
             message = MarkerFrame()
-            message.header.stamp = to_stamp(float(stamp))
+            message.header.stamp = self.stamp(float(stamp))
             message.header.frame_id = self.settings['frame_id']
             markers = []
             for marker_id, position, seen in zip(MARKER_IDS, frame_positions, frame_visible):

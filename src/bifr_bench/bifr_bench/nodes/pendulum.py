@@ -16,7 +16,6 @@ from bifr_bench.ros.node_main import run_node
 from bifr_bench.ros.parameters import Parameter
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.ros.sensor_node import SensorNode
-from bifr_bench.ros.time import to_stamp
 from bifr_bench.sensors.encoder import quantize_angle
 from bifr_bench.sensors.sampling import TruthSampler
 from bifr_bench.sources.lab_files import read_encoder
@@ -44,7 +43,7 @@ class PendulumNode(SensorNode):
         name = [self.settings['joint_name']]
         for stamp, angle in zip(stamps, angles):
             message = JointState(name=name, position=[float(angle)])
-            message.header.stamp = to_stamp(float(stamp))
+            message.header.stamp = self.stamp(float(stamp))
             self.publisher.publish(message)
         return len(stamps)
 

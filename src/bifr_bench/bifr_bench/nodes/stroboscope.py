@@ -12,7 +12,6 @@ from bifr_bench.ros.node_main import run_node
 from bifr_bench.ros.parameters import Parameter
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.ros.sensor_node import SensorNode
-from bifr_bench.ros.time import to_stamp
 from bifr_bench.sensors.sampling import TruthSampler
 from bifr_bench.sensors.stroboscope import read_frequency
 from bifr_bench.sources.lab_files import read_stroboscope
@@ -41,7 +40,7 @@ class StroboscopeNode(SensorNode):
         for stamp, frequency in zip(stamps, frequencies):
             message = StroboscopeFrequency(
                 frequency=read_frequency(float(frequency), resolution), resolution=resolution)
-            message.header.stamp = to_stamp(float(stamp))
+            message.header.stamp = self.stamp(float(stamp))
             self.publisher.publish(message)
         return len(stamps)
 

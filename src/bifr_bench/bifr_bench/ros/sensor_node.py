@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from builtin_interfaces.msg import Time
 from rclpy.node import Node
 
 from bifr_msgs.msg import BenchState
@@ -17,7 +18,7 @@ from bifr_bench.ros.diagnostics import OK, STALE, WARN, DiagnosticsPublisher, Ra
 from bifr_bench.ros.node_main import StartupError
 from bifr_bench.ros.parameters import Parameter, declare_parameters
 from bifr_bench.ros.qos import SENSOR_QOS
-from bifr_bench.ros.time import to_seconds
+from bifr_bench.ros.time import to_nanoseconds, to_stamp
 from bifr_bench.sources.errors import LabFileError
 
 SOURCES = ('sim', 'csv')
@@ -32,6 +33,8 @@ COMMON_PARAMETERS = [
               'robot_model); its sensors.<node> section gives this node\'s defaults'),
     Parameter('csv_file', '', 'lab export replayed when source is "csv"'),
     Parameter('seed', 0, 'seed of the sensor\'s noise', minimum=0),
+    Parameter('wait_for_subscribers', 0, 'with source "csv": start the replay once this many '
+              'subscribers are matched (0: at once)', minimum=0, maximum=1000),
 ]
 
 
@@ -56,6 +59,8 @@ class SensorNode(Node):
         self.published = RateCounter()
         self.invalid_samples = 0
         self.last_sample_time: float | None = None
+        # Samples are handled in float seconds since this integer-nanosecond origin.
+        self.origin_ns: int | None = None
         self.last_sample_wall: float | None = None
         self.configured_rate = float(self.settings.get('rate', 0.0))
         self.setup_sensor()
@@ -73,18 +78,23 @@ class SensorNode(Node):
             if len(times) > 1 and times[-1] > times[0]:
                 self.configured_rate = (len(times) - 1) / (times[-1] - times[0])
             self._replay_index = 0
-            self._replay_start_wall = time.monotonic()
-            self._replay_start_stamp = self.get_clock().now().nanoseconds * 1e-9
+            self._replay_start_wall: float | None = None
             self.create_timer(0.005, self._on_replay_timer)
         DiagnosticsPublisher(self, self._status)
 
     @abstractmethod
     def setup_sensor(self) -> None:
-        """Create the publishers and sensor models from ``self.settings``."""
+        """Create the sensor models and ``self.publisher`` from ``self.settings``."""
+
+    def stamp(self, seconds: float) -> Time:
+        """The stamp of a sample at ``seconds`` after the node's origin."""
+        assert self.origin_ns is not None
+        return to_stamp(seconds, self.origin_ns)
 
     @abstractmethod
     def publish_truth(self, times: np.ndarray, state: BenchState) -> int:
-        """Publish what the sensor measures of one ground-truth batch; return the count."""
+        """Publish what the sensor measures of one ground-truth batch (``times``: s since
+        the origin); return the count."""
 
     @abstractmethod
     def load_file(self, path: Path) -> np.ndarray:
@@ -92,23 +102,32 @@ class SensorNode(Node):
 
     @abstractmethod
     def publish_replayed(self, indices: range, stamps: np.ndarray) -> int:
-        """Publish file samples ``indices`` stamped ``stamps`` (s); return the count."""
+        """Publish file samples ``indices`` at ``stamps`` (s since the origin); return the
+        count."""
 
     def _on_truth(self, state: BenchState) -> None:
         count = len(state.flapping_angle)
         if count == 0:
             return
-        times = to_seconds(state.header.stamp) + np.arange(count) * state.sample_period
+        first_ns = to_nanoseconds(state.header.stamp)
+        if self.origin_ns is None:
+            self.origin_ns = first_ns
+        times = (first_ns - self.origin_ns) * 1e-9 + np.arange(count) * state.sample_period
         published = self.publish_truth(times, state)
         self._published(published, float(times[-1]))
 
     def _on_replay_timer(self) -> None:
+        if self._replay_start_wall is None:
+            if self.publisher.get_subscription_count() < self.settings['wait_for_subscribers']:
+                return
+            self._replay_start_wall = time.monotonic()
+            self.origin_ns = self.get_clock().now().nanoseconds
         elapsed = time.monotonic() - self._replay_start_wall
         times = self._replay_times
         end = int(np.searchsorted(times, times[0] + elapsed, side='right'))
         if end > self._replay_index:
             indices = range(self._replay_index, end)
-            stamps = self._replay_start_stamp + (times[self._replay_index:end] - times[0])
+            stamps = times[self._replay_index:end] - times[0]
             self._published(self.publish_replayed(indices, stamps), float(stamps[-1]))
             self._replay_index = end
 

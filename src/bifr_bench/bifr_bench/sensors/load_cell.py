@@ -41,7 +41,7 @@ class LoadCellSettings:
     filter_cutoff: float = 100.0
     noise: float = 2e-3
     offset: float = 0.05
-    drift: float = 1e-5
+    drift: float = 2e-6
 
     def __post_init__(self) -> None:
         for name in ('rate', 'mount_natural_frequency', 'mount_damping_ratio', 'filter_cutoff'):
