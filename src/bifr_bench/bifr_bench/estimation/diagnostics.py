@@ -102,6 +102,7 @@ class DiagnosticsSnapshot:
         cycles_incomplete: reported cycles a stream did not cover (not steady).
         cycles_dropped: reason → cycles not reported.
         mean_resets: times the running mean restarted (operating point changed).
+        buffered_samples: samples held in memory (bounded: a few seconds of data).
         warnings: human-readable problems, empty when all is well.
     """
 
@@ -120,6 +121,7 @@ class DiagnosticsSnapshot:
     cycles_incomplete: int
     cycles_dropped: dict[str, int]
     mean_resets: int
+    buffered_samples: int
     warnings: tuple[str, ...]
 
     @property
@@ -157,4 +159,5 @@ class DiagnosticsSnapshot:
         for reason, count in sorted(self.cycles_dropped.items()):
             values[f'cycles.dropped.{reason}'] = str(count)
         values['mean_resets'] = str(self.mean_resets)
+        values['buffered_samples'] = str(self.buffered_samples)
         return values

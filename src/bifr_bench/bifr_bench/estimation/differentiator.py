@@ -55,7 +55,7 @@ class SavitzkyGolayDifferentiator:
         self._rolled = np.stack([np.stack([np.roll(smooth, p), np.roll(rate, p)])
                                  for p in range(window)])
         self._ring = np.zeros(window)
-        self.output = SampleBuffer(channels=2)
+        self.output = SampleBuffer(channels=2, queued=True)
         self.restarts = 0
         self._anchor = 0.0
         self._next = 0

@@ -322,6 +322,7 @@ class Estimator:
             cycles_completed=self._cycles_completed, cycles_steady=self._cycles_steady,
             cycles_incomplete=self._cycles_incomplete,
             cycles_dropped=dict(self._cycles_dropped), mean_resets=self._mean_resets,
+            buffered_samples=sum(len(b) for b in self._buffers()) + len(self._comparisons),
             warnings=tuple(warnings))
 
     # ----------------------------------------------------------------- intake
@@ -545,7 +546,10 @@ class Estimator:
         # Never keep more than a longest cycle plus the wait for a lagging stream.
         floor = self._data_time - (2.0 / s.min_frequency + s.staleness_timeout)
         keep_from = max(needed, floor) - _TRIM_MARGIN
-        for buffer in (self._encoder, self._differentiator.output, self._load_cell,
-                       self._flapping):
-            buffer.trim(keep_from)
-        self._stroboscope.trim(keep_from - s.stroboscope_timeout)
+        for buffer in self._buffers():
+            buffer.trim(keep_from - (s.stroboscope_timeout if buffer is self._stroboscope
+                                     else 0.0))
+
+    def _buffers(self) -> tuple[SampleBuffer, ...]:
+        return (self._encoder, self._differentiator.output, self._load_cell, self._flapping,
+                self._stroboscope)

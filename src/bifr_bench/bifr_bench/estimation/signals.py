@@ -16,13 +16,16 @@ class SampleBuffer:
 
     Args:
         channels: number of values per sample.
+        queued: the buffer also queues its samples for a consumer (``take_new``), and
+            ``trim`` keeps the samples not yet taken.
     """
 
-    def __init__(self, channels: int = 1):
+    def __init__(self, channels: int = 1, *, queued: bool = False):
         if channels < 1:
             raise ValueError(f'channels must be >= 1, got {channels!r}')
         self.times: list[float] = []
         self.columns: list[list[float]] = [[] for _ in range(channels)]
+        self.queued = queued
         self._cursor = 0
 
     def __len__(self) -> int:
@@ -53,7 +56,9 @@ class SampleBuffer:
         return times, [np.array(column[first:last]) for column in self.columns]
 
     def take_new(self) -> tuple[np.ndarray, list[np.ndarray]]:
-        """The samples appended since the previous call (a consumer's cursor)."""
+        """The samples appended since the previous call (a queued buffer only)."""
+        if not self.queued:
+            raise RuntimeError('take_new needs a buffer created with queued=True')
         start, self._cursor = self._cursor, len(self.times)
         return (np.array(self.times[start:]),
                 [np.array(column[start:]) for column in self.columns])
@@ -61,15 +66,17 @@ class SampleBuffer:
     def trim(self, before: float) -> None:
         """Forget samples older than ``before``, keeping one as a neighbour.
 
-        Samples not yet taken by ``take_new`` are kept.
+        In a queued buffer, samples not yet taken by ``take_new`` are kept.
         """
-        drop = min(max(bisect.bisect_left(self.times, before) - 1, 0), self._cursor)
+        drop = max(bisect.bisect_left(self.times, before) - 1, 0)
+        if self.queued:
+            drop = min(drop, self._cursor)
         # Deleting a list prefix is O(n): do it in chunks, not per sample.
         if drop >= 256 or (drop and drop * 2 >= len(self.times)):
             del self.times[:drop]
             for column in self.columns:
                 del column[:drop]
-            self._cursor -= drop
+            self._cursor = max(self._cursor - drop, 0)
 
     def clear(self) -> None:
         """Forget every sample."""

@@ -62,3 +62,24 @@ def test_accumulator_applies_the_moment_balance_on_the_mean_angle():
     assert not accumulator.matches(6.5, 0.300)
     with pytest.raises(ValueError, match='no steady cycle'):
         MeanThrustAccumulator(s).estimate(math.nan)
+
+
+def test_sample_buffer_trims_what_is_no_longer_needed():
+    from bifr_bench.estimation.signals import SampleBuffer
+
+    plain, queued = SampleBuffer(), SampleBuffer(queued=True)
+    for k in range(1000):
+        plain.append(k * 1e-3, float(k))
+        queued.append(k * 1e-3, float(k))
+    plain.trim(0.9)
+    assert plain.times[0] == pytest.approx(0.899)   # one neighbour kept
+    queued.trim(0.9)
+    assert len(queued) == 1000                        # nothing taken yet: all kept
+    times, (values,) = queued.take_new()
+    assert times.size == 1000 and values[-1] == 999.0
+    queued.trim(0.9)
+    assert queued.times[0] == pytest.approx(0.899)
+    with pytest.raises(RuntimeError, match='queued'):
+        plain.take_new()
+    times, (values,) = plain.window(0.95, 0.96)
+    np.testing.assert_allclose(times, np.arange(949, 962) * 1e-3)
