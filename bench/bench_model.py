@@ -51,7 +51,8 @@ def _best(function, repeat: int = 7, number: int = 20) -> float:
 def main() -> None:
     print('bifr_model benchmark —', ' '.join(sys.argv))
     print(f'python {platform.python_version()}, numpy {np.__version__}, '
-          f'{os.cpu_count()} cpus, OPENBLAS_CORETYPE={os.environ.get("OPENBLAS_CORETYPE", "")!r}')
+          f'{os.cpu_count()} cpus, OPENBLAS_CORETYPE={os.environ.get("OPENBLAS_CORETYPE", "")!r}, '
+          f'load average {os.getloadavg()[0]:.2f}')
     print('reproduce: source tools/env.sh && python bench/bench_model.py\n')
 
     config = default_config('B')

@@ -3,8 +3,10 @@
 Run:  source tools/env.sh && python bench/bench_physics.py
 
 The bench_sim node advances the bench at 1 kHz (dt = 1 ms), in batches; this prints the
-cost per step for several batch sizes and both setups, as a fraction of real time, and the
-step convergence of the pendulum (mean angle γ₀ and vibration amplitude for dt, dt/2).
+cost per step for several batch sizes and both setups, as a fraction of real time (CPU
+time of the process, so that other load on the machine does not count; the wall time is
+printed next to it), and the step convergence of the pendulum (mean angle γ₀ and vibration
+amplitude for dt, dt/2, dt/4).
 """
 
 from __future__ import annotations
@@ -19,13 +21,20 @@ from bifr_model.bench_physics import Bench
 from bifr_model.config import default_config
 
 
-def _cost(model: str, setup: str, batch: int, seconds: float = 4.0, dt: float = 1e-3) -> float:
-    bench = Bench(default_config(model), setup, dt=dt)
-    steps = int(seconds / dt)
-    start = time.perf_counter()
-    for _ in range(steps // batch):
-        bench.advance(batch)
-    return (time.perf_counter() - start) / (steps // batch * batch)
+def _cost(model: str, setup: str, batch: int, steps: int = 2000, repeats: int = 5,
+          dt: float = 1e-3) -> tuple[float, float]:
+    """Best per-step cost over repeats: (CPU time, wall time), after a 3 s warm run."""
+    best_cpu = best_wall = float('inf')
+    for _ in range(repeats):
+        bench = Bench(default_config(model), setup, dt=dt)
+        bench.advance(3000)
+        cpu, wall = time.process_time(), time.perf_counter()
+        for _ in range(steps // batch):
+            bench.advance(batch)
+        count = steps // batch * batch
+        best_cpu = min(best_cpu, (time.process_time() - cpu) / count)
+        best_wall = min(best_wall, (time.perf_counter() - wall) / count)
+    return best_cpu, best_wall
 
 
 def _steady(model: str, steps_per_cycle: int) -> tuple[float, float]:
@@ -39,15 +48,26 @@ def _steady(model: str, steps_per_cycle: int) -> tuple[float, float]:
 
 def main() -> None:
     print('bifr_model bench physics —', ' '.join(sys.argv))
-    print(f'{os.cpu_count()} cpus, OPENBLAS_CORETYPE={os.environ.get("OPENBLAS_CORETYPE", "")!r}')
+    print(f'{os.cpu_count()} cpus, OPENBLAS_CORETYPE={os.environ.get("OPENBLAS_CORETYPE", "")!r}, '
+          f'load average {os.getloadavg()[0]:.2f}')
     print('reproduce: source tools/env.sh && python bench/bench_physics.py\n')
-    print('step cost at dt = 1 ms (50 blade elements, default configurations)')
+    print('step cost at dt = 1 ms (50 blade elements, default configurations; best of 5 runs '
+          'of 2000 steps; CPU time of this process, then wall time)')
     for model in ('A', 'B'):
         for setup in ('fixed', 'oscillatory'):
             for batch in (1, 10, 100):
-                cost = _cost(model, setup, batch)
-                print(f'  model {model} {setup:11s} advance({batch:3d}): {cost * 1e6:6.1f} us/step'
-                      f' = {cost / 1e-3:6.1%} of real time')
+                cpu, wall = _cost(model, setup, batch)
+                print(f'  model {model} {setup:11s} advance({batch:3d}): {cpu * 1e6:6.1f} us/step'
+                      f' = {cpu / 1e-3:5.1%} of real time   (wall {wall * 1e6:6.1f} us)')
+    bench = Bench(default_config('B'), 'oscillatory', dt=1e-3)
+    spikes = []
+    for block in range(8):
+        start = time.perf_counter()
+        bench._precompute(block)
+        spikes.append(time.perf_counter() - start)
+    print(f'  included above: the kinematics and thrust terms of the next 256 steps, '
+          f'precomputed in one go: {min(spikes) * 1e3:.1f} ms (median '
+          f'{np.median(spikes) * 1e3:.1f} ms) once every 256 steps')
     print('\nstep convergence of the pendulum (6 Hz, after 14 s)')
     for model in ('A', 'B'):
         rows = [(n, *_steady(model, n)) for n in (167, 334, 668)]

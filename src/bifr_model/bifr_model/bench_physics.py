@@ -30,6 +30,7 @@ result is bitwise the same however :meth:`Bench.advance` is called.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -73,15 +74,17 @@ class BenchSamples:
 
 @dataclass(frozen=True)
 class _Block:
+    """State-independent terms at the step and half-step times of ``steps`` steps."""
+
     first_step: int
-    phi: Array          # (2K+1,) at half steps
-    phi_rate: Array
-    speed_sq: Array     # (2K+1, n_r)
-    p: Array
-    q: Array
-    offset: Array       # (2K+1,)
-    slope: Array
-    added_mass: Array
+    phi: list[float]            # (2K+1) values at half steps
+    phi_rate: list[float]
+    speed_sq: Array             # (2K+1, n_r): w²
+    pq: Array                   # (2K+1, 2, n_r): P and Q
+    offset: list[float]         # A
+    slope: list[float]          # B
+    added_mass: list[float]     # M_a
+    rigid_thrust: list[float]   # T at Δv = Δv̇ = 0
 
 
 class Bench:
@@ -132,6 +135,7 @@ class Bench:
         self.step = 0
         self.angle = 0.0
         self.rate = 0.0
+        self._start_accel: float | None = None
 
     @property
     def time(self) -> float:
@@ -143,29 +147,28 @@ class Bench:
         half = np.arange(2 * first, 2 * (first + self._block_steps) + 1)
         phi, phi_rate, terms = _terms_at(self.config, self._profile, self._elements,
                                          self.clock, half * (0.5 * self.dt))
-        return _Block(first, phi, phi_rate,
+        return _Block(first, phi.tolist(), phi_rate.tolist(),
                       np.ascontiguousarray((terms.speed * terms.speed).T),
-                      np.ascontiguousarray(terms.p.T), np.ascontiguousarray(terms.q.T),
-                      terms.offset, terms.slope, terms.added_mass)
-
-    def _rest(self, block: _Block, j: int, delta_v: float) -> float:
-        speed = np.sqrt(delta_v * delta_v + block.speed_sq[j])
-        circulatory = float(speed @ (block.p[j] * delta_v + block.q[j]))
-        return circulatory + float(block.offset[j]) + float(block.slope[j]) * delta_v
+                      np.ascontiguousarray(np.stack([terms.p, terms.q]).transpose(2, 0, 1)),
+                      terms.offset.tolist(), terms.slope.tolist(), terms.added_mass.tolist(),
+                      terms.rest().tolist())
 
     def _accel(self, block: _Block, j: int, angle: float, rate: float) -> tuple[float, float]:
         """γ̈ and T_rest at half-step j of the block for the state (γ, γ̇)."""
         length = self._length
-        rest = self._rest(block, j, length * rate)
-        inertia = self._inertia - length * length * float(block.added_mass[j])
-        moment = length * rest - self._weight * length * np.sin(angle) - self._damping * rate
+        delta_v = length * rate
+        # Σ|v|(PΔv + Q) as one product of the (2, n_r) rows P, Q with |v| = √(Δv² + w²)
+        along, rest0 = (block.pq[j] @ np.sqrt(block.speed_sq[j] + delta_v * delta_v)).tolist()
+        rest = along * delta_v + rest0 + block.offset[j] + block.slope[j] * delta_v
+        inertia = self._inertia - length * length * block.added_mass[j]
+        moment = length * rest - self._weight * length * math.sin(angle) - self._damping * rate
         return moment / inertia, rest
 
     def advance(self, n_steps: int) -> BenchSamples:
         """Integrate ``n_steps`` steps and return the samples at the end of each step."""
         if isinstance(n_steps, bool) or not isinstance(n_steps, (int, np.integer)) or n_steps < 0:
             raise InputError(f'n_steps = {n_steps!r} must be a non-negative integer')
-        out = np.empty((8, int(n_steps)))
+        out = np.empty((int(n_steps), 8))
         h = self.dt
         oscillatory = self.setup == 'oscillatory'
         length, mass, gravity = self._length, self.config.robot.mass, self.config.bench.gravity
@@ -177,25 +180,28 @@ class Bench:
             j = 2 * (self.step - block.first_step)
             if oscillatory:
                 y0, v0 = self.angle, self.rate
-                a1, _ = self._accel(block, j, y0, v0)
-                a2, _ = self._accel(block, j + 1, y0 + 0.5 * h * v0, v0 + 0.5 * h * a1)
+                if self._start_accel is None:
+                    self._start_accel = self._accel(block, j, y0, v0)[0]
+                a1 = self._start_accel
                 v2 = v0 + 0.5 * h * a1
-                a3, _ = self._accel(block, j + 1, y0 + 0.5 * h * v2, v0 + 0.5 * h * a2)
+                a2, _ = self._accel(block, j + 1, y0 + 0.5 * h * v0, v2)
                 v3 = v0 + 0.5 * h * a2
-                a4, _ = self._accel(block, j + 2, y0 + h * v3, v0 + h * a3)
+                a3, _ = self._accel(block, j + 1, y0 + 0.5 * h * v2, v3)
                 v4 = v0 + h * a3
+                a4, _ = self._accel(block, j + 2, y0 + h * v3, v4)
                 self.angle = y0 + h / 6.0 * (v0 + 2.0 * v2 + 2.0 * v3 + v4)
                 self.rate = v0 + h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+                # γ̈ at the new state: the sample's Δv̇, and the first stage of the next step
                 accel, rest = self._accel(block, j + 2, self.angle, self.rate)
-                thrust = rest + float(block.added_mass[j + 2]) * length * accel
-                mount = thrust - mass * (length * accel + gravity * np.sin(self.angle))
+                self._start_accel = accel
+                thrust = rest + block.added_mass[j + 2] * length * accel
+                mount = thrust - mass * (length * accel + gravity * math.sin(self.angle))
             else:
-                thrust = self._rest(block, j + 2, 0.0)
-                mount = thrust
+                thrust = mount = block.rigid_thrust[j + 2]
             self.step += 1
-            out[:, k] = (self.step * h, block.phi[j + 2], block.phi_rate[j + 2], self.angle,
-                         self.rate, length * self.rate, thrust, mount)
-        return BenchSamples(*out)
+            out[k] = (self.step * h, block.phi[j + 2], block.phi_rate[j + 2], self.angle,
+                      self.rate, length * self.rate, thrust, mount)
+        return BenchSamples(*out.T.copy())
 
 
 def _terms_at(config: BenchModelConfig, profile: FourierProfile, elements: BladeElements,

@@ -1,0 +1,172 @@
+#!/usr/bin/env python3
+"""Recording throughput of `bifr bag record`, against a bare raw rclpy subscriber.
+
+    python bench/bench_bag.py [--duration S] [--rates R1,R2,...]
+
+For each rate of a rising ladder, a timer-paced publisher process (`bifr topic pub`) sends
+WrenchStamped messages on one topic for --duration seconds (reliable, keep last 1000), and a
+receiver counts what arrives: a bare subscriber (this script in `--bare` mode: a raw
+subscription that only counts, spun like the recorder) and `bifr bag record`, back to back at
+each rate. A rate is held when every published message arrived in one of --attempts tries. Prints each step, the highest rate each receiver holds
+and their ratio (the goal: >= 0.9). Run it on an otherwise idle machine; the figures depend on
+the CPU. Not a test: it asserts nothing.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+TOPIC, TYPE = '/bench/wrench', 'geometry_msgs/msg/WrenchStamped'
+VALUES = '{header: {frame_id: load_cell}, wrench: {force: {z: 0.012}}}'
+LADDER = (1000, 2000, 3000, 4000, 5000, 6000, 8000, 10000, 12000, 15000, 20000)
+
+
+def bare_subscriber() -> int:
+    """Count raw messages on TOPIC until SIGINT, then drain and print the count."""
+    import rclpy
+    from geometry_msgs.msg import WrenchStamped
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.node import Node
+    from rclpy.signals import SignalHandlerOptions
+
+    from bifr_bench.bag.qos import bench_qos
+
+    stop = {'now': False}
+    signal.signal(signal.SIGINT, lambda *_: stop.update(now=True))
+    rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
+    node = Node('bare_subscriber')
+    count = {'n': 0}
+
+    def on_message(data: bytes, info: dict[str, Any]) -> None:
+        count['n'] += 1
+
+    node.create_subscription(WrenchStamped, TOPIC, on_message, bench_qos(), raw=True)
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    print('ready', flush=True)
+    while not stop['now']:
+        executor.spin_once(timeout_sec=0.1)
+    quiet = 0
+    while quiet < 2:  # drain, as the recorder does
+        before = count['n']
+        executor.spin_once(timeout_sec=0.05)
+        quiet = quiet + 1 if count['n'] == before else 0
+    print(f'received {count["n"]}', flush=True)
+    node.destroy_node()
+    rclpy.try_shutdown()
+    return 0
+
+
+def _bifr() -> str:
+    from bifr_bench.testing import executable
+
+    return executable('bifr_bench', 'bifr')
+
+
+def _wait_for(process: subprocess.Popen[str], pattern: str, lines: list[str],
+              timeout: float) -> re.Match[str]:
+    deadline = time.monotonic() + timeout
+    assert process.stdout is not None
+    while time.monotonic() < deadline:
+        line = process.stdout.readline()
+        if not line:
+            raise RuntimeError(f'{process.args} ended before {pattern!r}:\n{"".join(lines)}')
+        lines.append(line)
+        if match := re.search(pattern, line):
+            return match
+    raise TimeoutError(f'{pattern!r} not seen within {timeout} s')
+
+
+def _step(receiver: str, rate: int, duration: float, scratch: Path) -> tuple[int, int]:
+    """One rate with one receiver: (published, received)."""
+    count = int(rate * duration)
+    if receiver == 'bare':
+        argv = [sys.executable, __file__, '--bare']
+        ready, done = r'^ready', r'^received (\d+)'
+    else:
+        bag = scratch / f'bag_{rate}_{time.monotonic_ns()}'
+        argv = [_bifr(), 'bag', 'record', '-o', str(bag), TOPIC]
+        ready, done = r"Recording to", r'Recorded (\d+) messages'
+    lines: list[str] = []
+    process = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                               start_new_session=True)
+    try:
+        _wait_for(process, ready, lines, timeout=30)
+        publish = subprocess.run(
+            [_bifr(), 'topic', 'pub', TOPIC, TYPE, VALUES, '--rate', str(rate), '--times',
+             str(count), '-w', '1'], capture_output=True, text=True, timeout=duration * 5 + 60)
+        published = int(re.search(r'published (\d+)', publish.stdout).group(1))  # type: ignore
+        os.killpg(process.pid, signal.SIGINT)
+        received = int(_wait_for(process, done, lines, timeout=60).group(1))
+        process.wait(timeout=30)
+    finally:
+        if process.poll() is None:
+            os.killpg(process.pid, signal.SIGKILL)
+            process.wait()
+        if receiver != 'bare':
+            shutil.rmtree(bag, ignore_errors=True)
+    return published, received
+
+
+def main(args: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument('--bare', action='store_true', help=argparse.SUPPRESS)
+    parser.add_argument('--duration', type=float, default=10.0,
+                        help='s of publishing per step (default: 10)')
+    parser.add_argument('--attempts', type=int, default=2,
+                        help='tries per rate and receiver; one lossless try holds it (the '
+                             'machine may be shared) (default: 2)')
+    parser.add_argument('--rates', default=','.join(map(str, LADDER)),
+                        help='the ladder of rates, Hz, comma-separated')
+    parsed = parser.parse_args(args)
+    if parsed.bare:
+        return bare_subscriber()
+    os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    os.environ.setdefault('ROS_DOMAIN_ID', str(os.getpid() % 200 + 1))
+    rates = [int(r) for r in parsed.rates.split(',')]
+    held = {'bare': 0, 'record': 0}
+    climbing = {'bare': True, 'record': True}
+    scratch = Path(tempfile.mkdtemp(prefix='bifr-bench-bag-'))
+    try:
+        for rate in rates:
+            for receiver in ('bare', 'record'):  # back to back: the same machine load
+                if not climbing[receiver]:
+                    continue
+                for attempt in range(1, parsed.attempts + 1):
+                    start = time.monotonic()
+                    published, received = _step(receiver, rate, parsed.duration, scratch)
+                    elapsed = time.monotonic() - start
+                    lossless = received == published
+                    print(f'{receiver:>6} {rate:>6} Hz (attempt {attempt}): published '
+                          f'{published}, received {received} ({elapsed:.1f} s)'
+                          f'{"" if lossless else "  LOSS"}', flush=True)
+                    if lossless:
+                        held[receiver] = rate
+                        break
+                else:
+                    climbing[receiver] = False
+            if not any(climbing.values()):
+                break
+    finally:
+        shutil.rmtree(scratch, ignore_errors=True)
+    ceiling = ' (the top of the ladder: raise --rates)' if held['bare'] == rates[-1] else ''
+    print(f'bare raw subscriber holds {held["bare"]} msg/s{ceiling}')
+    print(f'bifr bag record holds     {held["record"]} msg/s')
+    if held['bare']:
+        print(f'ratio: {held["record"] / held["bare"]:.2f} (goal >= 0.9)')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,105 @@
+"""Benchmark of the virtual bench's node graph at the default sensor rates.
+
+Starts bench_sim and the four sensor nodes (plus the estimator and model with --all) as
+separate processes, subscribes to every topic from this independent process (raw, as a
+recorder does), and reports per topic the samples published (the sensors' sample grid
+between the first and last stamp received) vs received, the CPU each node used, and the
+physics step cost as a fraction of real time.
+
+    tools/setup.sh && source tools/env.sh && python bench/bench_graph.py [--seconds 60] [--all]
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+import psutil
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import WrenchStamped
+from sensor_msgs.msg import JointState
+
+from bifr_bench.ros.time import to_nanoseconds
+from bifr_bench.testing import GraphProbe, ManagedProcess, node_command
+from bifr_msgs.msg import BenchState, MarkerFrame, StroboscopeFrequency
+
+TOPICS = {  # topic: (type, sample period in ns)
+    '/bench/state': (BenchState, 10_000_000),
+    '/load_cell/wrench': (WrenchStamped, 1_000_000),
+    '/pendulum/joint_states': (JointState, 1_000_000),
+    '/mocap/markers': (MarkerFrame, 5_000_000),
+    '/stroboscope/frequency': (StroboscopeFrequency, 500_000_000),
+}
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument('--seconds', type=float, default=60.0)
+    parser.add_argument('--setup', default='oscillatory', choices=('fixed', 'oscillatory'))
+    parser.add_argument('--model', default='A', choices=('A', 'B'))
+    parser.add_argument('--all', action='store_true', help='also run estimator and model')
+    args = parser.parse_args()
+    os.environ.setdefault('ROS_DOMAIN_ID', str(150 + os.getpid() % 50))
+    os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    nodes = ['load_cell', 'pendulum', 'mocap', 'stroboscope']
+    if args.all:
+        nodes += ['estimator', 'model']
+    logs = Path(tempfile.mkdtemp(prefix='bifr-bench-graph-'))
+    with contextlib.ExitStack() as stack, GraphProbe('bench_probe') as probe:
+        collectors = {topic: probe.subscribe(topic, cls, raw=True)
+                      for topic, (cls, _) in TOPICS.items()}
+        diagnostics = probe.subscribe('/diagnostics', DiagnosticArray)
+        processes = {}
+        for name in nodes:
+            params = {'robot_model': args.model}
+            if name == 'estimator':
+                params['setup'] = args.setup
+            processes[name] = stack.enter_context(ManagedProcess(
+                node_command(name, params), logs / f'{name}.log'))
+        processes['bench_sim'] = stack.enter_context(ManagedProcess(
+            node_command('bench_sim', {'setup': args.setup, 'robot_model': args.model,
+                                       'start_delay': 0.0}), logs / 'bench_sim.log'))
+        probe.spin_until(lambda: all(c.messages for c in collectors.values()), 60,
+                         'every topic')
+        cpu = {name: psutil.Process(p.pid) for name, p in processes.items()}
+        start_cpu = {name: sum(p.cpu_times()[:2]) for name, p in cpu.items()}
+        first = {topic: len(c.messages) for topic, c in collectors.items()}
+        start = time.monotonic()
+        print(f'running {args.setup} test of Model {args.model} for {args.seconds:g} s ...',
+              flush=True)
+        probe.spin_for(args.seconds)
+        elapsed = time.monotonic() - start
+        used = {name: (sum(p.cpu_times()[:2]) - start_cpu[name]) / elapsed
+                for name, p in cpu.items()}
+    print(f'\n{"topic":26} {"published":>10} {"received":>10} {"lost":>6}')
+    total_lost = 0
+    for topic, collector in collectors.items():
+        stamps = np.array([to_nanoseconds(m.header.stamp)
+                           for m in collector.decoded()[first[topic]:]])
+        period = TOPICS[topic][1]
+        published = int(round((stamps[-1] - stamps[0]) / period)) + 1
+        received = len(np.unique(stamps))
+        total_lost += published - received
+        print(f'{topic:26} {published:10d} {received:10d} {published - received:6d}')
+    print(f'\n{"node":14} {"CPU (% of one core)":>20}')
+    for name, fraction in used.items():
+        print(f'{name:14} {100 * fraction:20.1f}')
+    print(f'{"whole graph":14} {100 * sum(used.values()):20.1f}')
+    costs = [float(v.value) for m in diagnostics.messages for s in m.status for v in s.values
+             if v.key == 'physics_cost_fraction_of_real_time']
+    if costs:
+        print(f'\nphysics step cost: {100 * costs[-1]:.2f}% of real time '
+              '(bench_sim diagnostics)')
+    print(f'\nlost samples in all: {total_lost}; logs in {logs}')
+    return 0 if total_lost == 0 else 1
+
+
+if __name__ == '__main__':
+    sys.exit(main())
