@@ -133,7 +133,7 @@ class ManagedProcess:
         self.stop()
 
 
-def reliable_qos(depth: int = 1000) -> QoSProfile:
+def reliable_qos(depth: int = 5000) -> QoSProfile:
     """Reliable, volatile, keep-last QoS deep enough that a test loses nothing."""
     return QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
                       depth=depth, durability=DurabilityPolicy.VOLATILE)

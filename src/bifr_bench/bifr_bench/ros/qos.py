@@ -3,12 +3,13 @@
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 # Reliable with a deep history: on localhost a reliable writer retransmits what a reader
-# missed, and 1000 samples (1 s at the sensors' top rate) absorb a reader's stall, so a
-# recorder or the estimator loses nothing. Volatile: late joiners want live data, not a
-# replay of old samples.
+# missed, and 5000 samples (5 s at the sensors' top rate of 1 kHz) absorb a reader's stall —
+# a recorder flushing to disk, a busy estimator, a loaded machine — so nothing is lost
+# (1000 was measured to lose samples under load). Keep-last, not keep-all: a stalled reader
+# must never block a sensor driver. Volatile: late joiners want live data, not old samples.
 SENSOR_QOS = QoSProfile(
     reliability=ReliabilityPolicy.RELIABLE,
     history=HistoryPolicy.KEEP_LAST,
-    depth=1000,
+    depth=5000,
     durability=DurabilityPolicy.VOLATILE,
 )
