@@ -253,3 +253,42 @@ def test_diagnostics_flatten_for_the_node(run):
     assert float(values['pendulum_angle.disagreement_rms']) == pytest.approx(
         final.pendulum_angle_disagreement_rms, rel=1e-5)
     assert all(isinstance(k, str) and isinstance(v, str) for k, v in values.items())
+
+
+@pytest.mark.parametrize('seed', [1, 2])
+def test_random_faults_everywhere_never_raise_and_every_sample_is_accounted_for(seed):
+    rng = np.random.default_rng(seed)
+    run = sig.oscillatory_run(duration=5.0, seed=seed)
+
+    def mangle(series, rate):
+        """Random NaN values, duplicates and swaps, in the recorded order."""
+        arrays = [a.copy() for a in series]
+        n = arrays[0].size
+        nan = rng.random(n) < rate
+        arrays[1][nan] = np.nan
+        order = np.arange(n)
+        for k in np.flatnonzero(rng.random(n - 1) < rate):
+            order[[k, k + 1]] = order[[k + 1, k]]
+        order = np.repeat(order, 1 + (rng.random(n) < rate))   # duplicates, in place
+        return tuple(a[order] for a in arrays)
+
+    encoder = mangle(run.encoder, 0.01)
+    load_cell = mangle(run.load_cell, 0.01)
+    times, positions, visible = mangle(run.markers, 0.01)
+    visible &= rng.random(visible.shape) > 0.02
+    positions[~visible] = np.nan
+    outputs = run_offline(sig.settings(), encoder=encoder, load_cell=load_cell,
+                          markers=(times, positions, visible),
+                          stroboscope=mangle(run.stroboscope, 0.1))
+    final = outputs[-1].diagnostics
+    fed = {'encoder': encoder[0].size, 'load_cell': load_cell[0].size,
+           'markers': times.size, 'stroboscope': None}
+    for name, count in fed.items():
+        status = final.streams[name]
+        if count is not None:
+            assert status.accepted + status.dropped_total == count, name
+    frames = final.streams['markers'].accepted
+    for name in ('flapping_angle', 'marker_pendulum_angle'):
+        status = final.streams[name]
+        assert status.accepted + status.dropped_total == frames, name
+    assert final.cycles_completed > 0
