@@ -291,4 +291,5 @@ def test_random_faults_everywhere_never_raise_and_every_sample_is_accounted_for(
     for name in ('flapping_angle', 'marker_pendulum_angle'):
         status = final.streams[name]
         assert status.accepted + status.dropped_total == frames, name
-    assert final.cycles_completed > 0
+    means = [m for o in outputs for m in o.mean_thrust]
+    assert means and means[-1].thrust == pytest.approx(sig.true_mean_thrust(0.3), rel=0.005)
