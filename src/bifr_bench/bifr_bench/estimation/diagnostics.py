@@ -46,6 +46,7 @@ class StreamCounters:
     dropped: Counter[str] = field(default_factory=Counter)
     gaps: int = 0
     last_stamp: float = -math.inf
+    backward_run: int = 0   # out-of-order samples since the last accepted one
 
     def drop(self, reason: DropReason) -> None:
         """Count one dropped sample."""
@@ -64,6 +65,9 @@ class StreamStatus:
         age: s, snapshot time minus last_stamp (inf: none yet).
         stale: age exceeds the stream's timeout.
         required: the setup needs this stream (a stale required stream is a warning).
+        backward_run: out-of-order samples in a row since the last accepted one; a long
+            run means the stream's clock went back (a restarted simulation or a looped
+            recording): the estimator must then be restarted.
     """
 
     accepted: int
@@ -73,6 +77,7 @@ class StreamStatus:
     age: float
     stale: bool
     required: bool
+    backward_run: int
 
     @property
     def dropped_total(self) -> int:

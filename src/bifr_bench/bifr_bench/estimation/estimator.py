@@ -43,6 +43,8 @@ _STANDARD_IDS = np.arange(1, _MARKER_COUNT + 1)
 _PERIOD_MEMORY = 5
 # Samples kept before the oldest needed time, s: neighbours for interpolation.
 _TRIM_MARGIN = 0.1
+# Out-of-order samples in a row that mean a clock reset rather than a disordered sample.
+_CLOCK_JUMP_SAMPLES = 20
 
 
 class Estimator:
@@ -296,9 +298,14 @@ class Estimator:
             required = name in self._required
             status = StreamStatus(accepted=counters.accepted, dropped=dict(counters.dropped),
                                   gaps=counters.gaps, last_stamp=counters.last_stamp,
-                                  age=age, stale=age > timeout, required=required)
+                                  age=age, stale=age > timeout, required=required,
+                                  backward_run=counters.backward_run)
             streams[name] = status
-            if status.stale and (required or name == 'stroboscope'):
+            if counters.backward_run >= _CLOCK_JUMP_SAMPLES:
+                warnings.append(f'{name}: {counters.backward_run} stamps in a row older than '
+                                f'{counters.last_stamp:.3f} s: its clock went back; restart '
+                                'the estimator')
+            elif status.stale and (required or name == 'stroboscope'):
                 warnings.append(f'{name}: no sample yet' if not counters.accepted
                                 else f'{name}: stale, last sample {age:.3f} s old')
         differences = np.array(self._disagreements)
@@ -338,6 +345,7 @@ class Estimator:
             return False
         if stamp < counters.last_stamp:
             counters.drop(DropReason.OUT_OF_ORDER)
+            counters.backward_run += 1
             return False
         if not valid_value:
             counters.drop(DropReason.NAN)
@@ -351,6 +359,7 @@ class Estimator:
             counters.gaps += 1
         counters.accepted += 1
         counters.last_stamp = stamp
+        counters.backward_run = 0
         if stamp > self._data_time and stream != 'stroboscope':
             self._data_time = stamp
 

@@ -293,3 +293,13 @@ def test_random_faults_everywhere_never_raise_and_every_sample_is_accounted_for(
         assert status.accepted + status.dropped_total == frames, name
     means = [m for o in outputs for m in o.mean_thrust]
     assert means and means[-1].thrust == pytest.approx(sig.true_mean_thrust(0.3), rel=0.005)
+
+
+def test_a_clock_that_goes_back_is_reported_not_followed(run):
+    t, g = run.encoder
+    restarted = (np.concatenate([t[:3000], t[:1000]]), np.concatenate([g[:3000], g[:1000]]))
+    final = estimate(encoder=restarted, markers=tuple(a[:600] for a in run.markers)) \
+        .diagnostics[-1]
+    assert final.streams['encoder'].dropped == {'out_of_order': 1000}
+    assert final.streams['encoder'].backward_run == 1000
+    assert any('clock went back' in w for w in final.warnings)
