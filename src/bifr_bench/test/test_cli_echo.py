@@ -74,9 +74,11 @@ def _until(command: tuple[str, ...], expected: str, timeout: float = 30) -> str:
     deadline = time.monotonic() + timeout
     while True:
         result = bifr(*command)
-        assert result.returncode == 0, result.stderr
-        if expected in result.stdout or time.monotonic() > deadline:
+        if expected in result.stdout:
+            assert result.returncode == 0, result.stderr
             return result.stdout
+        assert time.monotonic() < deadline, f'{expected!r} not seen: {result}'
+
 
 
 def test_topic_list_info_and_hz(log_dir: Path) -> None:

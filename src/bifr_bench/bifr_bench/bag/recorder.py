@@ -23,6 +23,11 @@ from bifr_bench.bag.writer import BagWriter
 from bifr_bench.ros.messages import MessageTypeError, get_message_class
 
 
+# Messages a subscription callback takes beyond the one it was called with, at most: a bound
+# that keeps the other topics and the timers served during a burst.
+_MAX_TAKES_PER_CALLBACK = 200
+
+
 @dataclass(frozen=True)
 class TopicSelection:
     """Which topics a recording takes.
@@ -105,18 +110,30 @@ class Recorder:
             self._skip(topic, str(error))
             return
         write = self.writer.write
+        taken: list[Subscription] = []
 
         def on_message(data: bytes, info: dict[str, Any]) -> None:
             if self.error is not None:
                 return
-            timestamp = info.get('received_timestamp') or time.time_ns()
             try:
-                write(connection, timestamp, data)
+                write(connection, info.get('received_timestamp') or time.time_ns(), data)
+                # Take what else is waiting in the same callback: one executor round per
+                # burst instead of per message, which is most of a message's cost in rclpy.
+                handle = taken[0].handle
+                for _ in range(_MAX_TAKES_PER_CALLBACK):
+                    with handle:
+                        more = handle.take_message(message_class, True)
+                    if more is None:
+                        break
+                    write(connection, more[1].get('received_timestamp') or time.time_ns(),
+                          more[0])
             except BagError as error:
                 self._fail(error)
 
-        self._subscriptions[topic] = self.node.create_subscription(
+        subscription = self.node.create_subscription(
             message_class, topic, on_message, subscription_qos(offered), raw=True)
+        taken.append(subscription)
+        self._subscriptions[topic] = subscription
         self._logger.info(f"Subscribed to topic '{topic}' ({type_name})")
 
     def flush(self) -> None:

@@ -102,13 +102,13 @@ def run_record(args: argparse.Namespace) -> int:
     selection = TopicSelection(topics=tuple(_absolute(t) for t in args.topics),
                                all_topics=args.all, include_hidden=args.include_hidden_topics)
     path: Path = args.output or default_bag_name()
-    with StopRequest() as stop:
+    with StopRequest(interruptible=False) as stop:
         try:
             writer = BagWriter(path, args.storage, bench_typestore())
         except BagError as error:
             raise CliError(str(error)) from error
         rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
-        node = Node('bifr_bag_record')
+        node = Node('bifr_bag_record', start_parameter_services=False)
         executor = SingleThreadedExecutor()
         executor.add_node(node)
         failure: BagError | None = None

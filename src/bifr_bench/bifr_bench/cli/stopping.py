@@ -2,7 +2,8 @@
 
 A recorder has to close its bag and a launcher has to end its children when the user presses
 Ctrl-C or a supervisor sends SIGTERM; both signals then only set an event that the verb's
-loop watches. A second signal of either kind while stopping raises ``KeyboardInterrupt``.
+loop watches. A second signal while stopping raises ``KeyboardInterrupt`` (to hurry a
+launcher's shutdown), unless the verb must not be interrupted (a recorder closing its bag).
 """
 
 from __future__ import annotations
@@ -16,12 +17,17 @@ from typing import Any
 class StopRequest:
     """Context manager: while active, SIGINT/SIGTERM set ``event`` instead of killing.
 
+    Args:
+        interruptible: whether a second signal raises ``KeyboardInterrupt``; if not, it is
+            ignored.
+
     Attributes:
         event: set when a stop was requested.
         signum: the signal that requested it (None before).
     """
 
-    def __init__(self) -> None:
+    def __init__(self, interruptible: bool = True) -> None:
+        self.interruptible = interruptible
         self.event = threading.Event()
         self.signum: int | None = None
         self._previous: dict[int, Any] = {}
@@ -38,7 +44,9 @@ class StopRequest:
 
     def _handle(self, signum: int, frame: FrameType | None) -> None:
         if self.event.is_set():
-            raise KeyboardInterrupt
+            if self.interruptible:
+                raise KeyboardInterrupt
+            return
         self.signum = signum
         self.event.set()
 

@@ -61,7 +61,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     pub.add_argument('values', nargs='?', default='{}',
                      help="field values in YAML, e.g. \"{data: hello}\" (default: {})")
     pub.add_argument('-r', '--rate', type=float, default=1.0, metavar='HZ',
-                     help='publishing rate, timer-paced (default: 1)')
+                     help='publishing rate, timer-paced; a late timer call catches up, so '
+                          'the mean rate is exact (default: 1)')
     pub.add_argument('-t', '--times', type=int, default=0, metavar='N',
                      help='publish N messages, then exit (default: until Ctrl-C)')
     pub.add_argument('-1', '--once', action='store_true', help='publish one message and exit')
@@ -210,11 +211,16 @@ def run_pub(args: argparse.Namespace) -> int:
                                f'did not match within {args.timeout:g} s')
             executor.spin_once(timeout_sec=0.02)
 
+        start = time.monotonic()
+
         def publish() -> None:
-            if times and sent['count'] >= times:
-                return
-            publisher.publish(message)
-            sent['count'] += 1
+            # Catch up when a timer call came late, so that the mean rate is exact.
+            due = int((time.monotonic() - start) * args.rate) + 1
+            if times:
+                due = min(due, times)
+            while sent['count'] < due:
+                publisher.publish(message)
+                sent['count'] += 1
 
         publish()
         node.create_timer(1.0 / args.rate, publish)

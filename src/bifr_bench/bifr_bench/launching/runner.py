@@ -29,12 +29,19 @@ from bifr_bench.launching.description import ProcessSpec
 _PR_SET_PDEATHSIG = 1
 
 
+try:
+    _LIBC: ctypes.CDLL | None = ctypes.CDLL(None, use_errno=True)  # loaded before any fork
+except OSError:
+    _LIBC = None
+
+
 def _die_with_launcher() -> None:
     """In the child: get SIGTERM when the launcher dies, even by SIGKILL (Linux)."""
-    try:
-        ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
-    except (OSError, AttributeError):
-        pass
+    if _LIBC is not None:
+        try:
+            _LIBC.prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
+        except AttributeError:
+            pass
 
 
 @dataclass
@@ -169,14 +176,18 @@ class LaunchRunner:
                 if running is not None:
                     self._running.append(running)
             shutdown_reason = ''
-            while self._alive() and not shutdown_reason:
-                if stop.requested:
-                    shutdown_reason = f'user interrupted with ctrl-c ({stop.signal_name})' \
-                        if stop.signum == signal.SIGINT else f'received {stop.signal_name}'
-                elif self._collect(stopping=False):
-                    shutdown_reason = 'a process with on_exit="shutdown" ended'
-                else:
-                    stop.event.wait(0.05)
+            try:
+                while self._alive() and not shutdown_reason:
+                    if stop.requested:
+                        shutdown_reason = f'user interrupted with ctrl-c ({stop.signal_name})' \
+                            if stop.signum == signal.SIGINT else f'received {stop.signal_name}'
+                    elif self._collect(stopping=False):
+                        shutdown_reason = 'a process with on_exit="shutdown" ended'
+                    else:
+                        stop.event.wait(0.05)
+            except KeyboardInterrupt:  # a second signal before the shutdown began
+                shutdown_reason = 'interrupted twice'
+                self.sigterm_timeout = 0.0
             if shutdown_reason:
                 self.say('WARNING', 'launch', f'{shutdown_reason}; shutting down')
                 self._shutdown(stop)
