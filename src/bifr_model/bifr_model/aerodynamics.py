@@ -140,33 +140,48 @@ def section_loads(robot: RobotConfig, aerodynamics: AerodynamicsConfig,
     r = elements.radius[:, None]
     c = elements.chord[:, None]
     eta, eta_rate = pitch_angle(aerodynamics.pitch, elements.radius, phase_angle, phase_rate)
-    sin, cos = np.sin(eta), np.cos(eta)
-    sin2, cos2, sincos = sin * sin, cos * cos, sin * cos
+    # In-place arithmetic on few (n_r, n_t) buffers: the cost is dominated by memory
+    # traffic, not by the arithmetic, once sin η and cos η are known.
+    sin = np.sin(eta)
+    cos = np.cos(eta, out=eta)
+    sin2 = sin * sin
+    sincos = np.multiply(sin, cos, out=sin)
     speed = r * np.asarray(flapping_rate, dtype=float)
     speed_rate = r * np.asarray(flapping_accel, dtype=float)
     m11 = 0.25 * np.pi * rho * robot.section_thickness**2
-    ct = aerodynamics.translational_coefficient
-    rotation = aerodynamics.rotational_coefficient * eta_rate
     chord_sq = c * c
+    rotation = aerodynamics.rotational_coefficient * eta_rate
     if aerodynamics.interaction:
         peel = clap_and_peel(flapping_angle, flapping_rate, aerodynamics.interaction_angle,
                              aerodynamics.peel_chord_fraction, aerodynamics.fling_transition)
         weight = peel.fling_weight
-        rotation = (weight * (aerodynamics.fling_coefficient * peel.fling_rate)
-                    + (1.0 - weight) * rotation)
+        rotation *= 1.0 - weight
+        rotation += weight * (aerodynamics.fling_coefficient * peel.fling_rate)
         m22 = 0.25 * np.pi * rho * chord_sq * peel.chord_factor**2
     else:
         m22 = 0.25 * np.pi * rho * chord_sq
-    inertia = m11 * cos2 + m22 * sin2
-    difference = (m11 - m22) * sincos
+    # m11 cos²η + m22 sin²η and (m11 − m22) sin η cos η
+    inertia = np.multiply(m22 - m11, sin2)
+    inertia += m11
+    difference = np.multiply(m11 - m22, sincos, out=cos)
+    lift = -rho * aerodynamics.translational_coefficient * c
+    q = np.multiply(sincos, speed, out=sincos)
+    q *= lift
+    p = np.multiply(sin2, lift, out=sin2)
+    rotation *= speed
+    rotation *= 0.5 * rho * chord_sq
+    am_rest = np.multiply(speed_rate, difference, out=speed_rate)
+    coupling = speed * eta_rate
+    coupling *= inertia
+    am_rest += coupling
     return SectionLoads(
         speed=np.broadcast_to(speed, eta.shape),
-        p=-rho * ct * c * sin2,
-        q=-rho * ct * c * sincos * speed,
-        rotational=0.5 * rho * chord_sq * rotation * speed,
-        am_rest=speed_rate * difference + speed * eta_rate * inertia,
-        am_dv=eta_rate * difference,
-        am_dvdot=-inertia)
+        p=p,
+        q=q,
+        rotational=rotation,
+        am_rest=am_rest,
+        am_dv=np.multiply(eta_rate, difference, out=difference),
+        am_dvdot=np.negative(inertia, out=inertia))
 
 
 def thrust_terms(robot: RobotConfig, aerodynamics: AerodynamicsConfig,
