@@ -8,7 +8,8 @@ Run:  source tools/env.sh && python bench/bench_model.py
 2. The full fit on a 256-sample synthetic history (17 parameters for Model A, 20 for B).
 3. Peak memory of one evaluation (tracemalloc; numpy reports its buffers to it).
 
-Ratios are measured in one run, on this machine, with whatever OPENBLAS_CORETYPE is set.
+Times are CPU time of this process (the machine is shared; wall time is printed for the
+fit); ratios are measured in one run, with whatever OPENBLAS_CORETYPE is set.
 """
 
 from __future__ import annotations
@@ -45,7 +46,9 @@ def _oracle():
 
 
 def _best(function, repeat: int = 7, number: int = 20) -> float:
-    return min(timeit.repeat(function, repeat=repeat, number=number)) / number
+    # CPU time of this process: other load on the shared machine does not count
+    return min(timeit.repeat(function, repeat=repeat, number=number,
+                             timer=time.process_time)) / number
 
 
 def main() -> None:
@@ -73,9 +76,9 @@ def main() -> None:
     sin_pass = _best(lambda: np.sin(grid), number=200)
     model_time = _best(vectorised)
     oracle = _oracle()
-    start = time.perf_counter()
     reference = oracle(config, elements, phi, rate, accel, theta, 2 * np.pi * f, delta_v, dv_rate)
-    oracle_time = time.perf_counter() - start
+    oracle_time = _best(lambda: oracle(config, elements, phi, rate, accel, theta, 2 * np.pi * f,
+                                       delta_v, dv_rate), repeat=3, number=1)
     error = np.max(np.abs(vectorised() - reference)) / np.max(np.abs(reference))
     measured = _best(lambda: predict_cycle(config, phase, phi, 1 / f, delta_v))
     print('1. one cycle, Model B (four wings, interaction on), 50 elements x 256 samples')
@@ -100,10 +103,11 @@ def main() -> None:
         truth = base.replace(aerodynamics=dataclasses.replace(base.aerodynamics, **changes))
         history = model_cycle(truth, n).thrust0
         angle = flapping_profile(base.robot).evaluate(theta)[0]
-        start = time.perf_counter()
+        start, wall = time.process_time(), time.perf_counter()
         result = fit_thrust(base, phase, angle, history, 1 / f)
-        elapsed = time.perf_counter() - start
-        print(f'   Model {model}: {len(result.parameters)} parameters, {elapsed:5.2f} s, '
+        elapsed, wall = time.process_time() - start, time.perf_counter() - wall
+        print(f'   Model {model}: {len(result.parameters)} parameters, {elapsed:5.2f} s CPU '
+              f'({wall:5.2f} s wall), '
               f'{result.evaluations} model evaluations, R² = {result.r_squared:.7f}, '
               f'RMS {result.rms:.2e} N (goal < 3 s)')
 

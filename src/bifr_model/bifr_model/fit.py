@@ -94,6 +94,19 @@ class _Problem:
         # Column of each pitch key in (power, basis) order of the Jacobian assembly.
         order = {'A0': 0, 'A1': 1, 'B1': 2, 'A2': 3, 'B2': 4}
         self.slots = [(int(k[2]) - 1, order[k[:2]]) for k in PITCH_KEYS]
+        # Everything that depends on the measured kinematics only, weighted by N·dr.
+        rho = config.bench.air_density
+        r = self.elements.radius[:, None]
+        c = self.elements.chord[:, None]
+        w, w_rate = r * rate, r * accel
+        lift = -0.5 * rho * c * np.abs(w) * w                 # × C_t sin 2η
+        rot_base = 0.5 * rho * c * c * w                      # × C_R η̇
+        column = weight[:, None]
+        self._kinematic = {'w': w, 'w_rate': w_rate, 'lift': lift, 'rot_base': rot_base,
+                           'lift_w': lift * column, 'rot_w': rot_base * column,
+                           'rot_w_sum': weight @ rot_base, 'w_w': w * column,
+                           'w_rate_w': w_rate * column}
+        self.radial = np.stack([r[:, 0], r[:, 0] ** 2, r[:, 0] ** 3], axis=1)
         self.evaluations = 0
         self._cache: tuple[bytes, Array, Array | None] | None = None
 
@@ -143,58 +156,67 @@ class _Problem:
             return self._cache[1], self._cache[2]
         self.evaluations += 1
         aero = self.aerodynamics(x)
-        rho = self.config.bench.air_density
-        elements = self.elements
-        r = elements.radius[:, None]
-        c = elements.chord[:, None]
-        coefficients = np.stack([r[:, 0], r[:, 0] ** 2, r[:, 0] ** 3], axis=1)
-        matrix = coefficients @ pitch_matrix(aero.pitch)
+        k = self._kinematic
+        matrix = self.radial @ pitch_matrix(aero.pitch)
         eta = matrix @ self.basis
-        eta_rate = (matrix @ self.slope) * self.omega
-        sin2, cos2e = np.sin(2.0 * eta), np.cos(2.0 * eta)
-        w = r * self.rate
-        w_rate = r * self.accel
-        m11 = 0.25 * np.pi * rho * self.robot.section_thickness ** 2
-        chord_sq = c * c
-        if self.interaction:
-            peel = clap_and_peel(self.phi, self.rate, aero.interaction_angle,
-                                 aero.peel_chord_fraction, aero.fling_transition)
-            share = peel.fling_weight
-            m22 = 0.25 * np.pi * rho * chord_sq * peel.chord_factor ** 2
-        else:
-            share = np.zeros(self.phi.shape)
-            m22 = 0.25 * np.pi * rho * chord_sq
-        plus, minus = 0.5 * (m11 + m22), 0.5 * (m11 - m22)
-        lift = -0.5 * rho * c * np.abs(w) * w                 # × C_t sin 2η
-        rot_base = 0.5 * rho * chord_sq * w                   # × C η̇
-        translational = lift * sin2
-        rotational = rot_base * ((1.0 - share) * eta_rate)
-        fling_part = (rot_base * (share * peel.fling_rate) if self.interaction else None)
-        weight = self.robot.wing_count * elements.width
-        added = w_rate * minus * sin2 + w * eta_rate * (plus + minus * cos2e)
+        eta_rate = matrix @ self.slope
+        eta_rate *= self.omega
+        eta *= 2.0
+        sin2 = np.sin(eta)
+        cos2 = np.cos(eta, out=eta)
+        share, fling_rate, plus, minus = self._interaction(aero)
         ct, cr = aero.translational_coefficient, aero.rotational_coefficient
-        total = ct * translational + cr * rotational + added
-        if fling_part is not None:
-            total = total + aero.fling_coefficient * fling_part
-        model = weight @ total
+        translational = np.einsum('rt,rt->t', k['lift_w'], sin2)
+        rotational = np.einsum('rt,rt->t', k['rot_w'], eta_rate) * (1.0 - share)
+        # added mass: ẇ·minus·sin 2η + w·η̇·(plus + minus·cos 2η), weighted by N·dr
+        inertia = minus * cos2
+        inertia += plus
+        added = (np.einsum('rt,rt->t', k['w_rate_w'] * minus, sin2)
+                 + np.einsum('rt,rt->t', k['w_w'] * eta_rate, inertia))
+        model = ct * translational + cr * rotational + added
+        fling_part = None
+        if self.interaction:
+            fling_part = k['rot_w_sum'] * (share * fling_rate)
+            model += aero.fling_coefficient * fling_part
         residual = (model - self.measured) / self.scale
         if not jacobian:
             self._cache = (key, residual, None)
             return residual, None
-        d_eta = (ct * lift + w_rate * minus) * (2.0 * cos2e) - w * eta_rate * minus * 2.0 * sin2
-        d_rate = cr * rot_base * (1.0 - share) + w * (plus + minus * cos2e)
+        d_eta = ct * k['lift'] + k['w_rate'] * minus
+        d_eta *= cos2
+        coupling = k['w'] * eta_rate
+        coupling *= minus
+        coupling *= sin2
+        d_eta -= coupling
+        d_eta *= 2.0
+        d_rate = k['w'] * inertia
+        d_rate += (cr * k['rot_base']) * (1.0 - share)
         u = self.powers @ d_eta                                # (3, n_t)
         v = (self.powers @ d_rate) * self.omega
         columns = [u[p] * self.basis[b] + v[p] * self.slope[b] for p, b in self.slots]
-        columns += [weight @ translational, weight @ rotational]
+        columns += [translational, rotational]
         if fling_part is not None:
-            columns.append(weight @ fling_part)
+            columns.append(fling_part)
         jac = np.stack(columns, axis=1)
         if self.fit_peel:
             jac = np.concatenate([jac, self._peel_columns(x)], axis=1)
         jac /= self.scale
         self._cache = (key, residual, jac)
         return residual, jac
+
+    def _interaction(self, aero: AerodynamicsConfig) -> tuple[Array, Array, Array, Array]:
+        """Fling share χ, η̇_fling, ½(m11 + m22) and ½(m11 − m22) for the peel parameters."""
+        rho = self.config.bench.air_density
+        m11 = 0.25 * np.pi * rho * self.robot.section_thickness ** 2
+        chord_sq = self.elements.chord[:, None] ** 2
+        if not self.interaction:
+            m22 = 0.25 * np.pi * rho * chord_sq
+            zeros = np.zeros(self.phi.shape)
+            return zeros, zeros, 0.5 * (m11 + m22), 0.5 * (m11 - m22)
+        peel = clap_and_peel(self.phi, self.rate, aero.interaction_angle,
+                             aero.peel_chord_fraction, aero.fling_transition)
+        m22 = 0.25 * np.pi * rho * chord_sq * peel.chord_factor ** 2
+        return peel.fling_weight, peel.fling_rate, 0.5 * (m11 + m22), 0.5 * (m11 - m22)
 
     def _peel_columns(self, x: Array) -> Array:
         columns = []
