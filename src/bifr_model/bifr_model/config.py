@@ -115,8 +115,8 @@ class RobotConfig:
         return (2.0 if self.model == 'A' else 1.0) * self.flapping_amplitude
 
     @property
-    def mean_flapping_angle(self) -> float:
-        """Mean of φ over a cycle for the reference profile (rad): 0 (A) or φ₀/2 (B)."""
+    def mid_stroke_angle(self) -> float:
+        """φ half-way between the stroke ends (rad): 0 (A) or φ₀/2 (B, from the clap plane)."""
         return 0.0 if self.model == 'A' else 0.5 * self.flapping_amplitude
 
 

@@ -128,7 +128,7 @@ def flapping_profile(robot: RobotConfig) -> FourierProfile:
         shape = FourierProfile(0.0, np.array([1.0]), np.array([0.0]))
     else:
         shape = crank_rocker_profile(robot.flapping_profile)
-    return FourierProfile(robot.mean_flapping_angle + half_stroke * shape.mean,
+    return FourierProfile(robot.mid_stroke_angle + half_stroke * shape.mean,
                           half_stroke * shape.cos_coefficients,
                           half_stroke * shape.sin_coefficients)
 

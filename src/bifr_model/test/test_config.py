@@ -30,7 +30,7 @@ def test_stroke_convention() -> None:
     a, b = default_config('A').robot, default_config('B').robot
     assert a.stroke_amplitude == pytest.approx(2.0 * math.radians(a.flapping_amplitude_deg))
     assert b.stroke_amplitude == pytest.approx(math.radians(b.flapping_amplitude_deg))
-    assert b.mean_flapping_angle == pytest.approx(0.5 * b.flapping_amplitude)
+    assert b.mid_stroke_angle == pytest.approx(0.5 * b.flapping_amplitude)
 
 
 @pytest.mark.parametrize('model', ['A', 'B'])
