@@ -63,14 +63,14 @@ simulation:                     # bench_sim
   state_rate: 1000.0            # ground-truth samples [Hz]
   batch_size: 10                # samples per BenchState message
   steps_per_sample: 1           # physics steps per ground-truth sample
-  start_delay: 1.0              # robot at rest before the motor starts [s] (time to tare)
+  start_delay: 3.0              # robot at rest before the motor starts [s] (the load cell tares)
 sensors:
   load_cell:
     rate: 1000.0                    # DAQ rate [Hz]
     mount_natural_frequency: 250.0  # aluminium block + cell [Hz]  ASSUMPTION
     mount_damping_ratio: 0.05       # ASSUMPTION
     filter_cutoff: 100.0            # analog low-pass before the DAQ [Hz]  ASSUMPTION
-    noise: 0.002                    # [N] ASSUMPTION
+    noise: 5.0e-4                   # [N] ASSUMPTION
     offset: 0.05                    # zero before tare [N] ASSUMPTION
     drift: 2.0e-6                   # [N/s] ASSUMPTION
     tare_window: 1.0                # [s]

@@ -31,13 +31,15 @@ PARAMETERS = [
               minimum=0.0, maximum=10.0, exclusive_minimum=True),
     Parameter('filter_cutoff', 100.0, 'cut-off of the analog low-pass before the DAQ, Hz',
               minimum=0.0, maximum=1e4, exclusive_minimum=True),
-    Parameter('noise', 2e-3, 'standard deviation of the measurement noise, N',
+    Parameter('noise', 5e-4, 'standard deviation of the measurement noise, N',
               minimum=0.0, maximum=10.0),
     Parameter('offset', 0.05, 'reading at zero load before tare, N', minimum=-100.0,
               maximum=100.0),
     Parameter('drift', 2e-6, 'slow drift of the offset, N/s', minimum=-1.0, maximum=1.0),
     Parameter('tare_window', 1.0, 'length of the average the tare takes, s', minimum=0.0,
               maximum=60.0, exclusive_minimum=True),
+    Parameter('auto_tare', True, 'tare once by itself when the first tare_window of '
+              'readings has arrived (the robot rests while the bench starts up)'),
     Parameter('frame_id', 'load_cell', 'frame of the wrench (x: the cell\'s axis)'),
 ]
 
@@ -59,12 +61,19 @@ class LoadCellNode(SensorNode):
             raise StartupError(str(error)) from error
         self.model = LoadCellModel(sensor, seed=s['seed'])
         self.sampler = TruthSampler(sensor.rate)
-        self.tare = Tare(max(1, int(round(s['tare_window'] * sensor.rate))))
+        self.tare_window = max(1, int(round(s['tare_window'] * sensor.rate)))
+        self.tare = Tare(self.tare_window)
+        self.readings = 0
+        self.tared = False
         self.publisher = self.create_publisher(WrenchStamped, 'load_cell/wrench', SENSOR_QOS)
         self.create_service(Trigger, 'load_cell/tare', self._on_tare)
 
     def _publish(self, stamps: np.ndarray, readings: np.ndarray) -> int:
         self.tare.add(readings)
+        self.readings += len(readings)
+        if self.settings['auto_tare'] and not self.tared and self.readings >= self.tare_window:
+            self.get_logger().info(f'auto tare: zero set to {self.tare.tare():.6g} N')
+            self.tared = True
         for stamp, force in zip(stamps, self.tare.apply(readings)):
             message = WrenchStamped()
             message.header.stamp = self.stamp(float(stamp))
@@ -93,6 +102,7 @@ class LoadCellNode(SensorNode):
         except RuntimeError as error:
             response.success, response.message = False, str(error)
             return response
+        self.tared = True
         response.success = True
         response.message = f'zero set to {offset:.6g} N (mean of the last readings)'
         self.get_logger().info(response.message)

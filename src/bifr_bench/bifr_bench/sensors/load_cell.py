@@ -39,7 +39,7 @@ class LoadCellSettings:
     mount_natural_frequency: float = 250.0
     mount_damping_ratio: float = 0.05
     filter_cutoff: float = 100.0
-    noise: float = 2e-3
+    noise: float = 5e-4
     offset: float = 0.05
     drift: float = 2e-6
 

@@ -1,0 +1,120 @@
+"""estimator: Δv, the flapping cycles, the mean thrust and C_T, live.
+
+Reads ``load_cell/wrench``, ``pendulum/joint_states``, ``mocap/markers`` and
+``stroboscope/frequency``; publishes ``estimator/delta_v`` (bifr_msgs/VibrationVelocity),
+``estimator/cycles`` (bifr_msgs/CycleKinematics, one per flapping cycle) and
+``estimator/mean_thrust`` (bifr_msgs/MeanThrust, one per steady cycle). The methods are
+those of the pure core (bifr_bench.estimation, docs/estimator.md).
+"""
+
+from __future__ import annotations
+
+import time
+from functools import partial
+from typing import Any
+
+from rclpy.node import Node
+
+from bifr_bench.config import ROBOT_MODELS, load_model_config, resolve_config_path
+from bifr_bench.estimation import Estimator, SettingsError
+from bifr_bench.ros.diagnostics import OK, WARN, DiagnosticsPublisher, Status
+from bifr_bench.ros.estimator_io import INPUT_TOPICS, OUTPUT_TOPICS, EstimatorIO
+from bifr_bench.ros.estimator_io import estimator_settings
+from bifr_bench.ros.node_main import StartupError, run_node
+from bifr_bench.ros.parameters import Parameter, declare_parameters
+from bifr_bench.ros.qos import SENSOR_QOS
+
+PARAMETERS = [
+    Parameter('setup', 'fixed', 'the test: "fixed" (load cell) or "oscillatory" (pendulum)',
+              choices=('fixed', 'oscillatory')),
+    Parameter('robot_model', 'A', 'robot on the bench, selects the default config_file',
+              choices=ROBOT_MODELS),
+    Parameter('config_file', '', 'per-robot configuration file (empty: the installed one of '
+              'robot_model): rod length, masses, normalization'),
+    Parameter('joint_name', 'pendulum_hinge', 'the encoder\'s joint in the JointState'),
+    Parameter('poll_period', 0.02, 'time between two publications of the outputs, s',
+              minimum=0.001, maximum=1.0),
+]
+# Method parameters: passed to EstimatorSettings under the same names.
+METHOD_PARAMETERS = [
+    Parameter('phase_grid_size', 128, 'points of the phase grid t/tau = k/n', minimum=8,
+              maximum=4096),
+    Parameter('differentiator_window', 31, 'Savitzky-Golay window of the differentiator, '
+              'encoder samples (odd); latency (N-1)/2 samples', minimum=5, maximum=201),
+    Parameter('differentiator_order', 3, 'polynomial order of the differentiator',
+              minimum=2, maximum=6),
+    Parameter('steady_cycles', 5, 'cycles the steady-state rule looks at', minimum=2,
+              maximum=1000),
+    Parameter('steady_angle_tolerance', 2e-3, 'largest spread of the per-cycle mean '
+              'pendulum angle over steady_cycles, rad', minimum=0.0, maximum=1.0,
+              exclusive_minimum=True),
+    Parameter('steady_frequency_tolerance', 0.01, 'largest relative spread of the per-cycle '
+              'frequency over steady_cycles', minimum=0.0, maximum=1.0,
+              exclusive_minimum=True),
+    Parameter('staleness_timeout', 2.0, 'how far a sensor stream may lag the newest one '
+              'before it counts as stale and cycles close without it, s',
+              minimum=0.0, maximum=60.0, exclusive_minimum=True),
+]
+
+
+class EstimatorNode(Node):
+    """Wires the estimator core to the sensor topics and its output topics."""
+
+    def __init__(self) -> None:
+        super().__init__('estimator')
+        s = declare_parameters(self, PARAMETERS)
+        method = declare_parameters(self, METHOD_PARAMETERS)
+        config = load_model_config(resolve_config_path(s['robot_model'], s['config_file']))
+        try:
+            settings = estimator_settings(config, s['setup'], **method)
+        except SettingsError as error:
+            raise StartupError(str(error)) from error
+        self.io = EstimatorIO(Estimator(settings), s['joint_name'])
+        self.publishers_ = {topic: self.create_publisher(cls, topic, SENSOR_QOS)
+                            for topic, cls in OUTPUT_TOPICS.items()}
+        for topic, cls in INPUT_TOPICS.items():
+            self.create_subscription(cls, topic, partial(self._on_sample, topic), SENSOR_QOS)
+        self.received = 0
+        self.last_receive_wall: float | None = None
+        self.snapshot = None
+        self.create_timer(s['poll_period'], self._poll)
+        DiagnosticsPublisher(self, self._status)
+        self.get_logger().info(
+            f'{s["setup"]} test of Model {settings.robot_model}: Δv latency '
+            f'{1e3 * self.io.estimator.latency:.1f} ms')
+
+    def _on_sample(self, topic: str, message: Any) -> None:
+        # The core screens every sample (NaN, disorder, gaps) and counts what it drops.
+        self.io.feed(topic, message)
+        self.received += 1
+        self.last_receive_wall = time.monotonic()
+
+    def _poll(self) -> None:
+        if self.io.origin_ns is None:
+            return
+        output = self.io.estimator.poll()
+        if output.delta_v is not None:
+            self.publishers_['estimator/delta_v'].publish(
+                self.io.delta_v_message(output.delta_v))
+        for cycle in output.cycles:
+            self.publishers_['estimator/cycles'].publish(self.io.cycle_message(cycle))
+        for mean in output.mean_thrust:
+            self.publishers_['estimator/mean_thrust'].publish(self.io.mean_thrust_message(mean))
+        self.snapshot = output.diagnostics
+
+    def _status(self, period: float) -> Status:
+        if self.snapshot is None:
+            return Status(WARN, 'no sensor sample yet', {'received_messages': self.received})
+        values: dict[str, object] = {'received_messages': self.received,
+                                     **self.snapshot.key_values()}
+        if self.snapshot.warnings:
+            return Status(WARN, '; '.join(self.snapshot.warnings), values)
+        return Status(OK, 'ok', values)
+
+
+def main(args: list[str] | None = None) -> int:
+    return run_node(EstimatorNode, args)
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())
