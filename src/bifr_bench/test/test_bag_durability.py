@@ -8,7 +8,6 @@ import subprocess
 import time
 from pathlib import Path
 
-import pytest
 from bifr_msgs.msg import StroboscopeFrequency
 from geometry_msgs.msg import WrenchStamped
 
@@ -20,11 +19,12 @@ BIFR = executable('bifr_bench', 'bifr')
 TOPICS = ('/load_cell/wrench', '/stroboscope/frequency')
 
 
-def _publish(probe: GraphProbe, count: int) -> dict[str, list[object]]:
+def _publish(probe: GraphProbe, count: int, subscribers: int) -> dict[str, list[object]]:
     wrench = probe.node.create_publisher(WrenchStamped, TOPICS[0], reliable_qos())
     strobe = probe.node.create_publisher(StroboscopeFrequency, TOPICS[1], reliable_qos())
-    probe.spin_until(lambda: wrench.get_subscription_count() and strobe.get_subscription_count(),
-                     timeout=20, what='the recorder subscribing')
+    probe.spin_until(lambda: min(wrench.get_subscription_count(),
+                                 strobe.get_subscription_count()) >= subscribers,
+                     timeout=20, what='the recorders subscribing')
     sent: dict[str, list[object]] = {TOPICS[0]: [], TOPICS[1]: []}
     for index in range(count):
         message = WrenchStamped()
@@ -47,47 +47,67 @@ def _by_topic(bag: Path) -> dict[str, list[object]]:
     return result
 
 
-@pytest.mark.parametrize('storage', ['mcap', 'sqlite3'])
-def test_sigterm_ends_the_recording_with_a_complete_bag(storage: str, tmp_path: Path,
-                                                         log_dir: Path) -> None:
-    bag = tmp_path / 'bag'
+STORAGES = ('mcap', 'sqlite3')
+
+
+def _recorders(tmp_path: Path, log_dir: Path, *options: str) -> list[ManagedProcess]:
+    """One recorder per storage, of the same topics, started and ready."""
+    recorders = [ManagedProcess([BIFR, 'bag', 'record', '-s', storage, '-o',
+                                 str(tmp_path / storage), *options, *TOPICS],
+                                log_dir / f'record_{storage}.log').start()
+                 for storage in STORAGES]
+    for recorder in recorders:
+        recorder.wait_for_output('Recording to', timeout=20)
+    return recorders
+
+
+def test_sigterm_ends_the_recording_with_a_complete_bag(tmp_path: Path, log_dir: Path) -> None:
     with GraphProbe() as probe:
-        with ManagedProcess([BIFR, 'bag', 'record', '-s', storage, '-o', str(bag), *TOPICS],
-                            log_dir / 'record.log') as recorder:
-            recorder.wait_for_output('Recording to', timeout=20)
-            sent = _publish(probe, 400)
-            recorder.signal(signal.SIGTERM)
-            assert recorder.wait(timeout=20) == 0, recorder.output()
-            assert 'Recorded 440 messages on 2 topics' in recorder.output()
-    assert (bag / 'metadata.yaml').exists()
-    assert _by_topic(bag) == sent
+        recorders = _recorders(tmp_path, log_dir)
+        try:
+            sent = _publish(probe, 400, subscribers=len(recorders))
+            for recorder in recorders:
+                recorder.signal(signal.SIGTERM)
+            for recorder in recorders:
+                assert recorder.wait(timeout=20) == 0, recorder.output()
+                assert 'Recorded 440 messages on 2 topics' in recorder.output()
+        finally:
+            for recorder in recorders:
+                recorder.stop()
+    for storage in STORAGES:
+        assert (tmp_path / storage / 'metadata.yaml').exists()
+        assert _by_topic(tmp_path / storage) == sent
 
 
-@pytest.mark.parametrize('storage', ['mcap', 'sqlite3'])
-def test_sigkill_leaves_every_flushed_message_recoverable(storage: str, tmp_path: Path,
+def test_sigkill_leaves_every_flushed_message_recoverable(tmp_path: Path,
                                                           log_dir: Path) -> None:
-    bag = tmp_path / 'bag'
     with GraphProbe() as probe:
-        with ManagedProcess([BIFR, 'bag', 'record', '-s', storage, '-o', str(bag),
-                             '--flush-interval', '0.2', *TOPICS],
-                            log_dir / 'record.log') as recorder:
-            recorder.wait_for_output('Recording to', timeout=20)
-            sent = _publish(probe, 400)
+        recorders = _recorders(tmp_path, log_dir, '--flush-interval', '0.2')
+        try:
+            sent = _publish(probe, 400, subscribers=len(recorders))
             # Wait for the flush that puts the last message on disk, then kill.
             deadline = time.monotonic() + 20
-            while sum(recover(bag, dry_run=True).counts.values()) < 440:
-                assert time.monotonic() < deadline, 'the recorder did not flush within 20 s'
-                time.sleep(0.05)
-            recorder.signal(signal.SIGKILL)
-            assert recorder.wait(timeout=10) == -signal.SIGKILL
-    assert not (bag / 'metadata.yaml').exists()
-    result = subprocess.run([BIFR, 'bag', 'recover', str(bag)], capture_output=True, text=True,
-                            timeout=60)
-    assert result.returncode == 0, result.stderr
-    assert re.search(r'Recovered 440 messages into .*bag_recovered', result.stdout)
-    recovered = tmp_path / 'bag_recovered'
-    assert _by_topic(recovered) == sent
-    assert not (bag / 'metadata.yaml').exists(), 'recover must leave the broken bag as it is'
-    again = subprocess.run([BIFR, 'bag', 'recover', str(recovered)], capture_output=True,
-                           text=True, timeout=60)
+            for storage in STORAGES:
+                while sum(recover(tmp_path / storage, dry_run=True).counts.values()) < 440:
+                    assert time.monotonic() < deadline, f'{storage}: no flush within 20 s'
+                    time.sleep(0.05)
+            for recorder in recorders:
+                recorder.signal(signal.SIGKILL)
+                assert recorder.wait(timeout=10) == -signal.SIGKILL
+        finally:
+            for recorder in recorders:
+                recorder.stop()
+    for storage in STORAGES:
+        bag = tmp_path / storage
+        assert not (bag / 'metadata.yaml').exists()
+        result = subprocess.run([BIFR, 'bag', 'recover', str(bag)], capture_output=True,
+                                text=True, timeout=60)
+        assert result.returncode == 0, result.stderr
+        assert re.search(rf'Recovered 440 messages into .*{storage}_recovered', result.stdout)
+        recovered = tmp_path / f'{storage}_recovered'
+        assert _by_topic(recovered) == sent
+        assert next(recovered.glob('*.mcap' if storage == 'mcap' else '*.db3'))
+        assert not (bag / 'metadata.yaml').exists(), 'recover must leave the broken bag alone'
+    again = subprocess.run([BIFR, 'bag', 'recover', str(tmp_path / 'mcap_recovered')],
+                           capture_output=True, text=True, timeout=60)
     assert again.returncode == 1 and 'nothing to recover' in again.stderr

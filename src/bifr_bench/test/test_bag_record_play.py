@@ -2,16 +2,22 @@
 
 from __future__ import annotations
 
+import json
 import signal
 from pathlib import Path
 
 import pytest
 import yaml
+from ament_index_python.packages import get_package_share_directory
 from bifr_msgs.msg import Marker, MarkerFrame
 from geometry_msgs.msg import WrenchStamped
+from rclpy.serialization import serialize_message
 from rosgraph_msgs.msg import Clock
 
 from bifr_bench.bag import BagError, read_messages
+from bifr_bench.bag.qos import to_bag_qos
+from bifr_bench.bag.typestore import bench_typestore
+from bifr_bench.bag.writer import BagWriter
 from bifr_bench.testing import GraphProbe, ManagedProcess, executable, reliable_qos
 
 BIFR = executable('bifr_bench', 'bifr')
@@ -89,13 +95,13 @@ def test_metadata_is_rosbag2_version_9_with_qos_and_type_hashes(tmp_path: Path,
                                                                   log_dir: Path) -> None:
     bag = tmp_path / 'bag'
     with GraphProbe() as probe:
-        with record(bag, log_dir / 'record.log') as recorder:
+        with record(bag, log_dir / 'record.log', '-s', 'sqlite3') as recorder:
             recorder.wait_for_output('Recording to', timeout=20)
-            publish(probe, wrenches=10, frames=2)
+            publish(probe, wrenches=25, frames=5)
             assert recorder.stop() == 0, recorder.output()
     info = yaml.safe_load((bag / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
-    assert info['version'] == 9 and info['storage_identifier'] == 'mcap'
-    assert info['relative_file_paths'] == ['bag.mcap'] and info['message_count'] == 12
+    assert info['version'] == 9 and info['storage_identifier'] == 'sqlite3'
+    assert info['relative_file_paths'] == ['bag.db3'] and info['message_count'] == 30
     topics = {t['topic_metadata']['name']: t for t in info['topics_with_message_count']}
     wrench = topics[WRENCH]['topic_metadata']
     assert wrench['type'] == 'geometry_msgs/msg/WrenchStamped'
@@ -106,41 +112,41 @@ def test_metadata_is_rosbag2_version_9_with_qos_and_type_hashes(tmp_path: Path,
     assert qos['reliability'] == 'reliable' and qos['durability'] == 'volatile'
     assert qos['deadline'] == {'sec': 9223372036, 'nsec': 854775807}  # infinite, as rosbag2
 
-
-def _installed_hash(package: str, name: str) -> str:
-    """The RIHS01 hash rosidl generated for an installed message (its .json description)."""
-    import json
-
-    from ament_index_python.packages import get_package_share_directory
-
-    path = Path(get_package_share_directory(package)) / 'msg' / f'{name}.json'
-    return json.loads(path.read_text())['type_hashes'][0]['hash_string']
-
-
-def test_info_summarizes_the_bag(tmp_path: Path, log_dir: Path) -> None:
-    bag = tmp_path / 'bag'
-    with GraphProbe() as probe:
-        with record(bag, log_dir / 'record.log', '-s', 'sqlite3') as recorder:
-            recorder.wait_for_output('Recording to', timeout=20)
-            publish(probe, wrenches=25, frames=5)
-            assert recorder.stop() == 0
-    with ManagedProcess([BIFR, 'bag', 'info', str(bag)], log_dir / 'info.log') as info:
-        assert info.wait(timeout=30) == 0, info.output()
-        text = info.output()
+    with ManagedProcess([BIFR, 'bag', 'info', str(bag)], log_dir / 'info.log') as info_run:
+        assert info_run.wait(timeout=30) == 0, info_run.output()
+        text = info_run.output()
     assert 'Storage id:        sqlite3' in text and 'Messages:          30' in text
     assert f'Topic: {WRENCH} | Type: geometry_msgs/msg/WrenchStamped | Count: 25' in text
     assert 'Type: bifr_msgs/msg/MarkerFrame       | Count: 5' in text
 
 
+def _installed_hash(package: str, name: str) -> str:
+    """The RIHS01 hash rosidl generated for an installed message (its .json description)."""
+    path = Path(get_package_share_directory(package)) / 'msg' / f'{name}.json'
+    return json.loads(path.read_text())['type_hashes'][0]['hash_string']
+
+
+def _write_bag(bag: Path, wrenches: int, frames: int, period_ns: int) -> list[int]:
+    """A bag written in-process: messages ``period_ns`` apart, markers among the wrenches."""
+    writer = BagWriter(bag, 'mcap', bench_typestore())
+    qos = [to_bag_qos(reliable_qos())]
+    wrench = writer.add_topic(WRENCH, 'geometry_msgs/msg/WrenchStamped', qos)
+    frame = writer.add_topic(MARKERS, 'bifr_msgs/msg/MarkerFrame', qos)
+    start, stamps = 1_700_000_000 * 10**9, []
+    for index in range(wrenches):
+        stamps.append(start + index * period_ns)
+        writer.write(wrench, stamps[-1], serialize_message(_wrench(index)))
+        if index < frames:
+            writer.write(frame, stamps[-1] + 1, serialize_message(_markers(index)))
+    writer.close()
+    return stamps
+
+
 def test_play_loops_at_rate_publishes_clock_and_selects_topics(tmp_path: Path,
                                                                log_dir: Path) -> None:
     bag = tmp_path / 'bag'
+    stamps = _write_bag(bag, wrenches=50, frames=5, period_ns=10**7)  # 0.49 s of bag time
     with GraphProbe() as probe:
-        with record(bag, log_dir / 'record.log') as recorder:
-            recorder.wait_for_output('Recording to', timeout=20)
-            publish(probe, wrenches=50, frames=5)
-            assert recorder.stop() == 0
-        stamps = [t for _, t, _ in read_messages(bag)]
         wrenches = probe.subscribe(WRENCH, WrenchStamped)
         markers = probe.subscribe(MARKERS, MarkerFrame)
         clock = probe.subscribe('/clock', Clock)
@@ -154,9 +160,11 @@ def test_play_loops_at_rate_publishes_clock_and_selects_topics(tmp_path: Path,
     assert markers.messages == []
     assert wrenches.messages[:50] == [_wrench(i) for i in range(50)]
     assert wrenches.messages[50:100] == [_wrench(i) for i in range(50)]
+    loop = wrenches.receive_times[50:100]  # at rate 0.5, a loop of 0.49 s takes 0.98 s
+    assert 0.85 < loop[-1] - loop[0] < 1.3, loop[-1] - loop[0]
     assert clock.messages, 'no /clock message'
     ticks = [c.clock.sec * 10**9 + c.clock.nanosec for c in clock.messages]
-    assert all(min(stamps) <= t <= max(stamps) for t in ticks)
+    assert all(stamps[0] <= t <= stamps[-1] for t in ticks)
 
 
 def test_record_never_overwrites_and_reports_unwritable_paths(tmp_path: Path,

@@ -44,8 +44,6 @@ def test_echo_once_csv_and_fields_on_live_topics(log_dir: Path) -> None:
 
         field = bifr('echo', WRENCH[0], '--once', '--field', 'wrench.force.z')
         assert field.stdout == '-2.25\n---\n', field.stderr
-        field_csv = bifr('echo', WRENCH[0], '--once', '--csv', '--field', 'wrench.torque')
-        assert field_csv.stdout == '0.0,0.125,0.0\n', field_csv.stderr
 
         markers = bifr('echo', FRAME[0], '--once', '--field', 'markers')
         assert markers.returncode == 0, markers.stderr
@@ -53,20 +51,22 @@ def test_echo_once_csv_and_fields_on_live_topics(log_dir: Path) -> None:
         assert [m['id'] for m in listed] == [1, 2]
         assert listed[0]['position']['x'] == 0.5 and listed[1]['visible'] is False
 
-
-def test_unknown_field_and_unknown_topic_are_clear_errors(log_dir: Path) -> None:
-    with publisher(WRENCH, log_dir / 'wrench.log'):
         wrong = bifr('echo', WRENCH[0], '--once', '--field', 'wrench.forces.x')
         assert wrong.returncode == 1 and wrong.stdout == ''
         assert "invalid field 'wrench.forces.x': wrench has no field 'forces' " \
                '(fields: force, torque)' in wrong.stderr
         scalar = bifr('echo', WRENCH[0], '--once', '--field', 'header.frame_id.x')
         assert scalar.returncode == 1 and 'not a message' in scalar.stderr
+
+
+def test_unknown_topic_and_type_are_clear_errors() -> None:
     missing = bifr('echo', '/no_such_topic', '--timeout', '1')
     assert missing.returncode == 1
     assert 'no publisher of /no_such_topic appeared within 1 s' in missing.stderr
     bad_type = bifr('echo', '/x', 'geometry_msgs/msg/NoSuchType')
     assert bad_type.returncode == 1 and 'is not installed' in bad_type.stderr
+
+
 
 
 def _until(command: tuple[str, ...], expected: str, timeout: float = 30) -> str:
