@@ -19,6 +19,7 @@ interpolating quintic spline (errors O(h⁵) in φ̇, O(h⁴) in φ̈) for non-u
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -216,7 +217,6 @@ def _finite_vector(values: ArrayLike, name: str) -> Array:
     return x
 
 
-@dataclass(frozen=True)
 class SampledSignal:
     """A measured signal x(t) with possibly non-uniform stamps, and its derivatives.
 
@@ -224,57 +224,57 @@ class SampledSignal:
     through the samples; with ``period`` the spline is periodic (for a phase-averaged cycle),
     evaluation then wraps t into one period.
 
-    Attributes:
+    Args:
         time: strictly increasing sample times (s), shape (n,), n ≥ 6.
         values: samples, shape (n,).
         period: τ (s) for a periodic signal (then time[-1] < time[0] + τ), or None.
+
+    Raises:
+        InputError: non-finite samples, unequal lengths, stamps out of order, or a period
+            shorter than the span of the samples.
     """
 
-    time: Array
-    values: Array
-    period: float | None = None
-
-    def __post_init__(self) -> None:
-        time = _finite_vector(self.time, 'time')
-        values = _finite_vector(self.values, 'values')
-        if time.size != values.size:
-            raise InputError(f'time has {time.size} samples but values has {values.size}')
-        if time.size < 6:
-            raise InputError(f'a sampled signal needs at least 6 samples, got {time.size}')
-        step = np.diff(time)
+    def __init__(self, time: ArrayLike, values: ArrayLike, period: float | None = None) -> None:
+        stamps = _finite_vector(time, 'time')
+        samples = _finite_vector(values, 'values')
+        if stamps.size != samples.size:
+            raise InputError(f'time has {stamps.size} samples but values has {samples.size}')
+        if stamps.size < 6:
+            raise InputError(f'a sampled signal needs at least 6 samples, got {stamps.size}')
+        step = np.diff(stamps)
         if np.any(step <= 0):
             k = int(np.flatnonzero(step <= 0)[0]) + 1
-            raise InputError(f'time[{k}] = {float(time[k])!r} does not increase '
-                             f'(time[{k - 1}] = {float(time[k - 1])!r})')
-        if self.period is not None:
-            if not np.isfinite(self.period) or time[-1] >= time[0] + self.period:
-                raise InputError(f'period = {self.period!r} must exceed the span of the '
-                                 f'samples ({float(time[-1] - time[0])!r} s)')
-            knots = np.append(time, time[0] + self.period)
-            spline = make_interp_spline(knots, np.append(values, values[0]), k=5,
+            raise InputError(f'time[{k}] = {float(stamps[k])!r} does not increase '
+                             f'(time[{k - 1}] = {float(stamps[k - 1])!r})')
+        if period is not None:
+            if not np.isfinite(period) or stamps[-1] >= stamps[0] + period:
+                raise InputError(f'period = {period!r} must exceed the span of the '
+                                 f'samples ({float(stamps[-1] - stamps[0])!r} s)')
+            spline = make_interp_spline(np.append(stamps, stamps[0] + period),
+                                        np.append(samples, samples[0]), k=5,
                                         bc_type='periodic')
         else:
-            spline = make_interp_spline(time, values, k=5)
-        object.__setattr__(self, 'time', time)
-        object.__setattr__(self, 'values', values)
-        object.__setattr__(self, '_splines', (spline, spline.derivative(1),
-                                               spline.derivative(2)))
+            spline = make_interp_spline(stamps, samples, k=5)
+        self.time = stamps
+        self.values = samples
+        self.period = period
+        self._splines = (spline, spline.derivative(1), spline.derivative(2))
 
     def evaluate(self, time: ArrayLike) -> tuple[Array, Array, Array]:
         """Return x, ẋ, ẍ at times t (s)."""
         t = np.asarray(time, dtype=float)
         if self.period is not None:
             t = self.time[0] + np.mod(t - self.time[0], self.period)
-        spline, first, second = self._splines  # type: ignore[attr-defined]
+        spline, first, second = self._splines
         return spline(t), first(t), second(t)
 
 
-def pitch_matrix(pitch: dict[str, float] | object) -> Array:
+def pitch_matrix(pitch: Mapping[str, float]) -> Array:
     """The 15 pitch coefficients as a 3×5 matrix M[j, k] (coefficient of r^(j+1)·basis_k)."""
     matrix = np.zeros((3, 5))
     for key in PITCH_KEYS:
         row, column = _PITCH_SLOTS[key]
-        matrix[row, column] = pitch[key]  # type: ignore[index]
+        matrix[row, column] = pitch[key]
     return matrix
 
 
@@ -287,7 +287,7 @@ def pitch_basis(phase_angle: ArrayLike) -> tuple[Array, Array]:
     return basis, slope
 
 
-def pitch_angle(pitch: dict[str, float] | object, radius: ArrayLike, phase_angle: ArrayLike,
+def pitch_angle(pitch: Mapping[str, float], radius: ArrayLike, phase_angle: ArrayLike,
                 phase_rate: ArrayLike) -> tuple[Array, Array]:
     """Pitch η(r,t) (rad) and its rate η̇ = ∂η/∂t (rad/s).
 
