@@ -8,12 +8,15 @@ Maxima are found online with hysteresis: a maximum is confirmed only once φ has
 ``hysteresis`` above the minimum in between; noise smaller than the hysteresis cannot make
 a false extremum. The hysteresis follows the signal: a fraction of the last peak-to-peak
 swing, never below a floor. The confirmed maximum is then located between samples by the
-vertex of a least-squares parabola through the samples around it.
+vertex of a least-squares parabola through the samples around it; on a stroke that is not
+symmetric about its maximum that vertex is biased, and ``parabola_bias`` measures the bias
+on the cycle's fitted stroke so that the caller can remove it.
 """
 
 from __future__ import annotations
 
 from collections import deque
+from typing import NamedTuple
 
 import numpy as np
 
@@ -42,6 +45,19 @@ def refine_maximum(times: np.ndarray, values: np.ndarray) -> float:
     if not (x[0] <= vertex <= x[-1]):
         return float(centre)
     return float(centre + vertex * scale)
+
+
+class Maximum(NamedTuple):
+    """A confirmed maximum of φ.
+
+    Attributes:
+        time: s, the vertex of the parabola through the samples around it.
+        sample_times: s, the stamps of those samples, shape (k,) (to undo the parabola's
+            bias on an asymmetric stroke once the cycle's shape is known).
+    """
+
+    time: float
+    sample_times: np.ndarray
 
 
 class CycleSegmenter:
@@ -90,12 +106,8 @@ class CycleSegmenter:
             return max(self.min_hysteresis, self.hysteresis_fraction * self._swing)
         return self.min_hysteresis
 
-    def add(self, time: float, flapping_angle: float) -> float | None:
-        """Feed one φ sample (stamps increasing); return the time of a newly confirmed maximum.
-
-        Returns:
-            The refined time of the maximum, s, or None.
-        """
+    def add(self, time: float, flapping_angle: float) -> Maximum | None:
+        """Feed one φ sample (stamps increasing); return a newly confirmed maximum or None."""
         if self._last_time is not None and time - self._last_time > self.max_gap:
             self.epoch += 1
             self._restart()
@@ -143,12 +155,12 @@ class CycleSegmenter:
         if np.isfinite(self._last_max_value) and np.isfinite(self._last_min_value):
             self._swing = self._last_max_value - self._last_min_value
 
-    def _refine(self, extreme_index: int) -> float:
+    def _refine(self, extreme_index: int) -> Maximum:
         w = self.refine_half_width
         around = [(t, v) for i, t, v in self._recent if abs(i - extreme_index) <= w]
         times = np.array([t for t, _ in around])
         values = np.array([v for _, v in around])
-        return refine_maximum(times, values)
+        return Maximum(refine_maximum(times, values), times)
 
 
 def phase_grid(size: int) -> np.ndarray:
@@ -198,6 +210,54 @@ def evaluate_periodic(coefficients: np.ndarray, phase: np.ndarray,
     omega = 2 * np.pi * k / period
     rates = np.cos(angle) @ (omega * b) - np.sin(angle) @ (omega * a)
     return values, rates
+
+
+def periodic_maximum(coefficients: np.ndarray, search: float = 0.05) -> float:
+    """Phase of the maximum of a Fourier series near t/τ = 0, in cycles.
+
+    Args:
+        coefficients: from ``fit_periodic``, shape (2K + 1,).
+        search: half-width of the phase interval searched, cycles.
+
+    Returns:
+        θ* in (−search, search), or NaN when the series has no maximum inside.
+    """
+    phase = np.linspace(-search, search, 81)
+    values, _ = evaluate_periodic(coefficients, phase, 1.0)
+    k = int(np.argmax(values))
+    if k in (0, phase.size - 1):
+        return float('nan')
+    # Vertex of the parabola through three points 1/800 cycle apart: the series is smooth
+    # on that scale, so the vertex is exact to ~1e-7 cycle.
+    left, centre, right = values[k - 1], values[k], values[k + 1]
+    step = phase[1] - phase[0]
+    return float(phase[k] + 0.5 * step * (left - right) / (left - 2 * centre + right))
+
+
+def parabola_bias(coefficients: np.ndarray, start: float, period: float,
+                  sample_times: np.ndarray, search: float = 0.05) -> float:
+    """Error of ``refine_maximum`` at ``sample_times`` on a cycle's fitted stroke, s.
+
+    The parabola through the samples around a maximum is biased when the stroke is not
+    symmetric about its maximum (a crank-rocker's is not). Applied to the noise-free
+    Fourier series of the cycle at the very sample times the segmentation used, the same
+    parabola shows the bias, which the caller subtracts.
+
+    Args:
+        coefficients: the cycle's series (``fit_periodic`` with this start and period).
+        start: s, the phase origin of the series (the segmentation's maximum).
+        period: τ, s.
+        sample_times: s, the samples the parabola went through, shape (k,).
+        search: cycles around ``start`` searched for the series' own maximum.
+
+    Returns:
+        Parabola vertex minus the series' maximum, s; NaN when either is not found.
+    """
+    true_phase = periodic_maximum(coefficients, search)
+    if not np.isfinite(true_phase) or sample_times.size < 3:
+        return float('nan')
+    values, _ = evaluate_periodic(coefficients, (sample_times - start) / period, period)
+    return refine_maximum(sample_times, values) - (start + true_phase * period)
 
 
 def _fourier_basis(phase: np.ndarray, harmonics: int) -> np.ndarray:

@@ -25,8 +25,8 @@ from statistics import median
 
 import numpy as np
 
-from bifr_bench.estimation.cycles import (CycleSegmenter, evaluate_periodic, fit_periodic,
-                                          phase_grid)
+from bifr_bench.estimation.cycles import (CycleSegmenter, Maximum, evaluate_periodic,
+                                          fit_periodic, parabola_bias, phase_grid)
 from bifr_bench.estimation.diagnostics import (STREAMS, CycleDropReason, DiagnosticsSnapshot,
                                                DropReason, StreamCounters, StreamStatus)
 from bifr_bench.estimation.differentiator import SavitzkyGolayDifferentiator
@@ -45,6 +45,8 @@ _PERIOD_MEMORY = 5
 _TRIM_MARGIN = 0.1
 # Out-of-order samples in a row that mean a clock reset rather than a disordered sample.
 _CLOCK_JUMP_SAMPLES = 20
+# Largest correction of the phase origin by the cycle's Fourier fit, cycles.
+_ORIGIN_SEARCH = 0.05
 
 
 class Estimator:
@@ -92,8 +94,8 @@ class Estimator:
         self._tare_sum = 0.0
         self._tare_count = 0
         self._tare: float | None = None
-        self._pending: deque[tuple[int, float, float]] = deque()
-        self._last_maximum: float | None = None
+        self._pending: deque[tuple[int, Maximum, float]] = deque()
+        self._last_maximum: Maximum | None = None
         self._last_maximum_epoch = -1
         self._next_index = 0
         self._periods: deque[float] = deque(maxlen=_PERIOD_MEMORY)
@@ -426,9 +428,10 @@ class Estimator:
 
     # ----------------------------------------------------------------- cycles
 
-    def _on_maximum(self, time: float, epoch: int) -> None:
+    def _on_maximum(self, maximum: Maximum, epoch: int) -> None:
         s = self.settings
-        last = self._last_maximum
+        time = maximum.time
+        last = self._last_maximum.time if self._last_maximum is not None else None
         if last is not None and epoch != self._last_maximum_epoch:
             # φ was interrupted since the last maximum: the cycles in between are lost;
             # their count (from the recent period) keeps the indices on time.
@@ -445,15 +448,17 @@ class Estimator:
             if (1.0 / s.max_frequency <= period <= 1.0 / s.min_frequency
                     and (typical is None
                          or abs(period - typical) <= s.max_period_deviation * typical)):
-                self._pending.append((self._next_index, last, time))
+                self._pending.append((self._next_index, self._last_maximum, time))
             else:
                 self._cycles_dropped[CycleDropReason.IRREGULAR_PERIOD.value] += 1
             self._next_index += 1
-        self._last_maximum = time
+        self._last_maximum = maximum
         self._last_maximum_epoch = epoch
 
-    def _ready(self, end: float) -> bool:
-        """Whether the cycle ending at ``end`` has all the data it will get."""
+    def _ready(self, start: Maximum, end: float) -> bool:
+        """Whether the cycle from ``start`` to ``end`` (s) has all the data it will get."""
+        # The phase origin may still move by up to _ORIGIN_SEARCH of a period.
+        end += _ORIGIN_SEARCH * (end - start.time)
         if self._finishing or self._data_time >= end + self.settings.staleness_timeout:
             return True
         if self._oscillatory:
@@ -462,24 +467,32 @@ class Estimator:
 
     def _advance(self) -> None:
         closed = False
-        while self._pending and self._ready(self._pending[0][2]):
+        while self._pending and self._ready(*self._pending[0][1:]):
             self._finalize(*self._pending.popleft())
             closed = True
         if closed:
             self._trim()
 
-    def _finalize(self, index: int, start: float, end: float) -> None:
+    def _finalize(self, index: int, maximum: Maximum, end: float) -> None:
         s = self.settings
+        start = maximum.time
         period = end - start
-        grid_times = start + self._grid * period
         harmonics = s.flapping_harmonics
         times, (values,) = self._flapping.window(start, end)
         inside = (times >= start) & (times <= end)
         if np.count_nonzero(inside) >= 2 * (2 * harmonics + 1):
             coefficients = fit_periodic(times[inside], values[inside], start, period, harmonics)
-            flapping_angle, flapping_rate = evaluate_periodic(coefficients, self._grid, period)
+            # The segmentation's parabola is biased on an asymmetric stroke; its bias on
+            # the cycle's fitted (noise-free) stroke at the same samples is subtracted.
+            bias = parabola_bias(coefficients, start, period, maximum.sample_times,
+                                 _ORIGIN_SEARCH)
+            shift = -bias / period if abs(bias) <= _ORIGIN_SEARCH * period else 0.0
+            flapping_angle, flapping_rate = evaluate_periodic(coefficients, self._grid + shift,
+                                                              period)
+            start, end = start + shift * period, end + shift * period
         else:
             flapping_angle = flapping_rate = np.full(self._grid.size, np.nan)
+        grid_times = start + self._grid * period
         if self._oscillatory:
             times, (values,) = self._encoder.window(start, end)
             pendulum_angle = interval_mean(times, values, start, end, s.encoder_max_gap)
@@ -549,9 +562,9 @@ class Estimator:
         s = self.settings
         needed = self._data_time - s.staleness_timeout
         if self._pending:
-            needed = min(needed, self._pending[0][1])
+            needed = min(needed, self._pending[0][1].time)
         if self._last_maximum is not None:
-            needed = min(needed, self._last_maximum)
+            needed = min(needed, self._last_maximum.time)
         # Never keep more than a longest cycle plus the wait for a lagging stream.
         floor = self._data_time - (2.0 / s.min_frequency + s.staleness_timeout)
         keep_from = max(needed, floor) - _TRIM_MARGIN

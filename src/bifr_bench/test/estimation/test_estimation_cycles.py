@@ -4,12 +4,12 @@ import numpy as np
 import pytest
 
 from bifr_bench.estimation.cycles import (CycleSegmenter, evaluate_periodic, fit_periodic,
-                                          phase_grid, refine_maximum)
+                                          parabola_bias, phase_grid, refine_maximum)
 
 
 def maxima(segmenter, times, values):
     found = [segmenter.add(t, v) for t, v in zip(times.tolist(), values.tolist())]
-    return np.array([m for m in found if m is not None])
+    return np.array([m.time for m in found if m is not None])
 
 
 def test_refined_maximum_is_the_vertex_of_a_parabola():
@@ -57,7 +57,7 @@ def test_a_gap_starts_a_new_epoch_and_no_maximum_spans_it():
     for time, value in zip(t[keep], np.cos(2 * np.pi * 6 * t[keep])):
         maximum = segmenter.add(time, value)
         if maximum is not None:
-            found.append((maximum, segmenter.epoch))
+            found.append((maximum.time, segmenter.epoch))
     assert segmenter.epoch == 1
     before = [m for m, e in found if e == 0]
     after = [m for m, e in found if e == 1]
@@ -86,3 +86,23 @@ def test_fourier_fit_reproduces_a_trigonometric_polynomial_and_its_rate():
 def test_phase_grid_is_periodic_and_starts_at_zero():
     grid = phase_grid(128)
     assert grid[0] == 0.0 and grid[-1] == pytest.approx(127 / 128) and grid.size == 128
+
+
+def test_parabola_bias_on_an_asymmetric_stroke_is_measured_and_removable():
+    frequency, dt = 6.0, 1 / 200
+
+    def stroke(t):   # skewed about its maximum at t = 0: φ ≈ φ₀(1 − θ²/2 − 0.2 θ³)
+        theta = 2 * np.pi * frequency * t
+        return 0.5 * np.cos(theta + 0.4 * (1 - np.cos(theta)))
+
+    true_peak = 0.0
+    segmenter = CycleSegmenter(0.03)
+    t = np.arange(-1.0, 0.5, dt) + 0.0021
+    found = [m for m in (segmenter.add(a, b) for a, b in zip(t, stroke(t))) if m is not None]
+    maximum = min(found, key=lambda m: abs(m.time - true_peak))
+    period = 1 / frequency
+    cycle = (t >= maximum.time) & (t <= maximum.time + period)
+    coefficients = fit_periodic(t[cycle], stroke(t[cycle]), maximum.time, period, 5)
+    bias = parabola_bias(coefficients, maximum.time, period, maximum.sample_times)
+    assert abs(maximum.time - true_peak) > 2e-4     # the parabola alone is off…
+    assert abs(maximum.time - bias - true_peak) < 2e-5   # …and the correction removes it
