@@ -132,15 +132,30 @@ class Bench:
         self._inertia = (robot.mass + bench.rod_mass / 3.0) * bench.rod_length**2
         self._weight = (robot.mass + 0.5 * bench.rod_mass) * bench.gravity
         self._damping = bench.hinge_damping
-        self.step = 0
-        self.angle = 0.0
-        self.rate = 0.0
+        self._step = 0
+        self._angle = 0.0
+        self._rate = 0.0
         self._start_accel: float | None = None
+
+    @property
+    def step(self) -> int:
+        """Number of steps taken."""
+        return self._step
 
     @property
     def time(self) -> float:
         """Time of the current state (s)."""
-        return self.step * self.dt
+        return self._step * self.dt
+
+    @property
+    def angle(self) -> float:
+        """Current pendulum angle γ (rad)."""
+        return self._angle
+
+    @property
+    def rate(self) -> float:
+        """Current pendulum rate γ̇ (rad/s)."""
+        return self._rate
 
     def _precompute(self, block: int) -> _Block:
         first = block * self._block_steps
@@ -173,13 +188,13 @@ class Bench:
         oscillatory = self.setup == 'oscillatory'
         length, mass, gravity = self._length, self.config.robot.mass, self.config.bench.gravity
         for k in range(int(n_steps)):
-            block_index = self.step // self._block_steps
+            block_index = self._step // self._block_steps
             if self._block is None or self._block.first_step != block_index * self._block_steps:
                 self._block = self._precompute(block_index)
             block = self._block
-            j = 2 * (self.step - block.first_step)
+            j = 2 * (self._step - block.first_step)
             if oscillatory:
-                y0, v0 = self.angle, self.rate
+                y0, v0 = self._angle, self._rate
                 if self._start_accel is None:
                     self._start_accel = self._accel(block, j, y0, v0)[0]
                 a1 = self._start_accel
@@ -189,18 +204,18 @@ class Bench:
                 a3, _ = self._accel(block, j + 1, y0 + 0.5 * h * v2, v3)
                 v4 = v0 + h * a3
                 a4, _ = self._accel(block, j + 2, y0 + h * v3, v4)
-                self.angle = y0 + h / 6.0 * (v0 + 2.0 * v2 + 2.0 * v3 + v4)
-                self.rate = v0 + h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+                self._angle = y0 + h / 6.0 * (v0 + 2.0 * v2 + 2.0 * v3 + v4)
+                self._rate = v0 + h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
                 # γ̈ at the new state: the sample's Δv̇, and the first stage of the next step
-                accel, rest = self._accel(block, j + 2, self.angle, self.rate)
+                accel, rest = self._accel(block, j + 2, self._angle, self._rate)
                 self._start_accel = accel
                 thrust = rest + block.added_mass[j + 2] * length * accel
-                mount = thrust - mass * (length * accel + gravity * math.sin(self.angle))
+                mount = thrust - mass * (length * accel + gravity * math.sin(self._angle))
             else:
                 thrust = mount = block.rigid_thrust[j + 2]
-            self.step += 1
-            out[k] = (self.step * h, block.phi[j + 2], block.phi_rate[j + 2], self.angle,
-                      self.rate, length * self.rate, thrust, mount)
+            self._step += 1
+            out[k] = (self._step * h, block.phi[j + 2], block.phi_rate[j + 2], self._angle,
+                      self._rate, length * self._rate, thrust, mount)
         return BenchSamples(*out.T.copy())
 
 

@@ -80,11 +80,6 @@ class _Problem:
         self.scale = float(np.sqrt(np.mean(thrust * thrust))) or 1.0
         self.interaction = config.aerodynamics.interaction
         self.fit_peel = fit_peel and self.interaction
-        self.names = list(PITCH_KEYS) + ['translational_coefficient', 'rotational_coefficient']
-        if self.interaction:
-            self.names.append('fling_coefficient')
-        if self.fit_peel:
-            self.names += ['interaction_angle_deg', 'peel_chord_fraction']
         length = self.robot.wing_length
         self.pitch_scale = np.array([length ** int(k[2]) for k in PITCH_KEYS])
         x = self.elements.radius / length
@@ -118,8 +113,9 @@ class _Problem:
             high.append(10.0)
         if self.fit_peel:
             # the fling blend must fit twice into the zone (config validation)
-            low += [2.0 * self.config.aerodynamics.fling_transition_deg, 0.0]
-            high += [self.robot.flapping_amplitude_deg, 1.0]
+            smallest = 2.0 * self.config.aerodynamics.fling_transition_deg
+            low += [smallest, 0.0]
+            high += [max(self.robot.flapping_amplitude_deg, smallest + 1e-3), 1.0]
         return np.array(low), np.array(high)
 
     def vector(self, aero: AerodynamicsConfig) -> Array:
