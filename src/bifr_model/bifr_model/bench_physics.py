@@ -14,8 +14,8 @@ Pendulum (``setup='oscillatory'``): with I = (m + m_r/3)l² and W = (m + m_r/2)g
 solved for γ̈ implicitly, (I − l²M_a)·γ̈ = l·T_rest − W·l·sin γ − c·γ̇, and integrated with
 the classical fourth-order Runge–Kutta scheme at a fixed step dt. The aerodynamic terms are
 evaluated exactly at the stage times (the kinematics are analytic in t), so the scheme is
-fourth-order accurate for Model A; with dt = 1 ms (≈ 170 steps per cycle at 6 Hz, ≈ 14 per
-period of the fifth thrust harmonic) halving dt changes γ₀ and the vibration amplitude by
+fourth-order accurate for Model A; with dt = 1 ms (≈ 170 steps per cycle at 6 Hz, ≈ 33 per
+period of the fifth harmonic) halving dt changes γ₀ and the vibration amplitude by
 ~1e-8 relative for Model A and ~2e-6 / 1e-5 for Model B, whose clap-and-peel terms are
 less smooth in time (c_eff has kinks at the zone edge) (docs/model.md,
 bench/bench_physics.py, test_bench_physics.py).
