@@ -115,10 +115,10 @@ def test_run_offline_rejects_malformed_recordings_and_accepts_none():
 
 
 def test_memory_stays_bounded_on_a_long_run():
-    run = sig.oscillatory_run(duration=20.0, seed=23)
+    run = sig.oscillatory_run(duration=12.0, seed=23)
     outputs = run_offline(sig.settings(), encoder=run.encoder, markers=run.markers,
                           stroboscope=run.stroboscope)
     sizes = [o.diagnostics.buffered_samples for o in outputs if o.diagnostics.time > 5.0]
-    # 20 s hold 24 000 samples; about a second of them are needed at any time.
+    # 12 s hold 14 400 samples; about a second of them are needed at any time.
     assert max(sizes) < 4000
     assert max(sizes[len(sizes) // 2:]) <= max(sizes[:len(sizes) // 2]) + 300

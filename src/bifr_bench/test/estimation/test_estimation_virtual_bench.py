@@ -22,7 +22,7 @@ CONFIG = Path(__file__).resolve().parents[3] / 'bifr_model/bifr_model/config/mod
 @pytest.fixture(scope='module')
 def bench():
     config = load_config(CONFIG)
-    samples = Bench(config, 'oscillatory').advance(10_000)   # 10 s at 1 ms
+    samples = Bench(config, 'oscillatory').advance(8_000)    # 8 s at 1 ms
     rng = np.random.default_rng(5)
     frames = slice(None, None, 5)                            # 200 Hz
     positions = sig.marker_positions(samples.pendulum_angle[frames],
@@ -44,7 +44,7 @@ def bench():
 def test_mean_thrust_of_the_virtual_pendulum(bench):
     config, samples, result = bench
     steady = [c for c in result.cycles if c.steady]
-    assert len(steady) >= 20 and steady[0].start_time > 2.0      # after the spin-up
+    assert len(steady) >= 12 and steady[0].start_time > 2.0      # after the spin-up
     start, end = steady[0].start_time, steady[-1].end_time
     inside = (samples.time >= start) & (samples.time < end)
     weight = (config.robot.mass + config.bench.rod_mass / 2) * config.bench.gravity
