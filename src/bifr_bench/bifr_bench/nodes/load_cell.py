@@ -38,8 +38,8 @@ PARAMETERS = [
     Parameter('drift', 2e-6, 'slow drift of the offset, N/s', minimum=-1.0, maximum=1.0),
     Parameter('tare_window', 1.0, 'length of the average the tare takes, s', minimum=0.0,
               maximum=60.0, exclusive_minimum=True),
-    Parameter('auto_tare', True, 'tare once by itself when the first tare_window of '
-              'readings has arrived (the robot rests while the bench starts up)'),
+    Parameter('auto_tare', True, 'with source "sim": tare once by itself from the readings '
+              'taken while the virtual bench\'s motor is still off (as an operator would)'),
     Parameter('frame_id', 'load_cell', 'frame of the wrench (x: the cell\'s axis)'),
 ]
 
@@ -63,17 +63,13 @@ class LoadCellNode(SensorNode):
         self.sampler = TruthSampler(sensor.rate)
         self.tare_window = max(1, int(round(s['tare_window'] * sensor.rate)))
         self.tare = Tare(self.tare_window)
-        self.readings = 0
+        self.rest_readings = 0
         self.tared = False
         self.publisher = self.create_publisher(WrenchStamped, 'load_cell/wrench', SENSOR_QOS)
         self.create_service(Trigger, 'load_cell/tare', self._on_tare)
 
     def _publish(self, stamps: np.ndarray, readings: np.ndarray) -> int:
         self.tare.add(readings)
-        self.readings += len(readings)
-        if self.settings['auto_tare'] and not self.tared and self.readings >= self.tare_window:
-            self.get_logger().info(f'auto tare: zero set to {self.tare.tare():.6g} N')
-            self.tared = True
         for stamp, force in zip(stamps, self.tare.apply(readings)):
             message = WrenchStamped()
             message.header.stamp = self.stamp(float(stamp))
@@ -84,7 +80,26 @@ class LoadCellNode(SensorNode):
 
     def publish_truth(self, times: np.ndarray, state: BenchState) -> int:
         stamps, values = self.sampler.sample(times, np.asarray(state.mount_force))
-        return self._publish(stamps, self.model.read(stamps, values[:, 0]))
+        readings = self.model.read(stamps, values[:, 0])
+        motor_off = state.flapping_frequency == 0.0
+        if self.settings['auto_tare'] and not self.tared and not motor_off:
+            # The motor started: zero with the rest readings there are, if enough.
+            self._auto_tare(enough=self.rest_readings >= self.tare_window // 10)
+        count = self._publish(stamps, readings)
+        if self.settings['auto_tare'] and not self.tared and motor_off:
+            self.rest_readings += len(readings)
+            if self.rest_readings >= self.tare_window:
+                self._auto_tare(enough=True)
+        return count
+
+    def _auto_tare(self, enough: bool) -> None:
+        self.tared = True
+        if enough:
+            self.get_logger().info(f'auto tare: zero set to {self.tare.tare():.6g} N')
+        else:
+            self.get_logger().warning(
+                'auto tare skipped: the motor was already running when the load cell started; '
+                'call the load_cell/tare service with the motor off')
 
     def load_file(self, path: Path) -> np.ndarray:
         times, self._file_force = read_load_cell(path)

@@ -1,0 +1,144 @@
+"""Estimator and model nodes against the virtual bench: real processes over real DDS."""
+
+from __future__ import annotations
+
+import contextlib
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from bifr_model.config import load_config
+from bifr_model.prediction import predict_cycle
+from bifr_model.prediction import model_cycle
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import WrenchStamped
+from std_srvs.srv import Trigger
+
+from bifr_bench.config import default_config_path
+from bifr_bench.ros.time import to_seconds
+from bifr_bench.testing import GraphProbe, ManagedProcess, node_command
+from bifr_msgs.msg import BenchState, CycleKinematics, CyclePrediction, MeanThrust
+
+pytestmark = pytest.mark.slow
+
+
+def _run(log_dir: Path, setup: str, model: str, steady_cycles: int) -> dict[str, list]:
+    """Run the whole graph until the estimator has ``steady_cycles`` steady cycles."""
+    sensor = 'load_cell' if setup == 'fixed' else 'pendulum'
+    nodes = {sensor: {}, 'mocap': {}, 'stroboscope': {}, 'estimator': {'setup': setup},
+             'model': {}, 'bench_sim': {'setup': setup, 'autostart': False}}
+    with GraphProbe() as probe, contextlib.ExitStack() as stack:
+        state = probe.subscribe('/bench/state', BenchState, raw=True)
+        cycles = probe.subscribe('/estimator/cycles', CycleKinematics)
+        means = probe.subscribe('/estimator/mean_thrust', MeanThrust)
+        predictions = probe.subscribe('/model/prediction', CyclePrediction)
+        diagnostics = probe.subscribe('/diagnostics', DiagnosticArray)
+        for name, params in nodes.items():
+            stack.enter_context(ManagedProcess(node_command(name, {'robot_model': model,
+                                                                   **params}),
+                                               log_dir / f'{name}.log'))
+        # As on the lab's bench: tare the load cell with the motor off, then start it.
+        services = ['/bench_sim/start_motor'] + (['/load_cell/tare'] if setup == 'fixed' else [])
+        clients = [probe.node.create_client(Trigger, name) for name in services]
+        probe.spin_until(lambda: all(c.service_is_ready() for c in clients), 30, 'services')
+        if setup == 'fixed':
+            wrench = probe.subscribe('/load_cell/wrench', WrenchStamped, raw=True)
+            probe.spin_until(lambda: len(wrench.messages) > 1000, 30, '1 s of readings at rest')
+        for client in sorted(clients, key=lambda c: c.srv_name != '/load_cell/tare'):
+            future = client.call_async(Trigger.Request())
+            probe.spin_until(future.done, 10, client.srv_name)
+            assert future.result().success, future.result().message
+        probe.spin_until(lambda: len(means.messages) >= steady_cycles, 60,
+                         f'{steady_cycles} steady cycles')
+        last = means.messages[-1].last_cycle_index
+        probe.spin_until(lambda: any(p.cycle_index == last for p in predictions.messages), 10,
+                         'the prediction of the last cycle')
+        probe.spin_for(1.1)   # one more diagnostics period
+    return {'state': state.decoded(), 'cycles': cycles.messages, 'means': means.messages,
+            'predictions': predictions.messages, 'diagnostics': diagnostics.messages}
+
+
+def _truth(states: list[BenchState], name: str) -> tuple[np.ndarray, np.ndarray]:
+    times = np.concatenate([to_seconds(m.header.stamp) + np.arange(len(m.thrust))
+                            * m.sample_period for m in states])
+    return times, np.concatenate([np.asarray(getattr(m, name)) for m in states])
+
+
+def _diagnostic(messages: list[DiagnosticArray], node: str, key: str) -> str:
+    values = [v.value for m in messages for s in m.status if s.name.endswith(node)
+              for v in s.values if v.key == key]
+    assert values, f'no diagnostics {key!r} from {node}'
+    return values[-1]
+
+
+def _check_model_node(run: dict[str, list], config_model: str) -> None:
+    config = load_config(default_config_path(config_model))
+    by_index = {c.cycle_index: c for c in run['cycles']}
+    checked = 0
+    for prediction in run['predictions']:
+        cycle = by_index.get(prediction.cycle_index)
+        if cycle is None:
+            continue
+        offline = predict_cycle(config, cycle.phase, cycle.flapping_angle, cycle.period,
+                                cycle.delta_v, max_harmonic=10)
+        np.testing.assert_allclose(prediction.thrust_coefficient_no_vibration, offline.ct0,
+                                   rtol=1e-9, atol=0)
+        np.testing.assert_allclose(prediction.thrust_coefficient_with_vibration, offline.ctv,
+                                   rtol=1e-9, atol=0)
+        assert prediction.mean_thrust_coefficient_no_vibration == pytest.approx(
+            offline.mean_ct0, rel=1e-9)
+        assert prediction.relative_change == pytest.approx(offline.relative_change,
+                                                           rel=1e-9, abs=1e-12)
+        checked += 1
+    assert checked >= 5
+
+
+@pytest.mark.parametrize('model', ['A', 'B'])
+def test_oscillatory_test_estimates(log_dir: Path, model: str) -> None:
+    run = _run(log_dir, 'oscillatory', model, steady_cycles=12)
+    config = load_config(default_config_path(model))
+    frequency = config.bench.flapping_frequency
+    mean = run['means'][-1]
+    steady = [c for c in run['cycles'] if c.steady and c.cycle_index <= mean.last_cycle_index]
+    start = to_seconds(steady[0].header.stamp)
+    end = to_seconds(steady[-1].header.stamp) + steady[-1].period
+    times, thrust = _truth(run['state'], 'thrust')
+    inside = (times >= start) & (times < end)
+    assert mean.thrust == pytest.approx(np.mean(thrust[inside]), rel=0.01)
+    assert mean.flapping_frequency == pytest.approx(frequency, rel=0.005)
+    assert mean.cycle_count == len(steady)
+    assert not any(c.steady for c in run['cycles'][:3]), 'spin-up cycles are not steady'
+
+    # Δv on the phase grid of each steady cycle against the true l·γ̇.
+    times, delta_v = _truth(run['state'], 'delta_v')
+    for cycle in steady:
+        grid = to_seconds(cycle.header.stamp) + np.asarray(cycle.phase) * cycle.period
+        true = np.interp(grid, times, delta_v)
+        amplitude = (true.max() - true.min()) / 2
+        error = np.sqrt(np.mean((np.asarray(cycle.delta_v) - true) ** 2))
+        assert error < 0.05 * amplitude, f'cycle {cycle.cycle_index}'
+
+    # γ from the markers agrees with the encoder within the sensors' noise: 0.1 mm on
+    # markers 0.25 m apart is 0.6 mrad; the encoder count is 0.1 mrad.
+    disagreement = float(_diagnostic(run['diagnostics'], 'estimator',
+                                     'pendulum_angle.disagreement_rms'))
+    assert disagreement < 2e-3
+    _check_model_node(run, model)
+
+
+def test_fixed_test_estimates(log_dir: Path) -> None:
+    model = 'A'
+    run = _run(log_dir, 'fixed', model, steady_cycles=12)
+    config = load_config(default_config_path(model))
+    mean = run['means'][-1]
+    steady = [c for c in run['cycles'] if c.steady and c.cycle_index <= mean.last_cycle_index]
+    start = to_seconds(steady[0].header.stamp)
+    end = to_seconds(steady[-1].header.stamp) + steady[-1].period
+    times, thrust = _truth(run['state'], 'mount_force')
+    inside = (times >= start) & (times < end)
+    assert mean.thrust == pytest.approx(np.mean(thrust[inside]), rel=0.01)
+    expected = model_cycle(config, frequency=mean.flapping_frequency).mean_ct0
+    assert mean.thrust_coefficient == pytest.approx(expected, rel=0.02)
+    assert math.isfinite(mean.thrust_standard_error) and mean.thrust_standard_error > 0
+    _check_model_node(run, model)
