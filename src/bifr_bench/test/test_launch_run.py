@@ -8,7 +8,9 @@ from pathlib import Path
 
 import psutil
 import pytest
+from std_msgs.msg import String
 
+from bifr_bench.bag import read_messages
 from bifr_bench.launching.errors import LaunchError
 from bifr_bench.launching.executables import find_launch_file
 from bifr_bench.testing import GraphProbe, ManagedProcess, executable
@@ -94,3 +96,18 @@ def test_package_and_file_name_resolve_in_the_share_directory() -> None:
         find_launch_file('bifr_bench', 'nothing.launch.xml')
     with pytest.raises(LaunchError, match="package 'no_such_package' not found"):
         find_launch_file('no_such_package', 'x.launch.xml')
+
+
+def test_a_launch_file_records_a_bag_that_ctrl_c_completes(log_dir: Path, tmp_path: Path) -> None:
+    bag = tmp_path / 'chatter'
+    with ManagedProcess([BIFR, 'launch', str(FIXTURES / 'record.launch.xml'), 'record:=true',
+                         f'bag:={bag}'], log_dir / 'launch.log') as launch:
+        launch.wait_for_output(r"\[recorder-1\] .*Subscribed to topic '/chatter'", timeout=30)
+        with GraphProbe() as probe:  # a few messages reach the bag
+            chatter = probe.subscribe('/chatter', String)
+            probe.spin_until(lambda: len(chatter.messages) >= 5, timeout=20, what='5 messages')
+        launch.signal(signal.SIGINT)
+        assert launch.wait(timeout=30) == 0, launch.output()
+    assert re.search(r'\[recorder-1\] Recorded \d+ messages on 1 topics', launch.output())
+    messages = [m for _, _, m in read_messages(bag)]
+    assert len(messages) >= 5 and all(m.data == 'hi' for m in messages)

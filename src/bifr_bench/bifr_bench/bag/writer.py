@@ -13,7 +13,9 @@ The flush reaches into the storage objects of rosbags 0.11 (``McapWriter.close_c
 from __future__ import annotations
 
 import errno
-from collections.abc import Sequence
+import sqlite3
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager, suppress
 from pathlib import Path
 from typing import Any
 
@@ -42,6 +44,17 @@ def os_error_message(error: OSError, path: Path) -> str:
     reason = reasons.get(error.errno or 0, error.strerror or str(error))
     where = error.filename or path
     return f'cannot write {where}: {reason}'
+
+
+@contextmanager
+def _storage_errors(path: Path) -> Iterator[None]:
+    """Turn the storage's file-system and database errors into a ``BagError``."""
+    try:
+        yield
+    except OSError as error:
+        raise BagError(os_error_message(error, path)) from error
+    except sqlite3.Error as error:
+        raise BagError(f'cannot write {path}: {error}') from error
 
 
 class BagWriter:
@@ -79,35 +92,29 @@ class BagWriter:
         """Add a topic; its definition comes from the type store unless given."""
         if msgdef is None or rihs01 is None:
             ensure_type(self.typestore, type_name)
-        try:
+        with _storage_errors(self.path):
             connection = self._writer.add_connection(
                 topic, type_name, typestore=self.typestore, msgdef=msgdef, rihs01=rihs01,
                 offered_qos_profiles=list(offered))
-        except OSError as error:
-            raise BagError(os_error_message(error, self.path)) from error
         self.counts.setdefault(topic, 0)
         return connection
 
     def write(self, connection: Connection, timestamp: int, data: bytes | memoryview) -> None:
         """Write one serialized message received at ``timestamp`` (ns since the epoch)."""
-        try:
+        with _storage_errors(self.path):
             self._writer.write(connection, timestamp, data)
-        except OSError as error:
-            raise BagError(os_error_message(error, self.path)) from error
         self.counts[connection.topic] += 1
 
     def flush(self) -> None:
         """Put everything written so far on disk, recoverable after a kill."""
         storage: Any = self._writer.storage
-        try:
+        with _storage_errors(self.path):
             if isinstance(storage, McapWriter):
                 if storage.chunk.msgs:
                     storage.close_chunk()
                 storage.bio.flush()
             elif isinstance(storage, Sqlite3Writer):
                 storage.conn.commit()
-        except OSError as error:
-            raise BagError(os_error_message(error, self.path)) from error
 
     @property
     def message_count(self) -> int:
@@ -120,9 +127,10 @@ class BagWriter:
             return
         self._closed = True
         try:
-            self._writer.close()
-        except OSError as error:
-            self._writer.abort()
-            raise BagError(os_error_message(error, self.path) +
-                           '; run `bifr bag recover` on the bag to save what reached the '
+            with _storage_errors(self.path):
+                self._writer.close()
+        except BagError as error:
+            with suppress(OSError, sqlite3.Error):
+                self._writer.abort()
+            raise BagError(f'{error}; `bifr bag recover {self.path}` saves what reached the '
                            'disk') from error

@@ -111,7 +111,7 @@ def run_record(args: argparse.Namespace) -> int:
         node = Node('bifr_bag_record', start_parameter_services=False)
         executor = SingleThreadedExecutor()
         executor.add_node(node)
-        failure: BagError | None = None
+        failure: str | None = None
         try:
             recorder = Recorder(node, writer, selection,
                                 discovery_period=args.polling_interval / 1000.0,
@@ -122,17 +122,19 @@ def run_record(args: argparse.Namespace) -> int:
             recorder.stop()
             if recorder.error is None:
                 _drain(executor, writer)
-            failure = recorder.error
+            if recorder.error is not None:
+                failure = (f'recording stopped: {recorder.error}; the bag keeps the messages '
+                           'written before')
         finally:
             try:
                 writer.close()
             except BagError as error:
-                failure = failure or error
+                failure = str(error)
             executor.shutdown()
             node.destroy_node()
             rclpy.try_shutdown()
     if failure is not None:
-        raise CliError(str(failure))
+        raise CliError(failure)
     why = f' ({stop.signal_name})' if stop.signal_name else ''
     print(f'Recorded {writer.message_count} messages on {len(writer.counts)} topics to '
           f'{path}{why}', file=sys.stderr, flush=True)

@@ -13,11 +13,13 @@ import yaml
 from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
 from rclpy.topic_or_service_is_hidden import topic_or_service_is_hidden
 
 from bifr_bench.bag.qos import bench_qos, subscription_qos
 from bifr_bench.cli import echo
 from bifr_bench.cli.errors import CliError
+from bifr_bench.cli.stopping import StopRequest
 from bifr_bench.cli.graph import absolute_topic, wait_for_publishers
 from bifr_bench.ros.messages import MessageTypeError, dict_to_message, get_message_class
 
@@ -197,41 +199,41 @@ def run_pub(args: argparse.Namespace) -> int:
         raise CliError(str(error)) from error
     except (ValueError, TypeError, AttributeError, AssertionError) as error:
         raise CliError(f'invalid values for {args.type}: {error}') from error
-    rclpy.init()
-    node = Node('bifr_topic_pub')
-    executor = SingleThreadedExecutor()
-    executor.add_node(node)
-    publisher = node.create_publisher(message_class, topic, bench_qos())
-    sent = {'count': 0}
-    try:
-        deadline = time.monotonic() + args.timeout
-        while publisher.get_subscription_count() < args.wait_matching_subscriptions:
-            if time.monotonic() > deadline:
-                raise CliError(f'{args.wait_matching_subscriptions} subscription(s) of {topic} '
-                               f'did not match within {args.timeout:g} s')
-            executor.spin_once(timeout_sec=0.02)
+    with StopRequest() as stop:
+        rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
+        node = Node('bifr_topic_pub')
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        publisher = node.create_publisher(message_class, topic, bench_qos())
+        sent = {'count': 0}
+        try:
+            deadline = time.monotonic() + args.timeout
+            while publisher.get_subscription_count() < args.wait_matching_subscriptions:
+                if stop.requested:
+                    return 0
+                if time.monotonic() > deadline:
+                    raise CliError(f'{args.wait_matching_subscriptions} subscription(s) of '
+                                   f'{topic} did not match within {args.timeout:g} s')
+                executor.spin_once(timeout_sec=0.02)
+            start = time.monotonic()
 
-        start = time.monotonic()
+            def publish() -> None:
+                # Catch up when a timer call came late, so that the mean rate is exact.
+                due = int((time.monotonic() - start) * args.rate) + 1
+                if times:
+                    due = min(due, times)
+                while sent['count'] < due:
+                    publisher.publish(message)
+                    sent['count'] += 1
 
-        def publish() -> None:
-            # Catch up when a timer call came late, so that the mean rate is exact.
-            due = int((time.monotonic() - start) * args.rate) + 1
-            if times:
-                due = min(due, times)
-            while sent['count'] < due:
-                publisher.publish(message)
-                sent['count'] += 1
-
-        publish()
-        node.create_timer(1.0 / args.rate, publish)
-        while rclpy.ok() and not (times and sent['count'] >= times):
-            executor.spin_once(timeout_sec=0.1)
-        publisher.wait_for_all_acked(Duration(seconds=10))
-        print(f'published {sent["count"]} on {topic}', flush=True)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        executor.shutdown()
-        node.destroy_node()
-        rclpy.try_shutdown()
+            publish()
+            node.create_timer(1.0 / args.rate, publish)
+            while not stop.requested and not (times and sent['count'] >= times):
+                executor.spin_once(timeout_sec=0.1)
+            publisher.wait_for_all_acked(Duration(seconds=10))
+            print(f'published {sent["count"]} on {topic}', flush=True)
+        finally:
+            executor.shutdown()
+            node.destroy_node()
+            rclpy.try_shutdown()
     return 0
