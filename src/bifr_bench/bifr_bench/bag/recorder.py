@@ -17,7 +17,7 @@ from rclpy.qos import QoSProfile
 from rclpy.subscription import Subscription
 from rclpy.topic_or_service_is_hidden import topic_or_service_is_hidden
 
-from bifr_bench.bag.errors import BagError
+from bifr_bench.bag.errors import BagError, UnknownTypeError
 from bifr_bench.bag.qos import subscription_qos, to_bag_qos
 from bifr_bench.bag.writer import BagWriter
 from bifr_bench.ros.messages import MessageTypeError, get_message_class
@@ -106,8 +106,11 @@ class Recorder:
             message_class = get_message_class(type_name)
             connection = self.writer.add_topic(topic, type_name,
                                                [to_bag_qos(p) for p in offered])
-        except (MessageTypeError, BagError) as error:
+        except (MessageTypeError, UnknownTypeError) as error:
             self._skip(topic, str(error))
+            return
+        except BagError as error:
+            self._fail(error)
             return
         write = self.writer.write
         taken: list[Subscription] = []

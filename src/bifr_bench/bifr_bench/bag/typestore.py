@@ -13,7 +13,7 @@ from ament_index_python.packages import PackageNotFoundError, get_package_share_
 from rosbags.typesys import Stores, get_typestore, get_types_from_msg
 from rosbags.typesys.store import Typestore
 
-from bifr_bench.bag.errors import BagError
+from bifr_bench.bag.errors import UnknownTypeError
 
 
 def bench_typestore() -> Typestore:
@@ -30,7 +30,7 @@ def ensure_type(store: Typestore, type_name: str) -> None:
     """Register ``type_name`` (``pkg/msg/Name``) and its dependencies if the store lacks them.
 
     Raises:
-        BagError: the type's .msg file is not installed.
+        UnknownTypeError: the type's .msg file is not installed.
     """
     if type_name in store.fielddefs:
         return
@@ -38,7 +38,7 @@ def ensure_type(store: Typestore, type_name: str) -> None:
     share = _share_of(package)
     path = share / 'msg' / f'{name}.msg' if share is not None else None
     if path is None or not path.is_file():
-        raise BagError(f'message type {type_name} is unknown: no {package}/msg/{name}.msg '
+        raise UnknownTypeError(f'message type {type_name} is unknown: no {package}/msg/{name}.msg '
                        'is installed (is its package built and sourced?)')
     types = get_types_from_msg(path.read_text(), type_name)
     for _, description in types[type_name][1]:
