@@ -32,6 +32,8 @@ def _publish(probe: GraphProbe, count: int, subscribers: int) -> dict[str, list[
         message.wrench.force.z = 0.25 * index
         wrench.publish(message)
         sent[TOPICS[0]].append(message)
+        if index % 20 == 19:
+            probe.spin_for(0.02)  # about 1 kHz: a burst would wait for DDS repairs
         if index % 10 == 0:
             reading = StroboscopeFrequency(frequency=20.0 + index, resolution=0.1)
             strobe.publish(reading)

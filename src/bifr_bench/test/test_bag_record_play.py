@@ -53,8 +53,10 @@ def publish(probe: GraphProbe, wrenches: int, frames: int) -> dict[str, list[obj
     probe.spin_until(lambda: all(p.get_subscription_count() for p in publishers.values()),
                      timeout=20, what='the recorder subscribing')
     for topic, messages in sent.items():
-        for message in messages:
+        for index, message in enumerate(messages):
             publishers[topic].publish(message)
+            if index % 20 == 19:
+                probe.spin_for(0.02)  # about 1 kHz: a burst would wait for DDS repairs
     for publisher in publishers.values():
         assert publisher.wait_for_all_acked()
     return sent
