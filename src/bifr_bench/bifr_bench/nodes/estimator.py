@@ -92,7 +92,8 @@ class EstimatorNode(Node):
     def _poll(self) -> None:
         if self.io.origin_ns is None:
             return
-        output = self.io.estimator.poll()
+        # The stamps are capture times on this clock: a stream that stops grows old.
+        output = self.io.estimator.poll(now=self.io.seconds(self.get_clock().now()))
         if output.delta_v is not None:
             self.publishers_['estimator/delta_v'].publish(
                 self.io.delta_v_message(output.delta_v))

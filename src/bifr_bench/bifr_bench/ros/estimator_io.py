@@ -104,6 +104,10 @@ class EstimatorIO:
             return self.estimator.add_stroboscope(t, message.frequency)
         raise KeyError(f'the estimator reads no topic {topic!r}')
 
+    def seconds(self, time: Any) -> float:
+        """Core time of an rclpy Time (the node's clock), s since the origin."""
+        return (time.nanoseconds - (self.origin_ns or 0)) * 1e-9
+
     def stamp(self, seconds: float) -> Any:
         """The ROS stamp of core time ``seconds``."""
         return to_stamp(seconds, self.origin_ns or 0)
