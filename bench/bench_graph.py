@@ -27,7 +27,8 @@ from sensor_msgs.msg import JointState
 
 from bifr_bench.ros.time import to_nanoseconds
 from bifr_bench.testing import GraphProbe, ManagedProcess, node_command
-from bifr_msgs.msg import BenchState, MarkerFrame, StroboscopeFrequency
+from bifr_msgs.msg import BenchState, CycleKinematics, CyclePrediction, MarkerFrame
+from bifr_msgs.msg import StroboscopeFrequency, VibrationVelocity
 
 TOPICS = {  # topic: (type, sample period in ns)
     '/bench/state': (BenchState, 10_000_000),
@@ -38,13 +39,47 @@ TOPICS = {  # topic: (type, sample period in ns)
 }
 
 
+def _percentiles(values: list[float]) -> str:
+    p50, p99 = np.percentile(np.asarray(values) * 1e3, [50, 99])
+    return f'p50 {p50:7.2f} ms   p99 {p99:7.2f} ms   ({len(values)} messages)'
+
+
+def _report_latency(delta_v, cycles, predictions, diagnostics) -> None:
+    """Wall-clock latency of the estimates from the stamps of the samples they include."""
+    newest, signal = [], []
+    for message, received in zip(delta_v.messages, delta_v.receive_wall):
+        last = to_nanoseconds(message.header.stamp) * 1e-9 + message.time_offset[-1]
+        # The differentiator's output at t needs the encoder up to t + latency.
+        newest.append(received - (last + message.latency))
+        signal.append(received - last)
+    print('\nlatency, stamp of the newest sample included -> estimate received:')
+    print(f'  Δv stream (encoder sample)   {_percentiles(newest)}')
+    print(f'  Δv stream (the Δv sample)    {_percentiles(signal)}')
+    ends = [received - (to_nanoseconds(c.header.stamp) * 1e-9 + c.period)
+            for c, received in zip(cycles.messages, cycles.receive_wall)]
+    print(f'  cycle (end of cycle)         {_percentiles(ends)}')
+    ends = {c.cycle_index: to_nanoseconds(c.header.stamp) * 1e-9 + c.period
+            for c in cycles.messages}
+    model = [received - ends[p.cycle_index]
+             for p, received in zip(predictions.messages, predictions.receive_wall)
+             if p.cycle_index in ends]
+    print(f'  model prediction (cycle end) {_percentiles(model)}')
+    fractions = [float(v.value) for m in diagnostics for s in m.status for v in s.values
+                 if v.key == 'compute_fraction_of_period_max']
+    if fractions:
+        print(f'model per-cycle compute: at most {100 * fractions[-1]:.2f}% of the period')
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument('--seconds', type=float, default=60.0)
     parser.add_argument('--setup', default='oscillatory', choices=('fixed', 'oscillatory'))
     parser.add_argument('--model', default='A', choices=('A', 'B'))
-    parser.add_argument('--all', action='store_true', help='also run estimator and model')
+    parser.add_argument('--all', action='store_true',
+                        help='also run estimator and model, and measure their latency; this '
+                        'probe then subscribes to their outputs only, so that its own load '
+                        'does not delay what it measures')
     args = parser.parse_args()
     os.environ.setdefault('ROS_DOMAIN_ID', str(150 + os.getpid() % 50))
     os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
@@ -53,9 +88,12 @@ def main() -> int:
         nodes += ['estimator', 'model']
     logs = Path(tempfile.mkdtemp(prefix='bifr-bench-graph-'))
     with contextlib.ExitStack() as stack, GraphProbe('bench_probe') as probe:
-        collectors = {topic: probe.subscribe(topic, cls, raw=True)
-                      for topic, (cls, _) in TOPICS.items()}
+        collectors = {} if args.all else {topic: probe.subscribe(topic, cls, raw=True)
+                                          for topic, (cls, _) in TOPICS.items()}
         diagnostics = probe.subscribe('/diagnostics', DiagnosticArray)
+        delta_v = probe.subscribe('/estimator/delta_v', VibrationVelocity)
+        cycles = probe.subscribe('/estimator/cycles', CycleKinematics)
+        predictions = probe.subscribe('/model/prediction', CyclePrediction)
         processes = {}
         for name in nodes:
             params = {'robot_model': args.model}
@@ -66,11 +104,14 @@ def main() -> int:
         processes['bench_sim'] = stack.enter_context(ManagedProcess(
             node_command('bench_sim', {'setup': args.setup, 'robot_model': args.model,
                                        'start_delay': 0.0}), logs / 'bench_sim.log'))
-        probe.spin_until(lambda: all(c.messages for c in collectors.values()), 60,
-                         'every topic')
+        probe.spin_until(lambda: all(c.messages for c in collectors.values())
+                         and (not args.all or bool(cycles.messages)), 60, 'every topic')
         cpu = {name: psutil.Process(p.pid) for name, p in processes.items()}
         start_cpu = {name: sum(p.cpu_times()[:2]) for name, p in cpu.items()}
         first = {topic: len(c.messages) for topic, c in collectors.items()}
+        for collector in (delta_v, cycles, predictions):   # latency at steady running
+            collector.messages.clear()
+            collector.receive_wall.clear()
         start = time.monotonic()
         print(f'running {args.setup} test of Model {args.model} for {args.seconds:g} s ...',
               flush=True)
@@ -78,7 +119,8 @@ def main() -> int:
         elapsed = time.monotonic() - start
         used = {name: (sum(p.cpu_times()[:2]) - start_cpu[name]) / elapsed
                 for name, p in cpu.items()}
-    print(f'\n{"topic":26} {"published":>10} {"received":>10} {"lost":>6}')
+    if collectors:
+        print(f'\n{"topic":26} {"published":>10} {"received":>10} {"lost":>6}')
     total_lost = 0
     for topic, collector in collectors.items():
         stamps = np.array([to_nanoseconds(m.header.stamp)
@@ -92,6 +134,8 @@ def main() -> int:
     for name, fraction in used.items():
         print(f'{name:14} {100 * fraction:20.1f}')
     print(f'{"whole graph":14} {100 * sum(used.values()):20.1f}')
+    if args.all:
+        _report_latency(delta_v, cycles, predictions, diagnostics.messages)
     costs = [float(v.value) for m in diagnostics.messages for s in m.status for v in s.values
              if v.key == 'physics_cost_fraction_of_real_time']
     if costs:

@@ -143,6 +143,9 @@ def reliable_qos(depth: int = 5000) -> QoSProfile:
 class Collector:
     """Messages one probe subscription received, with the count of matched publishers.
 
+    ``receive_times`` are monotonic, ``receive_wall`` system-clock seconds (comparable with
+    stamps, which are system time).
+
     A raw collector keeps the serialized bytes (cheap enough to keep up with kilohertz
     topics); ``decoded()`` deserializes them afterwards.
     """
@@ -152,6 +155,7 @@ class Collector:
     raw: bool = False
     messages: list[Any] = field(default_factory=list)
     receive_times: list[float] = field(default_factory=list)
+    receive_wall: list[float] = field(default_factory=list)
     matched: int = 0
 
     def decoded(self) -> list[Any]:
@@ -181,6 +185,7 @@ class GraphProbe:
         def on_message(message: Any) -> None:
             collector.messages.append(message)
             collector.receive_times.append(time.monotonic())
+            collector.receive_wall.append(time.time())
 
         def on_matched(info: Any) -> None:
             collector.matched = info.current_count
