@@ -24,5 +24,5 @@
     <arg name="duration" value="$(var duration)"/>
     <arg name="pendulum" value="false"/>
   </include>
-  <executable cmd="bifr bag record -a -o $(var bag)" name="recorder" if="$(var record)"/>
+  <executable cmd="$(find-pkg-prefix bifr_bench)/lib/bifr_bench/bifr bag record -a -o $(var bag)" name="recorder" if="$(var record)"/>
 </launch>

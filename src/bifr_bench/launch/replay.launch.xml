@@ -32,6 +32,6 @@
       <param name="model_parameters" value="$(var model_parameters)"/>
     </node>
   </group>
-  <executable cmd="bifr bag record -a -o $(var record_bag)" name="recorder" if="$(var record)"/>
-  <executable cmd="bifr bag play $(var bag) --rate $(var rate) --wait-for-subscribers 4" name="player"/>
+  <executable cmd="$(find-pkg-prefix bifr_bench)/lib/bifr_bench/bifr bag record -a -o $(var record_bag)" name="recorder" if="$(var record)"/>
+  <executable cmd="$(find-pkg-prefix bifr_bench)/lib/bifr_bench/bifr bag play $(var bag) --rate $(var rate) --wait-for-subscribers 4" name="player"/>
 </launch>

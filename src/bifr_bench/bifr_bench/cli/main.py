@@ -4,6 +4,7 @@
     bifr echo TOPIC [TYPE]                     print a topic's messages
     bifr topic list|info|hz|echo|pub           look at the graph's topics, publish
     bifr bag record|play|info|recover          rosbag2 bags (mcap, sqlite3)
+    bifr experiments [--models A B]            the paper's test series, with its table
 """
 
 from __future__ import annotations
@@ -11,7 +12,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from bifr_bench.cli import bag, echo, launch, topic
+from bifr_bench.cli import bag, echo, experiments, launch, topic
 from bifr_bench.cli.errors import CliError
 
 
@@ -30,6 +31,10 @@ def build_parser() -> argparse.ArgumentParser:
     bag.add_arguments(commands.add_parser(
         'bag', help='record, play, summarize and recover bags',
         description='Record, play, summarize and recover rosbag2 bags.'))
+    experiments.add_arguments(commands.add_parser(
+        'experiments', help="run the paper's experiment series",
+        description='Run the fixed and oscillatory tests of each robot on the bench, record '
+        'each to a bag, and print the results in the form of the paper\'s table.'))
     return parser
 
 

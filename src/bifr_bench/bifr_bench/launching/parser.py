@@ -306,7 +306,10 @@ def _param(element: Element, context: _Context) -> list[str]:
     if 'value' not in element.attributes:
         raise element.error('<param name=...> needs a value (nested <param> groups are not '
                             'supported by bifr launch)')
-    return ['-p', f"{_required(element, 'name', context)}:={_required(element, 'value', context)}"]
+    value = _required(element, 'value', context)
+    # The ROS command line cannot take `name:=` with nothing after it; an empty value is
+    # the empty string, as ros2 launch passes it.
+    return ['-p', f"{_required(element, 'name', context)}:={value if value else repr('')}"]
 
 
 def _executable(element: Element, context: _Context, plan: LaunchPlan) -> None:

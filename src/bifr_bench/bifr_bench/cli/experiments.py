@@ -1,0 +1,63 @@
+"""``bifr experiments``: the paper's experiment series on the bench, with its results table."""
+
+from __future__ import annotations
+
+import argparse
+import os
+from pathlib import Path
+
+from bifr_bench.cli.errors import CliError
+from bifr_bench.experiments.results import ModelComparison, ResultError, results_table
+from bifr_bench.experiments.series import (ExperimentError, default_output_directory,
+                                           plan_series, run_experiment)
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the options of ``experiments`` to ``parser``."""
+    parser.add_argument('--models', nargs='+', default=['A', 'B'], choices=('A', 'B'),
+                        help='robots to test (default: A B)')
+    parser.add_argument('--cycles', type=int, default=30,
+                        help='steady flapping cycles measured per test (default: 30)')
+    parser.add_argument('-o', '--output', type=Path,
+                        help='directory for the bags, logs and table (default: '
+                        'output/experiments_DATE_TIME)')
+    parser.add_argument('launch_arguments', nargs='*', metavar='name:=value',
+                        help='passed to every launch file, e.g. frequency:=8.0')
+    parser.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the fixed and oscillatory tests of each model and print the table."""
+    if args.cycles < 2:
+        raise CliError(f'--cycles {args.cycles}: at least 2 steady cycles are needed')
+    bad = [word for word in args.launch_arguments if ':=' not in word]
+    if bad:
+        raise CliError(f'launch arguments are name:=value, got {" ".join(bad)}')
+    output = args.output or default_output_directory(Path('output'))
+    if output.exists() and any(output.iterdir()):
+        raise CliError(f'{output} exists and is not empty; bifr never overwrites a bag')
+    output.mkdir(parents=True, exist_ok=True)
+    os.environ.setdefault('ROS_LOG_DIR', str(output / 'logs' / 'ros'))
+    plans = plan_series(output, tuple(args.models), steady_cycles=args.cycles,
+                        launch_arguments=tuple(args.launch_arguments))
+    results = {}
+    for number, plan in enumerate(plans, start=1):
+        print(f'[{number}/{len(plans)}] {plan.setup} test of Model {plan.robot_model} '
+              f'-> {plan.bag}', flush=True)
+        try:
+            results[plan.robot_model, plan.setup] = run_experiment(
+                plan, progress=lambda line: print(line, flush=True))
+        except (ExperimentError, ResultError) as error:
+            raise CliError(str(error)) from error
+        result = results[plan.robot_model, plan.setup]
+        print(f'  done: C_T = {result.thrust_coefficient:.5f} '
+              f'± {result.thrust_coefficient_standard_error:.5f} over {result.cycle_count} '
+              f'cycles at {result.flapping_frequency:.3f} Hz', flush=True)
+    rows = [ModelComparison(model, results[model, 'fixed'], results[model, 'oscillatory'])
+            for model in args.models]
+    table = results_table(rows)
+    (output / 'results.md').write_text(table + '\n')
+    print('\nMean thrust coefficient, fixed (load cell) vs oscillatory (pendulum) test:\n')
+    print(table)
+    print(f'\nbags: {output / "bags"}\nlogs: {output / "logs"}\ntable: {output / "results.md"}')
+    return 0

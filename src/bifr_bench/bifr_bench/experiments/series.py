@@ -1,0 +1,143 @@
+"""Run the paper's experiment series on the bench: one launch per test, each recorded.
+
+For every robot model and setup, ``bifr launch bifr_bench <setup>_test.launch.xml`` starts
+the graph and records every topic to a bag; this module watches the estimator's running
+mean and ends the test (Ctrl-C to the launcher, which closes the bag) once enough steady
+cycles are in it.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import rclpy
+from rclpy.context import Context
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+
+from bifr_msgs.msg import MeanThrust
+from bifr_bench.experiments.results import ExperimentResult, read_result
+from bifr_bench.ros.qos import SENSOR_QOS
+
+SETUPS = ('fixed', 'oscillatory')
+
+
+class ExperimentError(RuntimeError):
+    """A test that did not produce its result (the message says why and where the log is)."""
+
+
+@dataclass(frozen=True)
+class ExperimentPlan:
+    """One test of the series.
+
+    Attributes:
+        robot_model: ``'A'`` or ``'B'``.
+        setup: ``'fixed'`` or ``'oscillatory'``.
+        bag: where the recording goes (must not exist).
+        log: where the launcher's output goes.
+        steady_cycles: steady cycles to measure before the test ends.
+        launch_arguments: further ``name:=value`` arguments (frequency, source, ...).
+    """
+
+    robot_model: str
+    setup: str
+    bag: Path
+    log: Path
+    steady_cycles: int = 30
+    launch_arguments: tuple[str, ...] = ()
+
+
+def _bifr_executable() -> str:
+    from ament_index_python.packages import get_package_prefix
+
+    return str(Path(get_package_prefix('bifr_bench')) / 'lib' / 'bifr_bench' / 'bifr')
+
+
+def run_experiment(plan: ExperimentPlan, progress: Callable[[str], None] = print,
+                   timeout: float = 120.0) -> ExperimentResult:
+    """Run one test to its steady cycles, record it, and read its result from the bag.
+
+    Raises:
+        ExperimentError: the graph did not reach the steady cycles in ``timeout`` s, or the
+            launcher failed.
+    """
+    plan.log.parent.mkdir(parents=True, exist_ok=True)
+    command = [_bifr_executable(), 'launch', 'bifr_bench', f'{plan.setup}_test.launch.xml',
+               f'robot_model:={plan.robot_model}', 'record:=true', f'bag:={plan.bag}',
+               *plan.launch_arguments]
+    context = Context()
+    rclpy.init(context=context)
+    node = Node('bifr_experiment_monitor', context=context)
+    executor = SingleThreadedExecutor(context=context)
+    executor.add_node(node)
+    latest: list[MeanThrust] = []
+    node.create_subscription(MeanThrust, '/estimator/mean_thrust', latest.append, SENSOR_QOS)
+    with open(plan.log, 'wb') as log:
+        launcher = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT,
+                                    stdin=subprocess.DEVNULL, start_new_session=True)
+    try:
+        deadline = time.monotonic() + timeout
+        reported = -1
+        while not latest or latest[-1].cycle_count < plan.steady_cycles:
+            if launcher.poll() is not None:
+                raise ExperimentError(f'the launch ended early (exit {launcher.returncode}); '
+                                      f'see {plan.log}')
+            if time.monotonic() > deadline:
+                raise ExperimentError(
+                    f'{plan.setup} test of Model {plan.robot_model}: '
+                    f'{latest[-1].cycle_count if latest else 0} of {plan.steady_cycles} '
+                    f'steady cycles after {timeout:g} s; see {plan.log}')
+            executor.spin_once(timeout_sec=0.1)
+            count = latest[-1].cycle_count if latest else 0
+            if latest and count // 10 != reported // 10:
+                reported = count
+                progress(f'  {count:3d}/{plan.steady_cycles} steady cycles, '
+                         f'C_T = {latest[-1].thrust_coefficient:.5f}')
+    finally:
+        _stop(launcher)
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.shutdown(context=context)
+    if launcher.returncode not in (0,):
+        raise ExperimentError(f'the launch exited with {launcher.returncode}; see {plan.log}')
+    return read_result(plan.bag)
+
+
+def _stop(launcher: subprocess.Popen[bytes]) -> None:
+    """Ctrl-C to the launcher (it stops every node and closes the bag), then insist."""
+    for signum, wait in ((signal.SIGINT, 30.0), (signal.SIGTERM, 10.0), (signal.SIGKILL, 5.0)):
+        if launcher.poll() is not None:
+            return
+        os.killpg(launcher.pid, signum)
+        try:
+            launcher.wait(wait)
+            return
+        except subprocess.TimeoutExpired:
+            continue
+
+
+def default_output_directory(root: Path) -> Path:
+    """``root/experiments_<date>_<time>``: a fresh directory for one series."""
+    return root / time.strftime('experiments_%Y-%m-%d_%H-%M-%S')
+
+
+def plan_series(output: Path, models: tuple[str, ...], setups: tuple[str, ...] = SETUPS,
+                steady_cycles: int = 30, launch_arguments: tuple[str, ...] = ()
+                ) -> list[ExperimentPlan]:
+    """The tests of a series: every setup of every model, bags and logs under ``output``."""
+    return [ExperimentPlan(model, setup, output / 'bags' / f'{setup}_{model}',
+                           output / 'logs' / f'{setup}_{model}.log', steady_cycles,
+                           launch_arguments)
+            for model in models for setup in setups]
+
+
+def stderr_progress(line: str) -> None:
+    """Print a progress line at once."""
+    print(line, file=sys.stderr, flush=True)
