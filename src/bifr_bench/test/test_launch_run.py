@@ -63,6 +63,8 @@ def test_dead_node_is_reported_and_sigint_escalates(log_dir: Path) -> None:
         launch.wait_for_output(r"\[ERROR\] \[crasher-1\]: process has died \[pid \d+, exit code 3, "
                                r"cmd 'python3 -u -c", timeout=20)
         launch.wait_for_output(r'^\[crasher-1\] failing$', timeout=5)
+        launch.wait_for_output(r"\[ERROR\] \[broken-1\]: process has died \[pid \d+, exit code 1, "
+                               r"cmd '.*/msg_probe receive no_such_pkg/msg/Nothing", timeout=20)
         launch.wait_for_output(r'^\[stubborn-1\] ignoring SIGINT$', timeout=20)
         launch.wait_for_output(r'^\[survivor-1\] subscribed to /unused$', timeout=20)
         started = psutil.Process(launch.pid).children(recursive=True)
