@@ -61,7 +61,9 @@ def test_if_unless_let_env_include_and_groups(tmp_path: Path, monkeypatch) -> No
   </group>
   <group scoped="false"><let name="leaks" value="yes"/></group>
   <executable cmd="echo $(var leaks) $(var source) $(find-pkg-share bifr_bench)" name="last"/>
-  <node pkg="bifr_bench" exec="msg_probe" name="absolute" namespace="/top"/>''')
+  <node pkg="bifr_bench" exec="msg_probe" name="absolute" namespace="/top">
+    <param name="empty" value=""/>
+  </node>''')
     plan = load(path, {'source': 'csv'})
     names = [p.name for p in plan.processes]
     assert names == ['sim_only', 'inner', 'last', 'absolute']
@@ -70,7 +72,8 @@ def test_if_unless_let_env_include_and_groups(tmp_path: Path, monkeypatch) -> No
     assert inner.env == (('INNER', '25.5'),)
     assert plan.processes[2].argv == ('echo', 'yes', 'csv',
                                       get_package_share_directory('bifr_bench'))
-    assert plan.processes[3].argv[-2:] == ('-r', '__ns:=/top')
+    # an empty value is an empty string, as in ros2 launch (rcl rejects `-p empty:=`)
+    assert plan.processes[3].argv[-4:] == ('-r', '__ns:=/top', '-p', "empty:=''")
     with pytest.raises(LaunchError, match="launch variable 'scoped_away' is not set"):
         write(tmp_path, 'scope.launch.xml', '''
   <group><let name="scoped_away" value="1"/></group>
