@@ -13,6 +13,7 @@
   <arg name="seed" default="0" description="seed of the virtual bench and the sensor noise"/>
   <arg name="duration" default="0.0" description="bench time after which bench_sim stops, s (0: run until stopped)"/>
   <arg name="time_scale" default="1.0" description="bench seconds per wall second"/>
+  <arg name="autostart" default="true" description="start the motor after the config's start_delay (false: call /bench_sim/start_motor)"/>
   <arg name="load_cell" default="true" description="start the load cell (the fixed test's sensor)"/>
   <arg name="pendulum" default="true" description="start the pendulum encoder (the oscillatory test's sensor)"/>
   <arg name="virtual_bench" default="true" description="start bench_sim (false with source:=csv)"/>
@@ -28,6 +29,7 @@
     <param name="frequency" value="$(var frequency)"/>
     <param name="duration" value="$(var duration)"/>
     <param name="time_scale" value="$(var time_scale)"/>
+    <param name="autostart" value="$(var autostart)"/>
   </node>
 
   <node pkg="bifr_bench" exec="load_cell" name="load_cell" if="$(var load_cell)">

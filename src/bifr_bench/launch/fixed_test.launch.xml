@@ -11,6 +11,7 @@
        description="per-robot configuration"/>
   <arg name="seed" default="0" description="seed of the virtual bench and the sensor noise"/>
   <arg name="duration" default="0.0" description="bench time after which bench_sim stops, s (0: until stopped)"/>
+  <arg name="autostart" default="true" description="start the motor after the rest (false: call /bench_sim/start_motor)"/>
   <arg name="record" default="false" description="record every topic to a bag"/>
   <arg name="bag" default="fixed_test_$(var robot_model)" description="bag path when record:=true"/>
 
@@ -22,6 +23,7 @@
     <arg name="config_file" value="$(var config_file)"/>
     <arg name="seed" value="$(var seed)"/>
     <arg name="duration" value="$(var duration)"/>
+    <arg name="autostart" value="$(var autostart)"/>
     <arg name="pendulum" value="false"/>
   </include>
   <executable cmd="$(find-pkg-prefix bifr_bench)/lib/bifr_bench/bifr bag record -a -o $(var bag)" name="recorder" if="$(var record)"/>

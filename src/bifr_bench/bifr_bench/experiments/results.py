@@ -59,8 +59,13 @@ class ExperimentResult:
     predicted_cycles: int
 
 
-def read_result(bag: Path | str) -> ExperimentResult:
+def read_result(bag: Path | str, steady_cycles: int | None = None) -> ExperimentResult:
     """Read the result of the test recorded in ``bag``.
+
+    Args:
+        bag: the bag.
+        steady_cycles: take the running mean over this many steady cycles (the test's
+            target); None: the last mean recorded.
 
     Raises:
         ResultError: the bag holds no running mean over steady cycles.
@@ -80,6 +85,8 @@ def read_result(bag: Path | str) -> ExperimentResult:
         raise ResultError(f'{bag} holds no /estimator/mean_thrust: no steady flapping cycle '
                           'was measured (too short a recording, or the robot never settled)')
     last = means[-1]
+    if steady_cycles is not None:
+        last = next((m for m in means if m.cycle_count >= steady_cycles), last)
     used = [predictions[k] for k in sorted(steady) if k in predictions
             and k <= last.last_cycle_index]
     ct0 = float(np.mean([p.mean_thrust_coefficient_no_vibration for p in used])) \

@@ -71,7 +71,7 @@ def run_experiment(plan: ExperimentPlan, progress: Callable[[str], None] = print
     plan.log.parent.mkdir(parents=True, exist_ok=True)
     command = [_bifr_executable(), 'launch', 'bifr_bench', f'{plan.setup}_test.launch.xml',
                f'robot_model:={plan.robot_model}', 'record:=true', f'bag:={plan.bag}',
-               *plan.launch_arguments]
+               'autostart:=false', *plan.launch_arguments]
     context = Context()
     rclpy.init(context=context)
     node = Node('bifr_experiment_monitor', context=context)
@@ -82,10 +82,24 @@ def run_experiment(plan: ExperimentPlan, progress: Callable[[str], None] = print
     with open(plan.log, 'wb') as log:
         launcher = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT,
                                     stdin=subprocess.DEVNULL, start_new_session=True)
+    def spin_until(done: Callable[[], bool], what: str) -> None:
+        while not done():
+            if launcher.poll() is not None:
+                raise ExperimentError(f'the launch ended early (exit {launcher.returncode}); '
+                                      f'see {plan.log}')
+            if time.monotonic() > deadline:
+                raise ExperimentError(f'{plan.setup} test of Model {plan.robot_model}: '
+                                      f'{what} not reached after {timeout:g} s; see {plan.log}')
+            executor.spin_once(timeout_sec=0.1)
+
     try:
         deadline = time.monotonic() + timeout
+        _start_motor(node, spin_until, tare=plan.setup == 'fixed')
+        progress('  motor started' + (' (load cell tared at rest)'
+                                      if plan.setup == 'fixed' else ''))
         reported = -1
-        while not latest or latest[-1].cycle_count < plan.steady_cycles:
+        # One cycle more than needed, so that the recorder has the mean of the last one too.
+        while not latest or latest[-1].cycle_count < plan.steady_cycles + 1:
             if launcher.poll() is not None:
                 raise ExperimentError(f'the launch ended early (exit {launcher.returncode}); '
                                       f'see {plan.log}')
@@ -107,7 +121,29 @@ def run_experiment(plan: ExperimentPlan, progress: Callable[[str], None] = print
         rclpy.shutdown(context=context)
     if launcher.returncode not in (0,):
         raise ExperimentError(f'the launch exited with {launcher.returncode}; see {plan.log}')
-    return read_result(plan.bag)
+    return read_result(plan.bag, plan.steady_cycles)
+
+
+def _start_motor(node: Node, spin_until: Callable[[Callable[[], bool], str], None],
+                 tare: bool) -> None:
+    """As on the lab's bench: tare the load cell with the motor off, then start the motor."""
+    from geometry_msgs.msg import WrenchStamped
+    from std_srvs.srv import Trigger
+
+    start = node.create_client(Trigger, '/bench_sim/start_motor')
+    calls = [start]
+    if tare:
+        readings: list[object] = []
+        node.create_subscription(WrenchStamped, '/load_cell/wrench', readings.append,
+                                 SENSOR_QOS, raw=True)
+        calls.insert(0, node.create_client(Trigger, '/load_cell/tare'))
+        spin_until(lambda: len(readings) >= 1000, '1 s of load-cell readings at rest')
+    for client in calls:
+        spin_until(client.service_is_ready, f'the service {client.srv_name}')
+        future = client.call_async(Trigger.Request())
+        spin_until(future.done, f'the answer of {client.srv_name}')
+        if not future.result().success:
+            raise ExperimentError(f'{client.srv_name}: {future.result().message}')
 
 
 def _stop(launcher: subprocess.Popen[bytes]) -> None:

@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Regenerates the sample bags in bags/: the fixed and oscillatory tests of Models A and B on
+# the virtual bench at the default frequency, 12 steady cycles each (a few seconds), as the
+# main job records them. Replaces the bags that are there.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+work="$(mktemp -d)"
+if ! "$root/tools/bifr" experiments --cycles 12 -o "$work/series"; then
+  echo "the series failed; its bags and logs are kept in $work/series" >&2
+  exit 1
+fi
+for bag in "$work"/series/bags/*; do
+  rm -rf "$root/bags/$(basename "$bag")"
+  cp -r "$bag" "$root/bags/"
+done
+cp "$work/series/results.md" "$root/bags/results.md"
+rm -rf "$work"
+echo "sample bags written to $root/bags"
