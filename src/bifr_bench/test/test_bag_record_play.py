@@ -84,7 +84,7 @@ def test_record_play_record_gives_the_same_messages(tmp_path: Path, log_dir: Pat
 
     with record(second, log_dir / 'record2.log', '-s', 'sqlite3') as recorder:
         recorder.wait_for_output('Recording to', timeout=20)
-        with ManagedProcess([BIFR, 'bag', 'play', str(first), '--wait-for-subscribers', '1'],
+        with ManagedProcess([BIFR, 'bag', 'play', str(first), '--wait-for-subscribers', '2'],
                             log_dir / 'play.log') as player:
             assert player.wait(timeout=60) == 0, player.output()
             assert 'Published 360 messages' in player.output()

@@ -35,8 +35,8 @@ class PlayOptions:
         loop: start over at the end, until stopped.
         topics: topics to play; empty: all.
         clock_hz: publish ``/clock`` at this rate (Hz); None: no clock.
-        wait_for_subscribers: before playing, wait until every topic's publisher has matched
-            this many subscribers.
+        wait_for_subscribers: before playing, wait until the played topics have this many
+            matching subscriptions in all (``ros2 topic pub -w`` for a whole bag).
         wait_timeout: s to wait for them (an error after that).
     """
 
@@ -98,20 +98,21 @@ class Player:
                                             durability=DurabilityPolicy.VOLATILE))
 
     def wait_for_subscribers(self, stop: threading.Event) -> None:
-        """Wait until every publisher has ``options.wait_for_subscribers`` subscribers.
+        """Wait until the publishers have ``options.wait_for_subscribers`` subscriptions in all.
 
         Raises:
-            BagError: they did not all come within ``options.wait_timeout``.
+            BagError: they did not come within ``options.wait_timeout``.
         """
         wanted = self.options.wait_for_subscribers
         deadline = time.monotonic() + self.options.wait_timeout
         while not stop.is_set():
-            waiting = [t for t, p in self.publishers.items() if p.get_subscription_count() < wanted]
-            if not waiting:
+            counts = {t: p.get_subscription_count() for t, p in self.publishers.items()}
+            if sum(counts.values()) >= wanted:
                 return
             if time.monotonic() > deadline:
-                raise BagError(f'no {wanted} subscriber(s) within {self.options.wait_timeout} s '
-                               f'on {", ".join(waiting)}')
+                have = ', '.join(f'{t}: {n}' for t, n in sorted(counts.items()) if n) or 'none'
+                raise BagError(f'the played topics did not get {wanted} subscription(s) within '
+                               f'{self.options.wait_timeout:g} s (they have {have})')
             stop.wait(0.02)
 
     def play(self, stop: threading.Event,

@@ -61,7 +61,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                       help='publish the bag time on /clock at HZ '
                            f'(default without HZ: {DEFAULT_CLOCK_HZ:g})')
     play.add_argument('--wait-for-subscribers', type=int, default=0, metavar='N',
-                      help='start only when every topic has N subscribers')
+                      help='start once the played topics have N matching subscriptions in '
+                           'all')
     play.add_argument('--wait-timeout', type=float, default=30.0, metavar='S',
                       help='s to wait for those subscribers (default: 30)')
     play.set_defaults(run=run_play)
