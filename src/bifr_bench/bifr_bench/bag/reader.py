@@ -56,13 +56,14 @@ def open_bag(path: Path | str) -> Iterator[Reader]:
         reader.close()
 
 
-def read_messages(bag_path: Path | str,
-                  topics: Iterable[str] | None = None) -> Iterator[BagMessage]:
+def read_messages(bag_path: Path | str, topics: Iterable[str] | None = None,
+                  skip_missing: bool = False) -> Iterator[BagMessage]:
     """Yield a bag's messages in timestamp order, deserialized into rclpy message classes.
 
     Args:
         bag_path: the bag directory.
         topics: only these topics; None: every topic.
+        skip_missing: topics of ``topics`` that the bag lacks are skipped, not an error.
 
     Raises:
         BagError: the bag cannot be read, a topic is not in it, or a type is not installed.
@@ -70,6 +71,8 @@ def read_messages(bag_path: Path | str,
     wanted = None if topics is None else set(topics)
     with open_bag(bag_path) as reader:
         in_bag = {c.topic for c in reader.connections}
+        if wanted is not None and skip_missing:
+            wanted &= in_bag
         if wanted is not None and not wanted <= in_bag:
             raise BagError(f'{bag_path} has no topic {", ".join(sorted(wanted - in_bag))} '
                            f'(it has: {", ".join(sorted(in_bag))})')

@@ -73,8 +73,7 @@ def read_result(bag: Path | str, steady_cycles: int | None = None) -> Experiment
     """
     bag = Path(bag)
     means, steady, predictions = [], set(), {}
-    in_bag = _topics(bag)
-    for item in read_messages(bag, [t for t in RESULT_TOPICS if t in in_bag]):
+    for item in read_messages(bag, RESULT_TOPICS, skip_missing=True):
         if item.topic == '/estimator/mean_thrust':
             means.append(item.message)
         elif item.topic == '/estimator/cycles' and item.message.steady:
@@ -103,13 +102,6 @@ def read_result(bag: Path | str, steady_cycles: int | None = None) -> Experiment
         model_mean_ct0=ct0, model_mean_ctv=ctv,
         model_relative_change=(ctv - ct0) / ct0 if used else math.nan,
         predicted_cycles=len(used))
-
-
-def _topics(bag: Path) -> set[str]:
-    from bifr_bench.bag.reader import open_bag
-
-    with open_bag(bag) as reader:
-        return {c.topic for c in reader.connections}
 
 
 @dataclass(frozen=True)

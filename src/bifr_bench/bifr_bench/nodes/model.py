@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import time
 
+from bifr_model.config import BenchModelConfig
 from bifr_model.errors import BifrModelError
 from bifr_model.prediction import predict_cycle
 from rclpy.node import Node
@@ -31,6 +32,32 @@ PARAMETERS = [
               'differentiating (0: all); the measurement noise lives in the higher ones',
               minimum=0, maximum=1000),
 ]
+
+
+def prediction_message(config: BenchModelConfig, cycle: CycleKinematics,
+                       max_harmonic: int) -> CyclePrediction:
+    """The model's answer to one measured cycle (the node's computation, also offline).
+
+    Args:
+        config: robot, bench and model coefficients.
+        cycle: the estimator's cycle.
+        max_harmonic: harmonics of φ and Δv kept (0: all).
+
+    Raises:
+        BifrModelError: the cycle's samples are not usable (NaN where a stream was missing).
+    """
+    prediction = predict_cycle(config, cycle.phase, cycle.flapping_angle, cycle.period,
+                               cycle.delta_v if len(cycle.delta_v) else None,
+                               max_harmonic=max_harmonic or None)
+    message = CyclePrediction(
+        robot_model=config.robot.model, cycle_index=cycle.cycle_index,
+        mean_thrust_coefficient_no_vibration=prediction.mean_ct0,
+        mean_thrust_coefficient_with_vibration=prediction.mean_ctv,
+        relative_change=prediction.relative_change, phase=prediction.phase.tolist(),
+        thrust_coefficient_no_vibration=prediction.ct0.tolist(),
+        thrust_coefficient_with_vibration=prediction.ctv.tolist())
+    message.header = cycle.header
+    return message
 
 
 class ModelNode(Node):
@@ -57,24 +84,12 @@ class ModelNode(Node):
     def _on_cycle(self, cycle: CycleKinematics) -> None:
         start = time.perf_counter()
         try:
-            prediction = predict_cycle(
-                self.config, cycle.phase, cycle.flapping_angle, cycle.period,
-                cycle.delta_v if len(cycle.delta_v) else None,
-                max_harmonic=self.settings['max_harmonic'] or None)
+            message = prediction_message(self.config, cycle, self.settings['max_harmonic'])
         except BifrModelError as error:
             self.rejected += 1
             self.last_error = f'cycle {cycle.cycle_index}: {error}'
             self.get_logger().warning(self.last_error)
             return
-        message = CyclePrediction(
-            robot_model=self.config.robot.model, cycle_index=cycle.cycle_index,
-            mean_thrust_coefficient_no_vibration=prediction.mean_ct0,
-            mean_thrust_coefficient_with_vibration=prediction.mean_ctv,
-            relative_change=prediction.relative_change,
-            phase=prediction.phase.tolist(),
-            thrust_coefficient_no_vibration=prediction.ct0.tolist(),
-            thrust_coefficient_with_vibration=prediction.ctv.tolist())
-        message.header = cycle.header
         self.publisher.publish(message)
         self.predicted += 1
         self.compute_fraction_last = (time.perf_counter() - start) / cycle.period

@@ -1,0 +1,94 @@
+"""The offline path: a recorded bag through the estimator and model cores, without DDS.
+
+The messages of the sensor topics are fed in the order they were recorded through the same
+conversion the estimator node uses (:class:`bifr_bench.ros.estimator_io.EstimatorIO`), and
+every cycle through the same ``predict_cycle`` call as the model node, so the per-cycle
+numbers equal those the live nodes published on the same samples.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from bifr_model.config import BenchModelConfig
+from bifr_model.errors import BifrModelError
+
+from bifr_msgs.msg import CycleKinematics, CyclePrediction, MeanThrust
+from bifr_bench.bag.reader import read_messages
+from bifr_bench.estimation import Estimator
+from bifr_bench.nodes.model import prediction_message
+from bifr_bench.ros.estimator_io import INPUT_TOPICS, EstimatorIO, estimator_settings
+from bifr_bench.ros.time import to_nanoseconds
+
+
+@dataclass
+class OfflineRun:
+    """What the cores computed from a bag, as the messages the nodes would have published."""
+
+    cycles: list[CycleKinematics] = field(default_factory=list)
+    mean_thrust: list[MeanThrust] = field(default_factory=list)
+    predictions: list[CyclePrediction] = field(default_factory=list)
+    rejected_predictions: int = 0
+
+
+def replay_bag(bag: Path | str, config: BenchModelConfig, setup: str,
+               namespace: str = '', max_harmonic: int = 10, poll_period: float = 0.02,
+               **method: Any) -> OfflineRun:
+    """Run the estimator and the model on the sensor topics of a bag.
+
+    Args:
+        bag: the recording.
+        config: the robot and bench (and the model's coefficients).
+        setup: ``'fixed'`` or ``'oscillatory'``, the test recorded.
+        namespace: the namespace the sensor topics were recorded under ('' for '/').
+        max_harmonic: as the model node's parameter.
+        poll_period: s of stamp time between polls, as the node's timer (changes no number).
+        method: further estimator settings, as the node's parameters.
+    """
+    prefix = '/' + namespace.strip('/') + '/' if namespace.strip('/') else '/'
+    io = EstimatorIO(Estimator(estimator_settings(config, setup, **method)))
+    run = OfflineRun()
+    last_poll: float | None = None
+    for item in read_messages(bag, [prefix + t for t in INPUT_TOPICS], skip_missing=True):
+        io.feed(item.topic[len(prefix):], item.message)
+        now = (to_nanoseconds(item.message.header.stamp) - (io.origin_ns or 0)) * 1e-9
+        if last_poll is None:
+            last_poll = now
+        if now - last_poll >= poll_period:
+            _collect(io, io.estimator.poll(), run, config, max_harmonic)
+            last_poll = now
+    if io.origin_ns is not None:
+        _collect(io, io.estimator.finish(), run, config, max_harmonic)
+    return run
+
+
+def _collect(io: EstimatorIO, output: Any, run: OfflineRun, config: BenchModelConfig,
+             max_harmonic: int) -> None:
+    for cycle in output.cycles:
+        message = io.cycle_message(cycle)
+        run.cycles.append(message)
+        try:
+            run.predictions.append(prediction_message(config, message, max_harmonic))
+        except BifrModelError:
+            run.rejected_predictions += 1
+    run.mean_thrust.extend(io.mean_thrust_message(m) for m in output.mean_thrust)
+
+
+def recorded_outputs(bag: Path | str, namespace: str = '') -> OfflineRun:
+    """The estimator's and the model's outputs as recorded live in a bag."""
+    prefix = '/' + namespace.strip('/') + '/' if namespace.strip('/') else '/'
+    run = OfflineRun()
+    lists: dict[str, list[Any]] = {prefix + 'estimator/cycles': run.cycles,
+                                   prefix + 'estimator/mean_thrust': run.mean_thrust,
+                                   prefix + 'model/prediction': run.predictions}
+    for item in read_messages(bag, list(lists), skip_missing=True):
+        lists[item.topic].append(item.message)
+    return run
+
+
+def by_start(messages: Iterable[Any]) -> dict[int, Any]:
+    """Messages keyed by their stamp in ns (a cycle's start)."""
+    return {to_nanoseconds(m.header.stamp): m for m in messages}

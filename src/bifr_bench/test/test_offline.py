@@ -1,0 +1,48 @@
+"""The offline path gives the live nodes' per-cycle numbers on the same recorded samples."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from bifr_bench.config import default_config_path, load_model_config
+from bifr_bench.experiments.offline import by_start, recorded_outputs, replay_bag
+
+BAGS = Path(__file__).resolve().parents[3] / 'bags'
+
+
+@pytest.mark.parametrize('setup, model', [('fixed', 'A'), ('fixed', 'B'),
+                                          ('oscillatory', 'A'), ('oscillatory', 'B')])
+def test_sample_bag_replayed_offline_equals_live(setup: str, model: str) -> None:
+    bag = BAGS / f'{setup}_{model}'
+    offline = replay_bag(bag, load_model_config(default_config_path(model)), setup)
+    live = recorded_outputs(bag)
+    live_cycles, offline_cycles = by_start(live.cycles), by_start(offline.cycles)
+    # The recorder and the live estimator did not start at the same sample: the first
+    # cycles of one lack samples the other has. Once both runs are steady, their inputs are
+    # the same samples and the numbers agree to rounding: the differentiator's uniform grid
+    # starts at each run's first encoder sample, which moves the last bits (~1e-12).
+    common = sorted(k for k in set(live_cycles) & set(offline_cycles)
+                    if live_cycles[k].steady and offline_cycles[k].steady)
+    assert len(common) >= 10
+    for start in common:
+        a, b = live_cycles[start], offline_cycles[start]
+        assert a.period == b.period
+        assert a.mean_thrust == pytest.approx(b.mean_thrust, rel=1e-9, nan_ok=True)
+        assert a.mean_pendulum_angle == pytest.approx(b.mean_pendulum_angle, rel=1e-9)
+        for field in ('phase', 'flapping_angle', 'flapping_rate', 'delta_v', 'thrust'):
+            np.testing.assert_allclose(getattr(a, field), getattr(b, field), rtol=1e-9,
+                                       atol=1e-12, err_msg=field)
+    live_predictions, offline_predictions = by_start(live.predictions), by_start(
+        offline.predictions)
+    predicted = sorted(set(live_predictions) & set(offline_predictions) & set(common))
+    assert len(predicted) >= 10
+    for start in predicted:
+        a, b = live_predictions[start], offline_predictions[start]
+        np.testing.assert_allclose(a.thrust_coefficient_with_vibration,
+                                   b.thrust_coefficient_with_vibration, rtol=1e-9)
+        assert a.mean_thrust_coefficient_no_vibration == pytest.approx(
+            b.mean_thrust_coefficient_no_vibration, rel=1e-9)
+        assert a.relative_change == pytest.approx(b.relative_change, rel=1e-6, abs=1e-12)
