@@ -124,6 +124,8 @@ class Player:
         """
         if self.options.wait_for_subscribers > 0:
             self.wait_for_subscribers(stop)
+        if stop.is_set():
+            return self.published
         if on_start is not None:
             on_start()
         while not stop.is_set():
