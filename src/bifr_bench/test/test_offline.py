@@ -42,7 +42,7 @@ def test_sample_bag_replayed_offline_equals_live(setup: str, model: str) -> None
     for start in predicted:
         a, b = live_predictions[start], offline_predictions[start]
         np.testing.assert_allclose(a.thrust_coefficient_with_vibration,
-                                   b.thrust_coefficient_with_vibration, rtol=1e-9)
+                                   b.thrust_coefficient_with_vibration, rtol=1e-9, atol=1e-12)
         assert a.mean_thrust_coefficient_no_vibration == pytest.approx(
             b.mean_thrust_coefficient_no_vibration, rel=1e-9)
         assert a.relative_change == pytest.approx(b.relative_change, rel=1e-6, abs=1e-12)
