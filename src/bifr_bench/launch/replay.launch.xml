@@ -12,6 +12,7 @@
        description="per-robot configuration"/>
   <arg name="model_parameters" default="" description="fitted model YAML (empty: config_file)"/>
   <arg name="rate" default="1.0" description="replay speed factor"/>
+  <arg name="wait_for_subscribers" default="3" description="play once the played topics have this many subscriptions (the estimator's: 3 in an oscillatory bag, 3 in a fixed one; add the recorder's if record:=true)"/>
   <arg name="record" default="false" description="record the replay to a bag"/>
   <arg name="record_bag" default="$(var bag)_replay" description="bag path when record:=true"/>
 
@@ -33,5 +34,5 @@
     </node>
   </group>
   <executable cmd="$(find-pkg-prefix bifr_bench)/lib/bifr_bench/bifr bag record -a -o $(var record_bag)" name="recorder" if="$(var record)"/>
-  <executable cmd="$(find-pkg-prefix bifr_bench)/lib/bifr_bench/bifr bag play $(var bag) --rate $(var rate) --wait-for-subscribers 4" name="player"/>
+  <executable cmd="$(find-pkg-prefix bifr_bench)/lib/bifr_bench/bifr bag play $(var bag) --rate $(var rate) --wait-for-subscribers $(var wait_for_subscribers)" name="player"/>
 </launch>
