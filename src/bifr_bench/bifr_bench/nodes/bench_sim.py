@@ -47,11 +47,11 @@ PARAMETERS = [
               maximum=10000),
     Parameter('steps_per_sample', 1, 'physics steps per ground-truth sample', minimum=1,
               maximum=1000),
-    Parameter('start_delay', 1.0, 'time at rest before the motor starts by itself, s',
+    Parameter('start_delay', 3.0, 'time at rest before the motor starts by itself, s',
               minimum=0.0, maximum=3600.0),
     Parameter('autostart', True, 'start the motor after start_delay; false: rest until the '
               'bench_sim/start_motor service is called'),
-    Parameter('spin_up_time', 1.0, 'time the motor takes to reach the frequency, s (default: '
+    Parameter('spin_up_time', 2.0, 'time the motor takes to reach the frequency, s (default: '
               'the config file\'s bench.spin_up_time)',
               minimum=0.0, maximum=600.0),
     Parameter('time_scale', 1.0, 'bench seconds per wall second (1: real time; above 1 also '
