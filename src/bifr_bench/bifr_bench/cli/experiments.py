@@ -56,8 +56,22 @@ def run(args: argparse.Namespace) -> int:
     rows = [ModelComparison(model, results[model, 'fixed'], results[model, 'oscillatory'])
             for model in args.models]
     table = results_table(rows)
-    (output / 'results.md').write_text(table + '\n')
+    report = _build_report([plan.bag for plan in plans], output / 'report', args.cycles)
+    (output / 'results.md').write_text(
+        table + f'\n\nReport (figures, change table): [report/report.html](report/report.html)\n')
     print('\nMean thrust coefficient, fixed (load cell) vs oscillatory (pendulum) test:\n')
     print(table)
     print(f'\nbags: {output / "bags"}\nlogs: {output / "logs"}\ntable: {output / "results.md"}')
+    print(f'report: {report}')
     return 0
+
+
+def _build_report(bags: list[Path], output: Path, cycles: int) -> Path:
+    """``bifr report`` of the series' bags (means over the tests' target cycles)."""
+    from bifr_bench.analysis.errors import AnalysisError
+    from bifr_bench.analysis.report import ReportOptions, build_report
+
+    try:
+        return build_report(bags, output, ReportOptions(steady_cycles=cycles)).html
+    except AnalysisError as error:
+        raise CliError(f'the report failed: {error}') from error

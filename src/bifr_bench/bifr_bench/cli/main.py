@@ -5,6 +5,9 @@
     bifr topic list|info|hz|echo|pub           look at the graph's topics, publish
     bifr bag record|play|info|recover          rosbag2 bags (mcap, sqlite3)
     bifr experiments [--models A B]            the paper's test series, with its table
+    bifr fit BAG                               fit the model to a fixed test's load cell
+    bifr sweep -f F ...                        the tests over a list of frequencies
+    bifr report BAG ...                        figures, change table, HTML page of bags
 """
 
 from __future__ import annotations
@@ -12,7 +15,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from bifr_bench.cli import bag, echo, experiments, launch, topic
+from bifr_bench.cli import bag, echo, experiments, fit, launch, report, sweep, topic
 from bifr_bench.cli.errors import CliError
 
 
@@ -35,6 +38,20 @@ def build_parser() -> argparse.ArgumentParser:
         'experiments', help="run the paper's experiment series",
         description='Run the fixed and oscillatory tests of each robot on the bench, record '
         'each to a bag, and print the results in the form of the paper\'s table.'))
+    fit.add_arguments(commands.add_parser(
+        'fit', help="fit the model to a fixed test's load-cell thrust",
+        description='Phase-average the steady cycles of a fixed-test bag, fit the model '
+        'with the measured flapping angle, and write the YAML the model node loads '
+        '(model_parameters:=FILE) with the comparison figure.'))
+    sweep.add_arguments(commands.add_parser(
+        'sweep', help='run the tests over a list of frequencies',
+        description='Run fixed and oscillatory tests over a list of frequencies, one bag per '
+        'run; runs whose bags exist are skipped unless --force.'))
+    report.add_arguments(commands.add_parser(
+        'report', help='figures, change table and HTML page from bags',
+        description="Build the report of a set of bags: C_T vs f, Δv and r·φ̇ over the "
+        'cycle, C_T0 and C_Tv over the cycle, the change table (Markdown, CSV) and one '
+        'self-contained HTML page.'))
     return parser
 
 

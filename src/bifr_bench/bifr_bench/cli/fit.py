@@ -1,0 +1,95 @@
+"""``bifr fit BAG``: the model fitted to a fixed test's load-cell thrust, for the model node."""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import sys
+import time
+from pathlib import Path
+
+from bifr_bench.analysis.errors import AnalysisError
+from bifr_bench.cli.errors import CliError
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the options of ``fit`` to ``parser``."""
+    parser.add_argument('bag', type=Path, help='bag of a fixed (load-cell) test')
+    parser.add_argument('-o', '--output', type=Path,
+                        help='directory for model_parameters.yaml, fit.png and fit.csv '
+                        '(default: output/fit_BAGNAME)')
+    parser.add_argument('--config', type=Path,
+                        help="the robot's configuration, the fit's first start (default: the "
+                        'installed config/model_<M>.yaml of the bag\'s robot)')
+    parser.add_argument('--starts', type=int, default=4,
+                        help='starts of the multi-start fit (default: 4)')
+    parser.add_argument('--raw-load-cell', action='store_true',
+                        help="fit the thrust as the load cell read it, without undoing the "
+                        "cell's frequency response (sensors.load_cell of the configuration)")
+    parser.add_argument('--max-harmonic', type=int,
+                        help='low-pass the measured φ to this harmonic first (default: all)')
+    parser.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Fit, write the YAML, the figure and the CSV, print R² and the paths."""
+    from bifr_bench.analysis.bagdata import read_cycles
+    from bifr_bench.analysis.figures import fit_figure, save_png
+    from bifr_bench.analysis.fitting import fit_bag, write_parameters
+    from bifr_bench.analysis.load_cell_response import load_cell_settings
+    from bifr_bench.analysis.robots import config_path, robot_config
+    from bifr_model.config import read_section
+    from bifr_model.errors import ConfigError
+
+    if args.starts < 1:
+        raise CliError(f'--starts {args.starts}: at least 1')
+    start = time.perf_counter()
+    try:
+        model = read_cycles(args.bag).robot_model
+        overrides = {model: args.config} if args.config else None
+        source = config_path(model, overrides)
+        config = robot_config(model, overrides)
+        load_cell = None
+        if not args.raw_load_cell:
+            try:
+                section = read_section(source, 'sensors').get('load_cell')
+            except ConfigError as error:
+                raise AnalysisError(str(error)) from error
+            if not isinstance(section, dict):
+                raise AnalysisError(f'{source} has no sensors.load_cell section to undo the '
+                                    "load cell's response with; give --raw-load-cell")
+            load_cell = load_cell_settings(section)
+        fit = fit_bag(args.bag, config, starts=args.starts, max_harmonic=args.max_harmonic,
+                      load_cell=load_cell,
+                      progress=lambda line: print(f'  {line}', file=sys.stderr, flush=True))
+    except AnalysisError as error:
+        raise CliError(str(error)) from error
+    output = args.output or Path('output') / f'fit_{args.bag.resolve().name}'
+    output.mkdir(parents=True, exist_ok=True)
+    parameters = output / 'model_parameters.yaml'
+    write_parameters(fit, parameters, source)
+    average, result = fit.average, fit.result
+    save_png(fit_figure(average.phase, average.thrust, average.thrust_spread,
+                        result.model_thrust, result.r_squared,
+                        f'Model {fit.data.robot_model}: model fitted to the load cell, '
+                        f'f = {average.frequency:.2f} Hz, {average.count} cycles',
+                        corrected=None if load_cell is None else fit.thrust),
+             output / 'fit.png')
+    with open(output / 'fit.csv', 'w', newline='') as stream:
+        writer = csv.writer(stream)
+        writer.writerow(['phase', 'flapping_angle', 'thrust_measured', 'thrust_spread',
+                         'thrust_fitted', 'thrust_model'])
+        for row in zip(average.phase, average.flapping_angle, average.thrust,
+                       average.thrust_spread, fit.thrust, result.model_thrust):
+            writer.writerow([repr(float(v)) for v in row])
+    print(f'Model {fit.data.robot_model}, {average.count} steady cycles of {args.bag}, '
+          f'f = {average.frequency:.4f} Hz, {average.phase.size} phase samples, load-cell '
+          f'response {"kept (--raw-load-cell)" if load_cell is None else "undone"}')
+    print(f'R² = {result.r_squared:.6f}, RMS residual = {1e3 * result.rms:.4f} mN, '
+          f'{result.evaluations} model evaluations, {time.perf_counter() - start:.1f} s')
+    for name, value in result.parameters.items():
+        print(f'  {name} = {value:.6g}')
+    print(f'parameters: {parameters}\n  (bifr launch bifr_bench oscillatory_test.launch.xml '
+          f'robot_model:={fit.data.robot_model} model_parameters:={parameters.resolve()})')
+    print(f'figure: {output / "fit.png"}\ndata: {output / "fit.csv"}')
+    return 0
