@@ -133,7 +133,11 @@ def main(args: list[str] | None = None) -> int:
     if parsed.bare:
         return bare_subscriber()
     os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
-    os.environ.setdefault('ROS_DOMAIN_ID', str(os.getpid() % 200 + 1))
+    if 'ROS_DOMAIN_ID' not in os.environ:
+        from bifr_bench.testing import reserve_domain
+
+        domain, _lock = reserve_domain()   # held until this process ends
+        os.environ['ROS_DOMAIN_ID'] = str(domain)
     rates = [int(r) for r in parsed.rates.split(',')]
     held = {'bare': 0, 'record': 0}
     climbing = {'bare': True, 'record': True}

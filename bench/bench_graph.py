@@ -26,7 +26,7 @@ from geometry_msgs.msg import WrenchStamped
 from sensor_msgs.msg import JointState
 
 from bifr_bench.ros.time import to_nanoseconds
-from bifr_bench.testing import GraphProbe, ManagedProcess, node_command
+from bifr_bench.testing import GraphProbe, ManagedProcess, node_command, reserve_domain
 from bifr_msgs.msg import BenchState, CycleKinematics, CyclePrediction, MarkerFrame
 from bifr_msgs.msg import StroboscopeFrequency, VibrationVelocity
 
@@ -81,7 +81,9 @@ def main() -> int:
                         'probe then subscribes to their outputs only, so that its own load '
                         'does not delay what it measures')
     args = parser.parse_args()
-    os.environ.setdefault('ROS_DOMAIN_ID', str(150 + os.getpid() % 50))
+    if 'ROS_DOMAIN_ID' not in os.environ:
+        domain, _lock = reserve_domain()   # held until this process ends
+        os.environ['ROS_DOMAIN_ID'] = str(domain)
     os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
     nodes = ['load_cell', 'pendulum', 'mocap', 'stroboscope']
     if args.all:

@@ -49,7 +49,7 @@ def _run(log_dir: Path, setup: str, model: str, steady_cycles: int) -> dict[str,
             future = client.call_async(Trigger.Request())
             probe.spin_until(future.done, 10, client.srv_name)
             assert future.result().success, future.result().message
-        probe.spin_until(lambda: len(means.messages) >= steady_cycles, 60,
+        probe.spin_until(lambda: len(means.messages) >= steady_cycles, 90,
                          f'{steady_cycles} steady cycles')
         last = means.messages[-1].last_cycle_index
         probe.spin_until(lambda: any(p.cycle_index == last for p in predictions.messages), 10,

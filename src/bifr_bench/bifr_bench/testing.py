@@ -26,6 +26,36 @@ from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy, HistoryPolicy, DurabilityPolicy
 
 
+# Fast DDS derives its ports from the domain id; ids above 232 overflow the port range.
+_DOMAIN_IDS = range(1, 233)
+
+
+def reserve_domain() -> tuple[int, int]:
+    """Reserve a ROS domain id no other test or benchmark on this machine is using.
+
+    The reservation is an exclusive lock on a file in the system's temporary directory,
+    held until the returned file descriptor is closed (or the process ends).
+
+    Returns:
+        (domain id, file descriptor of the lock).
+    """
+    import fcntl
+    import tempfile
+
+    lock_dir = Path(tempfile.gettempdir()) / 'bifr-ros-domains'
+    lock_dir.mkdir(exist_ok=True)
+    start = os.getpid() % len(_DOMAIN_IDS)
+    for offset in range(len(_DOMAIN_IDS)):
+        domain = _DOMAIN_IDS[(start + offset) % len(_DOMAIN_IDS)]
+        fd = os.open(lock_dir / f'{domain}.lock', os.O_CREAT | os.O_RDWR, 0o666)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            return domain, fd
+        except BlockingIOError:
+            os.close(fd)
+    raise RuntimeError('every ROS domain id 1..232 is in use by other test runs')
+
+
 def executable(package: str, name: str) -> str:
     """Return the path of an executable that ``ros2 run package name`` would start."""
     from ament_index_python.packages import get_package_prefix
