@@ -96,6 +96,15 @@ def test_the_series_means_over_its_target_cycles(tmp_path: Path) -> None:
     assert set(built.figures) == {f for f in FIGURES if f.endswith('_A.png')}
 
 
+def test_the_experiments_verb_builds_the_report_of_its_bags(tmp_path: Path) -> None:
+    from bifr_bench.cli.experiments import _build_report
+
+    page = _build_report(BAGS, tmp_path / 'report', 12)
+    assert page == tmp_path / 'report' / 'report.html' and page.exists()
+    table = (tmp_path / 'report' / 'change_table.md').read_text()
+    assert '| 12 / 12 |' in table and '-0.13 %' in table
+
+
 def test_options_and_errors(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     with pytest.raises(AnalysisError, match='two bags of the fixed test of Model A'):
         build_report([BAGS[0], BAGS[0]], tmp_path)

@@ -32,11 +32,16 @@ def test_the_page_renders_with_its_figures(tmp_path: Path, log_dir: Path) -> Non
             [browser, '--headless', '--no-sandbox', '--disable-gpu', '--disable-quic',
              '--no-first-run', '--disable-background-networking',
              '--disable-component-update', '--disable-sync', f'--user-data-dir={profile}',
+             '--enable-logging=stderr', '--v=0',
              f'--screenshot={screenshot}', f'--window-size={WIDTH},{HEIGHT}',
              report.html.resolve().as_uri()],
             capture_output=True, text=True, timeout=120, stdin=subprocess.DEVNULL)
     (log_dir / 'chromium.log').write_text(completed.stdout + completed.stderr)
     assert completed.returncode == 0, completed.stderr[-2000:]
+    # The page has no script: any console line (a script error, a blocked resource) is an
+    # error of the page (checked: a page that throws logs `INFO:CONSOLE ... Uncaught`).
+    for sign in (':CONSOLE', 'Uncaught', 'Failed to load resource', 'Not allowed to load'):
+        assert sign not in completed.stderr, completed.stderr[-2000:]
     image = imread(screenshot)
     assert image.shape[:2] == (HEIGHT, WIDTH)
     rgb = image[..., :3]
