@@ -72,6 +72,16 @@ def _diagnostic(messages: list[DiagnosticArray], node: str, key: str) -> str:
     return values[-1]
 
 
+def _last_mean_and_truth(run: dict[str, list], truth: str) -> tuple[MeanThrust, list, float]:
+    """The last running mean, its steady cycles, and the true mean thrust over them."""
+    mean = run['means'][-1]
+    steady = [c for c in run['cycles'] if c.steady and c.cycle_index <= mean.last_cycle_index]
+    start = to_seconds(steady[0].header.stamp)
+    end = to_seconds(steady[-1].header.stamp) + steady[-1].period
+    times, values = _truth(run['state'], truth)
+    return mean, steady, float(np.mean(values[(times >= start) & (times < end)]))
+
+
 def _check_model_node(run: dict[str, list], config_model: str) -> None:
     config = load_config(default_config_path(config_model))
     by_index = {c.cycle_index: c for c in run['cycles']}
@@ -99,13 +109,8 @@ def test_oscillatory_test_estimates(log_dir: Path, model: str) -> None:
     run = _run(log_dir, 'oscillatory', model, steady_cycles=12)
     config = load_config(default_config_path(model))
     frequency = config.bench.flapping_frequency
-    mean = run['means'][-1]
-    steady = [c for c in run['cycles'] if c.steady and c.cycle_index <= mean.last_cycle_index]
-    start = to_seconds(steady[0].header.stamp)
-    end = to_seconds(steady[-1].header.stamp) + steady[-1].period
-    times, thrust = _truth(run['state'], 'thrust')
-    inside = (times >= start) & (times < end)
-    assert mean.thrust == pytest.approx(np.mean(thrust[inside]), rel=0.01)
+    mean, steady, true_thrust = _last_mean_and_truth(run, 'thrust')
+    assert mean.thrust == pytest.approx(true_thrust, rel=0.01)
     assert mean.flapping_frequency == pytest.approx(frequency, rel=0.005)
     assert mean.cycle_count == len(steady)
     assert not any(c.steady for c in run['cycles'][:3]), 'spin-up cycles are not steady'
@@ -131,13 +136,8 @@ def test_fixed_test_estimates(log_dir: Path) -> None:
     model = 'A'
     run = _run(log_dir, 'fixed', model, steady_cycles=12)
     config = load_config(default_config_path(model))
-    mean = run['means'][-1]
-    steady = [c for c in run['cycles'] if c.steady and c.cycle_index <= mean.last_cycle_index]
-    start = to_seconds(steady[0].header.stamp)
-    end = to_seconds(steady[-1].header.stamp) + steady[-1].period
-    times, thrust = _truth(run['state'], 'mount_force')
-    inside = (times >= start) & (times < end)
-    assert mean.thrust == pytest.approx(np.mean(thrust[inside]), rel=0.01)
+    mean, _, true_thrust = _last_mean_and_truth(run, 'mount_force')
+    assert mean.thrust == pytest.approx(true_thrust, rel=0.01)
     expected = model_cycle(config, frequency=mean.flapping_frequency).mean_ct0
     assert mean.thrust_coefficient == pytest.approx(expected, rel=0.02)
     assert math.isfinite(mean.thrust_standard_error) and mean.thrust_standard_error > 0

@@ -13,6 +13,7 @@ from geometry_msgs.msg import WrenchStamped
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
+from bifr_bench.estimation.markers import flapping_angle_from_markers
 from bifr_bench.ros.time import to_nanoseconds, to_seconds
 from bifr_bench.testing import GraphProbe, ManagedProcess, node_command
 from bifr_bench.config import default_config_path
@@ -165,15 +166,8 @@ def test_oscillatory_moment_balance_and_periodic_vibration(log_dir: Path, model:
     assert np.std(rod) < 3e-4 and np.mean(rod) == pytest.approx(0.25, abs=2e-4)
     horizon = positions[:, 4:6]
     assert np.max(np.std(horizon, axis=0)) < 2e-4
-    x = positions[:, 5] - positions[:, 4]
-    x /= np.linalg.norm(x, axis=1, keepdims=True)
-    d = positions[:, 1] - positions[:, 0]
-    d /= np.linalg.norm(d, axis=1, keepdims=True)
-    y = np.cross(x, d)
-    y /= np.linalg.norm(y, axis=1, keepdims=True)
-    e = positions[:, 3] - positions[:, 2]
-    e /= np.linalg.norm(e, axis=1, keepdims=True)
-    phi = np.arctan2(np.sum(e * -d, axis=1), np.sum(e * y, axis=1))
+    # φ from markers 3 & 4 by the estimator's own geometry (docs/interfaces.md).
+    phi = flapping_angle_from_markers(positions)
     expected_phi = np.interp(frame_t, truth_t, truth_phi)
     covered = (frame_t >= truth_t[0]) & (frame_t <= truth_t[-1])
     # 0.1 mm noise on markers 70 mm apart: a few mrad.

@@ -25,6 +25,8 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy, HistoryPolicy, DurabilityPolicy
 
+from bifr_bench.launching.runner import die_with_parent
+
 
 # Fast DDS derives its ports from the domain id; ids above 232 overflow the port range.
 _DOMAIN_IDS = range(1, 233)
@@ -94,9 +96,11 @@ class ManagedProcess:
         """Start the process."""
         self.log_path.parent.mkdir(parents=True, exist_ok=True)
         log = open(self.log_path, 'wb')
+        # The child also ends when the test process dies without cleaning up (a killed
+        # pytest): it must never linger on a domain the next test reserves.
         self.process = subprocess.Popen(
             self.argv, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
-            env=self.env, start_new_session=True)
+            env=self.env, start_new_session=True, preexec_fn=die_with_parent)
         log.close()
         return self
 

@@ -24,6 +24,7 @@ from rclpy.node import Node
 
 from bifr_msgs.msg import MeanThrust
 from bifr_bench.experiments.results import ExperimentResult, read_result
+from bifr_bench.launching.runner import die_with_parent
 from bifr_bench.ros.qos import SENSOR_QOS
 
 SETUPS = ('fixed', 'oscillatory')
@@ -81,7 +82,8 @@ def run_experiment(plan: ExperimentPlan, progress: Callable[[str], None] = print
     node.create_subscription(MeanThrust, '/estimator/mean_thrust', latest.append, SENSOR_QOS)
     with open(plan.log, 'wb') as log:
         launcher = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT,
-                                    stdin=subprocess.DEVNULL, start_new_session=True)
+                                    stdin=subprocess.DEVNULL, start_new_session=True,
+                                    preexec_fn=die_with_parent)
     def spin_until(done: Callable[[], bool], what: str) -> None:
         while not done():
             if launcher.poll() is not None:

@@ -35,8 +35,8 @@ except OSError:
     _LIBC = None
 
 
-def _die_with_launcher() -> None:
-    """In the child: get SIGTERM when the launcher dies, even by SIGKILL (Linux)."""
+def die_with_parent() -> None:
+    """In a child (as preexec_fn): get SIGTERM when the parent dies, even by SIGKILL (Linux)."""
     if _LIBC is not None:
         try:
             _LIBC.prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
@@ -108,7 +108,7 @@ class LaunchRunner:
             process = subprocess.Popen(
                 list(spec.argv), stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
                 stderr=subprocess.PIPE, env=env, cwd=spec.cwd, start_new_session=True,
-                preexec_fn=_die_with_launcher)
+                preexec_fn=die_with_parent)
         except OSError as error:
             self.say('ERROR', label, f"failed to start '{shlex.join(spec.argv)}': "
                                      f'{error.strerror} ({spec.source})')

@@ -106,10 +106,8 @@ class LoadCellNode(SensorNode):
         return times
 
     def publish_replayed(self, indices: range, stamps: np.ndarray) -> int:
-        forces = self._file_force[indices.start:indices.stop]
-        good = np.isfinite(forces)
-        self.invalid_samples += int(np.count_nonzero(~good))
-        return self._publish(stamps[good], forces[good])
+        return self._publish(*self.valid_samples(
+            stamps, self._file_force[indices.start:indices.stop]))
 
     def _on_tare(self, request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:
         try:

@@ -57,10 +57,8 @@ class PendulumNode(SensorNode):
         return times
 
     def publish_replayed(self, indices: range, stamps: np.ndarray) -> int:
-        angles = self._file_angle[indices.start:indices.stop]
-        good = np.isfinite(angles)
-        self.invalid_samples += int(np.count_nonzero(~good))
-        return self._publish(stamps[good], angles[good])
+        return self._publish(*self.valid_samples(
+            stamps, self._file_angle[indices.start:indices.stop]))
 
 
 def main(args: list[str] | None = None) -> int:

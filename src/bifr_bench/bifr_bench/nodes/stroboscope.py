@@ -55,9 +55,8 @@ class StroboscopeNode(SensorNode):
 
     def publish_replayed(self, indices: range, stamps: np.ndarray) -> int:
         frequencies = self._file_frequency[indices.start:indices.stop]
-        good = np.isfinite(frequencies) & (frequencies > 0)
-        self.invalid_samples += int(np.count_nonzero(~good))
-        return self._publish(stamps[good], frequencies[good])
+        return self._publish(*self.valid_samples(
+            stamps, frequencies, np.isfinite(frequencies) & (frequencies > 0)))
 
 
 def main(args: list[str] | None = None) -> int:

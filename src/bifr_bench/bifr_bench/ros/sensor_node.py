@@ -105,6 +105,14 @@ class SensorNode(Node):
         """Publish file samples ``indices`` at ``stamps`` (s since the origin); return the
         count."""
 
+    def valid_samples(self, stamps: np.ndarray, values: np.ndarray,
+                      valid: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """Keep the samples of a lab file that are usable (finite, or ``valid``); count the
+        others in the diagnostics' invalid samples."""
+        good = np.isfinite(values) if valid is None else valid
+        self.invalid_samples += int(np.count_nonzero(~good))
+        return stamps[good], values[good]
+
     def _on_truth(self, state: BenchState) -> None:
         count = len(state.flapping_angle)
         if count == 0:
