@@ -43,8 +43,8 @@ def load_cell_settings(section: Mapping[str, Any]) -> LoadCellSettings:
 
 def chain_response(settings: LoadCellSettings, frequencies: Array) -> Array:
     """H(f) of the load-cell chain as the sensor implements it (complex, 1)."""
-    model = LoadCellModel(settings)
-    _, response = signal.freqz(model._b, model._a, worN=np.asarray(frequencies, dtype=float),
+    b, a = LoadCellModel(settings).discrete_filter
+    _, response = signal.freqz(b, a, worN=np.asarray(frequencies, dtype=float),
                                fs=settings.rate)
     return np.asarray(response)
 

@@ -77,6 +77,11 @@ class LoadCellModel:
         self._state = np.zeros(max(len(self._a), len(self._b)) - 1)
         self._rng = np.random.default_rng(seed)
 
+    @property
+    def discrete_filter(self) -> tuple[np.ndarray, np.ndarray]:
+        """(b, a): the chain's discrete transfer function at the DAQ rate (lfilter form)."""
+        return self._b.copy(), self._a.copy()
+
     def read(self, times: np.ndarray, mount_force: np.ndarray) -> np.ndarray:
         """Readings at ``times`` (s, DAQ clock) for the mount force there (N), shape (n,)."""
         filtered, self._state = signal.lfilter(self._b, self._a, mount_force, zi=self._state)
