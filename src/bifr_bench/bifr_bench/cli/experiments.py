@@ -58,7 +58,7 @@ def run(args: argparse.Namespace) -> int:
     table = results_table(rows)
     report = _build_report([plan.bag for plan in plans], output / 'report', args.cycles)
     (output / 'results.md').write_text(
-        table + f'\n\nReport (figures, change table): [report/report.html](report/report.html)\n')
+        table + '\n\nReport (figures, change table): [report/report.html](report/report.html)\n')
     print('\nMean thrust coefficient, fixed (load cell) vs oscillatory (pendulum) test:\n')
     print(table)
     print(f'\nbags: {output / "bags"}\nlogs: {output / "logs"}\ntable: {output / "results.md"}')

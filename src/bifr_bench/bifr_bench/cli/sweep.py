@@ -36,7 +36,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the sweep, print the summary table; exit 1 when a run failed."""
-    from bifr_bench.analysis.report import build_report
+    from bifr_bench.analysis.report import ReportOptions, build_report
     from bifr_bench.analysis.sweep import plan_sweep, run_sweep, summary_table
     from bifr_bench.experiments.series import run_experiment
 
@@ -61,7 +61,8 @@ def run(args: argparse.Namespace) -> int:
     bags = [o.run.plan.bag for o in outcomes if o.result is not None]
     if bags and not args.no_report:
         try:
-            report = build_report(bags, args.output / 'report')
+            report = build_report(bags, args.output / 'report',
+                                  ReportOptions(steady_cycles=args.cycles))
         except AnalysisError as error:
             raise CliError(f'the report failed: {error}') from error
         print(f'report: {report.html}')

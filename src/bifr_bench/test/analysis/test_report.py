@@ -116,3 +116,13 @@ def test_options_and_errors(tmp_path: Path, capsys: pytest.CaptureFixture[str]) 
     empty.mkdir()
     assert main(['report', str(empty), '-o', str(tmp_path / 'r')]) == 1
     assert 'has no metadata.yaml' in capsys.readouterr().err
+
+
+def test_report_command(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(['report', str(BAGS[0]), str(BAGS[1]), '-o', str(tmp_path),
+                 '--stations-a', '0.3', '--config', 'B=unused.yaml']) == 0
+    out = capsys.readouterr().out
+    assert f'report: {(tmp_path / "report.html").resolve()} (4 figures' in out
+    assert '| A | 6.00 |' in out
+    assert main(['report', str(BAGS[0]), '--config', 'C=x.yaml', '-o', str(tmp_path)]) == 1
+    assert "--config 'C=x.yaml': expected MODEL=FILE" in capsys.readouterr().err

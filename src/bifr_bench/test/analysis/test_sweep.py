@@ -89,3 +89,13 @@ def test_one_real_run_at_the_commanded_frequency(tmp_path: Path, log_dir: Path) 
                       progress=lines.append)
     assert again[0].status == 'skipped'
     shutil.copytree(tmp_path / 'logs', log_dir / 'sweep-logs', dirs_exist_ok=True)
+
+
+def test_sweep_command_refuses_a_bad_plan(tmp_path: Path,
+                                          capsys: pytest.CaptureFixture[str]) -> None:
+    from bifr_bench.cli.main import main
+
+    assert main(['sweep', '-f', '6', '6.001', '-o', str(tmp_path / 's')]) == 1
+    assert 'bifr sweep: error: frequencies 6.00 6.00: one is given twice' in \
+        capsys.readouterr().err
+    assert not (tmp_path / 's').exists()
