@@ -43,11 +43,11 @@ def log_dir(request: pytest.FixtureRequest) -> Path:
 
 
 def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
-    """Run the real-time tests (marked ``slow``) one after another on a single worker.
+    """Keep the real-time tests (marked ``slow``) on one worker under ``-n N --dist loadgroup``.
 
     Each starts a whole node graph at kilohertz rates; two at once on a 2-core machine would
-    starve each other and measure the machine instead of the bench. The other tests run
-    beside them on the other worker (``--dist loadgroup``).
+    starve each other and measure the machine instead of the bench. (tools/test.sh runs them
+    in a phase of their own, one at a time.)
     """
     for item in items:
         if item.get_closest_marker('slow'):

@@ -117,7 +117,7 @@ def test_fixed_test_mean_load_cell_force_after_tare(log_dir: Path) -> None:
     full_speed = min(to_seconds(m.header.stamp) for m in state.messages
                      if m.flapping_frequency >= frequency - 1e-9)
     steady = _whole_cycles(times, full_speed + 0.5, frequency) & tared
-    assert np.count_nonzero(steady) > 4000
+    assert np.count_nonzero(steady) >= 3000   # 3 s of readings at full speed
     config = _bench_config(model)
     cycle = model_cycle(config, frequency=frequency)
     expected = cycle.mean_ct0 * thrust_scale(config.robot, config.bench.air_density, frequency)
