@@ -74,8 +74,10 @@ def test_a_bag_without_a_result_is_reported_not_rerun(tmp_path: Path) -> None:
 
 
 @pytest.mark.slow
-def test_one_real_run_at_the_commanded_frequency(tmp_path: Path, log_dir: Path) -> None:
-    runs = plan_sweep(tmp_path, [7.0], ['A'], ['fixed'], 4)
+def test_one_real_run_at_the_commanded_frequency(log_dir: Path) -> None:
+    output = log_dir / 'sweep'  # kept after the test: the launcher's log is in it
+    shutil.rmtree(output, ignore_errors=True)
+    runs = plan_sweep(output, [7.0], ['A'], ['fixed'], 4)
     lines: list[str] = []
     outcomes = run_sweep(runs, lambda plan, progress: run_experiment(plan, progress,
                                                                      timeout=90.0),
@@ -84,11 +86,10 @@ def test_one_real_run_at_the_commanded_frequency(tmp_path: Path, log_dir: Path) 
     result = outcomes[0].result
     assert result is not None and result.cycle_count >= 4
     assert result.flapping_frequency == pytest.approx(7.0, rel=2e-3)
-    assert (tmp_path / 'bags' / 'fixed_A_7.00Hz' / 'metadata.yaml').exists()
+    assert (output / 'bags' / 'fixed_A_7.00Hz' / 'metadata.yaml').exists()
     again = run_sweep(runs, lambda plan, progress: pytest.fail('must be skipped'),
                       progress=lines.append)
     assert again[0].status == 'skipped'
-    shutil.copytree(tmp_path / 'logs', log_dir / 'sweep-logs', dirs_exist_ok=True)
 
 
 def test_sweep_command_refuses_a_bad_plan(tmp_path: Path,
