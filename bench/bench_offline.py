@@ -3,7 +3,8 @@
     tools/setup.sh && source tools/env.sh && python bench/bench_offline.py [BAG ...]
 
 Default: the four sample bags in bags/. For each bag: its duration, the time to read its
-sensor topics and run both cores on them (best of 3), and the ratio.
+sensor topics and run both cores on them (best of 3), and the ratio; then the model node's
+per-cycle computation as a fraction of the flapping period.
 """
 
 from __future__ import annotations
@@ -12,15 +13,19 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
+
 from bifr_bench.bag.reader import open_bag
 from bifr_bench.config import default_config_path, load_model_config
 from bifr_bench.experiments.offline import replay_bag
+from bifr_bench.nodes.model import prediction_message
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
 def main(bags: list[str]) -> int:
     paths = [Path(b) for b in bags] or sorted((ROOT / 'bags').glob('*_[AB]'))
+    model_cost: dict[str, np.ndarray] = {}
     print(f'{"bag":24} {"duration s":>10} {"offline s":>10} {"× real time":>12} {"cycles":>7}')
     for path in paths:
         setup, model = path.name.split('_')[:2]
@@ -34,6 +39,17 @@ def main(bags: list[str]) -> int:
             best = min(best, time.perf_counter() - start)
         print(f'{path.name:24} {duration:10.2f} {best:10.3f} {duration / best:12.1f} '
               f'{len(run.cycles):7d}')
+        fractions = []
+        for cycle in run.cycles:
+            if cycle.steady:
+                start = time.perf_counter()
+                prediction_message(config, cycle, 10)
+                fractions.append((time.perf_counter() - start) / cycle.period)
+        if fractions:
+            model_cost[path.name] = np.percentile(fractions, [50, 99, 100]) * 100
+    print('\nthe model node\'s per-cycle computation (prediction_message) as % of the period:')
+    for name, (p50, p99, worst) in model_cost.items():
+        print(f'{name:24} p50 {p50:.2f} %   p99 {p99:.2f} %   max {worst:.2f} %')
     return 0
 
 

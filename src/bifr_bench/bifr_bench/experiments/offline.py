@@ -8,7 +8,7 @@ numbers equal those the live nodes published on the same samples.
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -17,7 +17,8 @@ from bifr_model.config import BenchModelConfig
 from bifr_model.errors import BifrModelError
 
 from bifr_msgs.msg import CycleKinematics, CyclePrediction, MeanThrust
-from bifr_bench.bag.reader import read_messages
+from bifr_bench.bag.reader import open_bag, read_messages
+from bifr_bench.bag.typestore import bench_typestore, ensure_type
 from bifr_bench.estimation import Estimator
 from bifr_bench.nodes.model import prediction_message
 from bifr_bench.ros.estimator_io import INPUT_TOPICS, EstimatorIO, estimator_settings
@@ -52,9 +53,9 @@ def replay_bag(bag: Path | str, config: BenchModelConfig, setup: str,
     io = EstimatorIO(Estimator(estimator_settings(config, setup, **method)))
     run = OfflineRun()
     last_poll: float | None = None
-    for item in read_messages(bag, [prefix + t for t in INPUT_TOPICS], skip_missing=True):
-        io.feed(item.topic[len(prefix):], item.message)
-        now = (to_nanoseconds(item.message.header.stamp) - (io.origin_ns or 0)) * 1e-9
+    for topic, message in _sensor_messages(bag, [prefix + t for t in INPUT_TOPICS]):
+        io.feed(topic[len(prefix):], message)
+        now = (to_nanoseconds(message.header.stamp) - (io.origin_ns or 0)) * 1e-9
         if last_poll is None:
             last_poll = now
         if now - last_poll >= poll_period:
@@ -63,6 +64,23 @@ def replay_bag(bag: Path | str, config: BenchModelConfig, setup: str,
     if io.origin_ns is not None:
         _collect(io, io.estimator.finish(), run, config, max_harmonic)
     return run
+
+
+def _sensor_messages(bag: Path | str, topics: list[str]) -> Iterator[tuple[str, Any]]:
+    """The bag's messages on ``topics`` in timestamp order, deserialized by rosbags.
+
+    rosbags' generated deserializers take half the time of rclpy's, and their messages have
+    the same field names, which is all EstimatorIO.feed reads.
+    """
+    store = bench_typestore()
+    with open_bag(bag) as reader:
+        connections = [c for c in reader.connections if c.topic in topics]
+        if not connections:
+            return   # (rosbags reads every topic when given none)
+        for connection in connections:
+            ensure_type(store, connection.msgtype)
+        for connection, _, data in reader.messages(connections=connections):
+            yield connection.topic, store.deserialize_cdr(data, connection.msgtype)
 
 
 def _collect(io: EstimatorIO, output: Any, run: OfflineRun, config: BenchModelConfig,
