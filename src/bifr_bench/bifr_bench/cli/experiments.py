@@ -62,7 +62,7 @@ def run(args: argparse.Namespace) -> int:
     print('\nMean thrust coefficient, fixed (load cell) vs oscillatory (pendulum) test:\n')
     print(table)
     print(f'\nbags: {output / "bags"}\nlogs: {output / "logs"}\ntable: {output / "results.md"}')
-    print(f'report: {report}')
+    print(f'report: {report.resolve()}')
     return 0
 
 
