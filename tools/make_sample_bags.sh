@@ -13,6 +13,7 @@ for bag in "$work"/series/bags/*; do
   rm -rf "$root/bags/$(basename "$bag")"
   cp -r "$bag" "$root/bags/"
 done
-cp "$work/series/results.md" "$root/bags/results.md"
+# The series' report stays behind: drop the link to it from the table.
+grep -v 'report/report.html' "$work/series/results.md" > "$root/bags/results.md"
 rm -rf "$work"
 echo "sample bags written to $root/bags"

@@ -8,8 +8,9 @@ from pathlib import Path
 
 from bifr_bench.cli.errors import CliError
 from bifr_bench.experiments.results import ModelComparison, ResultError, results_table
-from bifr_bench.experiments.series import (ExperimentError, default_output_directory,
-                                           plan_series, run_experiment)
+from bifr_bench.experiments.series import (ExperimentError, check_run_arguments,
+                                           default_output_directory, plan_series,
+                                           run_experiment)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -28,11 +29,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the fixed and oscillatory tests of each model and print the table."""
-    if args.cycles < 2:
-        raise CliError(f'--cycles {args.cycles}: at least 2 steady cycles are needed')
-    bad = [word for word in args.launch_arguments if ':=' not in word]
-    if bad:
-        raise CliError(f'launch arguments are name:=value, got {" ".join(bad)}')
+    try:
+        check_run_arguments(args.cycles, args.launch_arguments)
+    except ExperimentError as error:
+        raise CliError(str(error)) from error
     output = args.output or default_output_directory(Path('output'))
     if output.exists() and any(output.iterdir()):
         raise CliError(f'{output} exists and is not empty; bifr never overwrites a bag')

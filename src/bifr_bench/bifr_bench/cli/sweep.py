@@ -8,6 +8,7 @@ from pathlib import Path
 
 from bifr_bench.analysis.errors import AnalysisError
 from bifr_bench.cli.errors import CliError
+from bifr_bench.experiments.series import ExperimentError, check_run_arguments
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -40,11 +41,10 @@ def run(args: argparse.Namespace) -> int:
     from bifr_bench.analysis.sweep import plan_sweep, run_sweep, summary_table
     from bifr_bench.experiments.series import run_experiment
 
-    if args.cycles < 2:
-        raise CliError(f'--cycles {args.cycles}: at least 2 steady cycles are needed')
-    bad = [word for word in args.launch_arguments if ':=' not in word]
-    if bad:
-        raise CliError(f'launch arguments are name:=value, got {" ".join(bad)}')
+    try:
+        check_run_arguments(args.cycles, args.launch_arguments)
+    except ExperimentError as error:
+        raise CliError(str(error)) from error
     try:
         runs = plan_sweep(args.output, args.frequencies, args.models, args.setups,
                           args.cycles, tuple(args.launch_arguments))

@@ -55,6 +55,19 @@ class ExperimentPlan:
     launch_arguments: tuple[str, ...] = ()
 
 
+def check_run_arguments(cycles: int, launch_arguments: list[str] | tuple[str, ...]) -> None:
+    """Validate what a series or a sweep is given for each run.
+
+    Raises:
+        ExperimentError: fewer than 2 steady cycles, or a launch argument not ``name:=value``.
+    """
+    if cycles < 2:
+        raise ExperimentError(f'--cycles {cycles}: at least 2 steady cycles are needed')
+    bad = [word for word in launch_arguments if ':=' not in word]
+    if bad:
+        raise ExperimentError(f'launch arguments are name:=value, got {" ".join(bad)}')
+
+
 def _bifr_executable() -> str:
     from ament_index_python.packages import get_package_prefix
 
