@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import WrenchStamped
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
@@ -65,9 +66,22 @@ def test_every_topic_at_its_rate_with_monotonic_stamps(log_dir: Path) -> None:
     with GraphProbe() as probe, _graph(log_dir, 'oscillatory', 'A', {'start_delay': 0.0}):
         collectors = {topic: probe.subscribe('/' + topic, cls, raw=True)
                       for topic, (cls, _) in expected.items()}
+        diagnostics = probe.subscribe('/diagnostics', DiagnosticArray)
         probe.spin_until(lambda: all(c.messages for c in collectors.values()), 30,
                          'a first message on every topic')
         probe.spin_for(6.0)
+    # Every node reports its health once a second; the sensors their achieved rate.
+    statuses = {}
+    for message in diagnostics.messages:
+        for status in message.status:
+            statuses[status.name.lstrip('/')] = {v.key: v.value for v in status.values}
+    assert {'bench_sim', 'load_cell', 'pendulum', 'mocap', 'stroboscope'} <= set(statuses)
+    for node, rate in (('load_cell', 1000.0), ('pendulum', 1000.0), ('mocap', 200.0)):
+        values = statuses[node]
+        assert float(values['configured_rate_hz']) == rate
+        assert float(values['achieved_rate_hz']) == pytest.approx(rate, rel=0.05), node
+        assert values['invalid_samples'] == '0'
+        assert float(values['last_sample_age_s']) < 0.5
     for topic, (_, rate) in expected.items():
         collector = collectors[topic]
         stamps = np.array([to_seconds(m.header.stamp) for m in collector.decoded()])
