@@ -3,9 +3,7 @@
 from __future__ import annotations
 
 import json
-import math
 import random
-import sys
 from pathlib import Path
 from typing import Any
 

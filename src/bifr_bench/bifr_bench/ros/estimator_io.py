@@ -70,7 +70,6 @@ class EstimatorIO:
         self.estimator = estimator
         self.joint_name = joint_name
         self.origin_ns: int | None = None
-        self.malformed = 0
 
     def _time(self, stamp: Any) -> float:
         nanoseconds = to_nanoseconds(stamp)

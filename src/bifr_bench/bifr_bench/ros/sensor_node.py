@@ -58,7 +58,6 @@ class SensorNode(Node):
             **common, **declare_parameters(self, parameters, defaults=defaults)}
         self.published = RateCounter()
         self.invalid_samples = 0
-        self.last_sample_time: float | None = None
         # Samples are handled in float seconds since this integer-nanosecond origin.
         self.origin_ns: int | None = None
         self.last_sample_wall: float | None = None
@@ -122,7 +121,7 @@ class SensorNode(Node):
             self.origin_ns = first_ns
         times = (first_ns - self.origin_ns) * 1e-9 + np.arange(count) * state.sample_period
         published = self.publish_truth(times, state)
-        self._published(published, float(times[-1]))
+        self._published(published)
 
     def _on_replay_timer(self) -> None:
         if self._replay_start_wall is None:
@@ -136,13 +135,12 @@ class SensorNode(Node):
         if end > self._replay_index:
             indices = range(self._replay_index, end)
             stamps = times[self._replay_index:end] - times[0]
-            self._published(self.publish_replayed(indices, stamps), float(stamps[-1]))
+            self._published(self.publish_replayed(indices, stamps))
             self._replay_index = end
 
-    def _published(self, count: int, last_time: float) -> None:
+    def _published(self, count: int) -> None:
         if count:
             self.published.add(count)
-            self.last_sample_time = last_time
             self.last_sample_wall = time.monotonic()
 
     def _status(self, period: float) -> Status:
