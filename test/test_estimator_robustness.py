@@ -86,7 +86,10 @@ def test_faults_are_counted_and_the_estimates_recover(log_dir: Path) -> None:
     stopped = lambda t: STOPPED[0] <= t < STOPPED[1]  # noqa: E731
 
     with GraphProbe() as probe, ManagedProcess(
-            node_command('estimator', {'setup': 'oscillatory', 'robot_model': model}),
+            # Stale after 0.5 s, well inside the 2 s stop (the node's default, 2 s, is
+            # sized for streams lagging on a loaded machine).
+            node_command('estimator', {'setup': 'oscillatory', 'robot_model': model,
+                                       'staleness_timeout': 0.5}),
             log_dir / 'estimator.log') as estimator:
         encoder = probe.node.create_publisher(JointState, '/pendulum/joint_states', SENSOR_QOS)
         mocap = probe.node.create_publisher(MarkerFrame, '/mocap/markers', SENSOR_QOS)
