@@ -20,7 +20,7 @@ from bifr_bench.bag.recover import recover
 from bifr_bench.bag.typestore import bench_typestore
 from bifr_bench.bag.writer import STORAGES, BagWriter
 from bifr_bench.cli.errors import CliError
-from bifr_bench.cli.stopping import StopRequest
+from bifr_bench.stopping import StopRequest
 
 # rosbag2's default for ``--clock`` without a rate.
 DEFAULT_CLOCK_HZ = 40.0

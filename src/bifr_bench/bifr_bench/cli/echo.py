@@ -6,15 +6,11 @@ import argparse
 import sys
 from typing import Any
 
-import rclpy
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
-from rclpy.node import Node
-
 from bifr_bench.bag.qos import subscription_qos
 from bifr_bench.cli.errors import CliError
 from bifr_bench.cli.formatting import (DEFAULT_TRUNCATE_LENGTH, check_field, select_field,
                                        to_csv, to_yaml)
-from bifr_bench.cli.graph import absolute_topic, wait_for_publishers
+from bifr_bench.cli.graph import absolute_topic, command_node, wait_for_publishers
 from bifr_bench.ros.messages import MessageTypeError, get_message_class
 
 
@@ -48,41 +44,34 @@ def run(args: argparse.Namespace) -> int:
         message_class = _message_class(args.type)
         if args.field:
             check_field(message_class, args.field)
-    rclpy.init()
-    node = Node('bifr_echo')
-    executor = SingleThreadedExecutor()
-    executor.add_node(node)
-    try:
-        on_graph = wait_for_publishers(node, executor, topic, args.timeout,
-                                       type_name=_full_name(args.type) if args.type else None)
-        if message_class is None:
-            message_class = _message_class(on_graph.type_name)
-            if args.field:
-                check_field(message_class, args.field)
-        length = None if args.full_length else args.truncate_length
-        received = {'count': 0}
+    with command_node('bifr_echo') as command:
+        try:
+            on_graph = wait_for_publishers(command, topic, args.timeout,
+                                           type_name=_full_name(args.type) if args.type else None)
+            if on_graph is None:
+                return 0
+            if message_class is None:
+                message_class = _message_class(on_graph.type_name)
+                if args.field:
+                    check_field(message_class, args.field)
+            length = None if args.full_length else args.truncate_length
+            received = {'count': 0}
 
-        def on_message(message: Any) -> None:
-            value = select_field(message, args.field) if args.field else message
-            if args.csv:
-                print(to_csv(value, length, args.no_arr, args.no_str), flush=True)
-            else:
-                print(to_yaml(value, length, args.no_arr, args.no_str), end='')
-                print('---', flush=True)
-            received['count'] += 1
+            def on_message(message: Any) -> None:
+                value = select_field(message, args.field) if args.field else message
+                if args.csv:
+                    print(to_csv(value, length, args.no_arr, args.no_str), flush=True)
+                else:
+                    print(to_yaml(value, length, args.no_arr, args.no_str), end='')
+                    print('---', flush=True)
+                received['count'] += 1
 
-        node.create_subscription(message_class, topic, on_message,
-                                 subscription_qos(on_graph.offered))
-        while rclpy.ok() and not (args.once and received['count']):
-            executor.spin_once(timeout_sec=0.1)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except BrokenPipeError:
-        sys.stderr.close()  # the reader (e.g. `head`) went away: not an error
-    finally:
-        executor.shutdown()
-        node.destroy_node()
-        rclpy.try_shutdown()
+            command.node.create_subscription(message_class, topic, on_message,
+                                             subscription_qos(on_graph.offered))
+            while command.running() and not (args.once and received['count']):
+                command.executor.spin_once(timeout_sec=0.1)
+        except BrokenPipeError:
+            sys.stderr.close()  # the reader (e.g. `head`) went away: not an error
     return 0
 
 

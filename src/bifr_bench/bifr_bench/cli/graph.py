@@ -3,14 +3,52 @@
 from __future__ import annotations
 
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
+from rclpy.signals import SignalHandlerOptions
 
 from bifr_bench.cli.errors import CliError
+from bifr_bench.stopping import StopRequest
+
+
+@dataclass(frozen=True)
+class CommandNode:
+    """The node of a short-lived command, its executor, and the user's request to stop."""
+
+    node: Node
+    executor: SingleThreadedExecutor
+    stop: StopRequest
+
+    def running(self) -> bool:
+        """Whether neither Ctrl-C/SIGTERM nor an rclpy shutdown ended the command."""
+        return not self.stop.requested and rclpy.ok(context=self.node.context)
+
+
+@contextmanager
+def command_node(name: str, args: list[str] | None = None) -> Iterator[CommandNode]:
+    """Start rclpy and a node for one command; destroy both on the way out.
+
+    ``args`` may hold ROS arguments (``--ros-args -r __node:=...``).
+
+    Ctrl-C and SIGTERM only set ``stop`` (see bifr_bench.stopping).
+    """
+    with StopRequest() as stop:
+        rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+        node = Node(name)
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        try:
+            yield CommandNode(node, executor, stop)
+        finally:
+            executor.shutdown()
+            node.destroy_node()
+            rclpy.try_shutdown()
 
 
 @dataclass(frozen=True)
@@ -27,19 +65,23 @@ def absolute_topic(topic: str) -> str:
     return topic if topic.startswith('/') else '/' + topic
 
 
-def wait_for_publishers(node: Node, executor: SingleThreadedExecutor, topic: str,
-                        timeout: float, type_name: str | None = None) -> TopicOnGraph:
+def wait_for_publishers(command: CommandNode, topic: str, timeout: float,
+                        type_name: str | None = None) -> TopicOnGraph | None:
     """Wait until ``topic`` has a publisher; return its type and offered QoS.
 
     Args:
         timeout: s to wait; 0 waits forever.
         type_name: the type the user expects; a different type on the graph is an error.
 
+    Returns:
+        the topic, or None when the command was stopped before a publisher appeared.
+
     Raises:
         CliError: no publisher within ``timeout``, or the topic has several types.
     """
+    node = command.node
     deadline = time.monotonic() + timeout
-    while rclpy.ok(context=node.context):
+    while command.running():
         types = dict(node.get_topic_names_and_types()).get(topic, [])
         publishers = node.get_publishers_info_by_topic(topic)
         if publishers and types:
@@ -55,5 +97,5 @@ def wait_for_publishers(node: Node, executor: SingleThreadedExecutor, topic: str
             known = sorted(name for name, _ in node.get_topic_names_and_types())
             raise CliError(f'no publisher of {topic} appeared within {timeout:g} s '
                            f'(topics on the graph: {", ".join(known) or "none"})')
-        executor.spin_once(timeout_sec=0.05)
-    raise KeyboardInterrupt
+        command.executor.spin_once(timeout_sec=0.05)
+    return None

@@ -9,7 +9,7 @@ import time
 from pathlib import Path
 
 from bifr_bench.cli.errors import CliError
-from bifr_bench.cli.stopping import StopRequest
+from bifr_bench.stopping import StopRequest
 from bifr_bench.launching.description import LaunchPlan
 from bifr_bench.launching.errors import LaunchError
 from bifr_bench.launching.executables import find_launch_file

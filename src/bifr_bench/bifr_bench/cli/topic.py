@@ -8,19 +8,14 @@ import time
 from collections import deque
 from typing import Any
 
-import rclpy
 import yaml
 from rclpy.duration import Duration
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
-from rclpy.node import Node
-from rclpy.signals import SignalHandlerOptions
 from rclpy.topic_or_service_is_hidden import topic_or_service_is_hidden
 
 from bifr_bench.bag.qos import bench_qos, subscription_qos
 from bifr_bench.cli import echo
 from bifr_bench.cli.errors import CliError
-from bifr_bench.cli.stopping import StopRequest
-from bifr_bench.cli.graph import absolute_topic, wait_for_publishers
+from bifr_bench.cli.graph import CommandNode, absolute_topic, command_node, wait_for_publishers
 from bifr_bench.ros.messages import MessageTypeError, dict_to_message, get_message_class
 
 
@@ -79,51 +74,39 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     echo.add_arguments(echo_parser)
 
 
-def _spin(node: Node, seconds: float) -> None:
-    executor = SingleThreadedExecutor()
-    executor.add_node(node)
+def _discover(command: CommandNode, seconds: float) -> None:
     deadline = time.monotonic() + seconds
-    while (remaining := deadline - time.monotonic()) > 0:
-        executor.spin_once(timeout_sec=min(remaining, 0.1))
-    executor.shutdown()
+    while command.running() and (remaining := deadline - time.monotonic()) > 0:
+        command.executor.spin_once(timeout_sec=min(remaining, 0.1))
 
 
 def run_list(args: argparse.Namespace) -> int:
     """Print the topics (and types) the graph has after a discovery time."""
-    rclpy.init()
-    node = Node('bifr_topic_list')
-    try:
-        _spin(node, args.spin_time)
-        for name, types in sorted(node.get_topic_names_and_types()):
+    with command_node('bifr_topic_list') as command:
+        _discover(command, args.spin_time)
+        if not command.running():
+            return 0
+        for name, types in sorted(command.node.get_topic_names_and_types()):
             if topic_or_service_is_hidden(name) and not args.include_hidden_topics:
                 continue
             print(f'{name} [{", ".join(types)}]' if args.show_types else name)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
     return 0
 
 
 def run_info(args: argparse.Namespace) -> int:
     """Print a topic's type, publisher count and subscription count."""
     topic = absolute_topic(args.topic)
-    rclpy.init()
-    node = Node('bifr_topic_info')
-    try:
-        _spin(node, args.spin_time)
+    with command_node('bifr_topic_info') as command:
+        _discover(command, args.spin_time)
+        if not command.running():
+            return 0
+        node = command.node
         types = dict(node.get_topic_names_and_types()).get(topic)
         if not types:
             raise CliError(f'unknown topic {topic}')
         print(f'Type: {", ".join(types)}')
         print(f'Publisher count: {node.count_publishers(topic)}')
         print(f'Subscription count: {node.count_subscribers(topic)}')
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
     return 0
 
 
@@ -155,33 +138,25 @@ def run_hz(args: argparse.Namespace) -> int:
     if args.window < 1:
         raise CliError('--window must be at least 1')
     topic = absolute_topic(args.topic)
-    rclpy.init()
-    node = Node('bifr_topic_hz')
-    executor = SingleThreadedExecutor()
-    executor.add_node(node)
-    try:
-        on_graph = wait_for_publishers(node, executor, topic, args.timeout)
+    with command_node('bifr_topic_hz') as command:
+        on_graph = wait_for_publishers(command, topic, args.timeout)
+        if on_graph is None:
+            return 0
         try:
             message_class = get_message_class(on_graph.type_name)
         except MessageTypeError as error:
             raise CliError(str(error)) from error
         meter = RateMeter(args.window)
-        node.create_subscription(message_class, topic, meter.tick,
-                                 subscription_qos(on_graph.offered), raw=True)
+        command.node.create_subscription(message_class, topic, meter.tick,
+                                         subscription_qos(on_graph.offered), raw=True)
 
         def report() -> None:
             text = meter.report()
             print(text if text is not None else 'no new messages', flush=True)
 
-        node.create_timer(1.0, report)
-        while rclpy.ok():
-            executor.spin_once(timeout_sec=0.1)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        executor.shutdown()
-        node.destroy_node()
-        rclpy.try_shutdown()
+        command.node.create_timer(1.0, report)
+        while command.running():
+            command.executor.spin_once(timeout_sec=0.1)
     return 0
 
 
@@ -199,41 +174,32 @@ def run_pub(args: argparse.Namespace) -> int:
         raise CliError(str(error)) from error
     except (ValueError, TypeError, AttributeError, AssertionError) as error:
         raise CliError(f'invalid values for {args.type}: {error}') from error
-    with StopRequest() as stop:
-        rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
-        node = Node('bifr_topic_pub')
-        executor = SingleThreadedExecutor()
-        executor.add_node(node)
-        publisher = node.create_publisher(message_class, topic, bench_qos())
+    with command_node('bifr_topic_pub') as command:
+        publisher = command.node.create_publisher(message_class, topic, bench_qos())
         sent = {'count': 0}
-        try:
-            deadline = time.monotonic() + args.timeout
-            while publisher.get_subscription_count() < args.wait_matching_subscriptions:
-                if stop.requested:
-                    return 0
-                if time.monotonic() > deadline:
-                    raise CliError(f'{args.wait_matching_subscriptions} subscription(s) of '
-                                   f'{topic} did not match within {args.timeout:g} s')
-                executor.spin_once(timeout_sec=0.02)
-            start = time.monotonic()
+        deadline = time.monotonic() + args.timeout
+        while publisher.get_subscription_count() < args.wait_matching_subscriptions:
+            if not command.running():
+                return 0
+            if time.monotonic() > deadline:
+                raise CliError(f'{args.wait_matching_subscriptions} subscription(s) of '
+                               f'{topic} did not match within {args.timeout:g} s')
+            command.executor.spin_once(timeout_sec=0.02)
+        start = time.monotonic()
 
-            def publish() -> None:
-                # Catch up when a timer call came late, so that the mean rate is exact.
-                due = int((time.monotonic() - start) * args.rate) + 1
-                if times:
-                    due = min(due, times)
-                while sent['count'] < due:
-                    publisher.publish(message)
-                    sent['count'] += 1
+        def publish() -> None:
+            # Catch up when a timer call came late, so that the mean rate is exact.
+            due = int((time.monotonic() - start) * args.rate) + 1
+            if times:
+                due = min(due, times)
+            while sent['count'] < due:
+                publisher.publish(message)
+                sent['count'] += 1
 
-            publish()
-            node.create_timer(1.0 / args.rate, publish)
-            while not stop.requested and not (times and sent['count'] >= times):
-                executor.spin_once(timeout_sec=0.1)
-            publisher.wait_for_all_acked(Duration(seconds=10))
-            print(f'published {sent["count"]} on {topic}', flush=True)
-        finally:
-            executor.shutdown()
-            node.destroy_node()
-            rclpy.try_shutdown()
+        publish()
+        command.node.create_timer(1.0 / args.rate, publish)
+        while command.running() and not (times and sent['count'] >= times):
+            command.executor.spin_once(timeout_sec=0.1)
+        publisher.wait_for_all_acked(Duration(seconds=10))
+        print(f'published {sent["count"]} on {topic}', flush=True)
     return 0

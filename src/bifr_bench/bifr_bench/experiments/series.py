@@ -26,6 +26,7 @@ from bifr_msgs.msg import MeanThrust
 from bifr_bench.experiments.results import ExperimentResult, read_result
 from bifr_bench.launching.runner import die_with_parent
 from bifr_bench.ros.qos import SENSOR_QOS
+from bifr_bench.stopping import StopRequest
 
 SETUPS = ('fixed', 'oscillatory')
 
@@ -86,6 +87,16 @@ def run_experiment(plan: ExperimentPlan, progress: Callable[[str], None] = print
     command = [_bifr_executable(), 'launch', 'bifr_bench', f'{plan.setup}_test.launch.xml',
                f'robot_model:={plan.robot_model}', 'record:=true', f'bag:={plan.bag}',
                'autostart:=false', *plan.launch_arguments]
+    with StopRequest() as stop:
+        launcher = _monitor(plan, command, progress, timeout, stop)
+    if launcher.returncode not in (0,):
+        raise ExperimentError(f'the launch exited with {launcher.returncode}; see {plan.log}')
+    return read_result(plan.bag, plan.steady_cycles)
+
+
+def _monitor(plan: ExperimentPlan, command: list[str], progress: Callable[[str], None],
+             timeout: float, stop: StopRequest) -> subprocess.Popen[bytes]:
+    """Start the launcher, start the motor, wait for the steady cycles, stop the launcher."""
     context = Context()
     rclpy.init(context=context)
     node = Node('bifr_experiment_monitor', context=context)
@@ -97,8 +108,13 @@ def run_experiment(plan: ExperimentPlan, progress: Callable[[str], None] = print
         launcher = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT,
                                     stdin=subprocess.DEVNULL, start_new_session=True,
                                     preexec_fn=die_with_parent)
+    deadline = time.monotonic() + timeout
+
     def spin_until(done: Callable[[], bool], what: str) -> None:
         while not done():
+            if stop.requested:
+                # Raised here, between callbacks: Ctrl-C ends the series like any other.
+                raise KeyboardInterrupt
             if launcher.poll() is not None:
                 raise ExperimentError(f'the launch ended early (exit {launcher.returncode}); '
                                       f'see {plan.log}')
@@ -107,36 +123,29 @@ def run_experiment(plan: ExperimentPlan, progress: Callable[[str], None] = print
                                       f'{what} not reached after {timeout:g} s; see {plan.log}')
             executor.spin_once(timeout_sec=0.1)
 
+    reported = -1
+
+    def steady_enough() -> bool:
+        nonlocal reported
+        count = latest[-1].cycle_count if latest else 0
+        if latest and count // 10 != reported // 10:
+            reported = count
+            progress(f'  {count:3d}/{plan.steady_cycles} steady cycles, '
+                     f'C_T = {latest[-1].thrust_coefficient:.5f}')
+        # One cycle more than needed, so that the recorder has the mean of the last one too.
+        return count >= plan.steady_cycles + 1
+
     try:
-        deadline = time.monotonic() + timeout
         _start_motor(node, spin_until, tare=plan.setup == 'fixed')
         progress('  motor started' + (' (load cell tared at rest)'
                                       if plan.setup == 'fixed' else ''))
-        reported = -1
-        # One cycle more than needed, so that the recorder has the mean of the last one too.
-        while not latest or latest[-1].cycle_count < plan.steady_cycles + 1:
-            if launcher.poll() is not None:
-                raise ExperimentError(f'the launch ended early (exit {launcher.returncode}); '
-                                      f'see {plan.log}')
-            if time.monotonic() > deadline:
-                raise ExperimentError(
-                    f'{plan.setup} test of Model {plan.robot_model}: '
-                    f'{latest[-1].cycle_count if latest else 0} of {plan.steady_cycles} '
-                    f'steady cycles after {timeout:g} s; see {plan.log}')
-            executor.spin_once(timeout_sec=0.1)
-            count = latest[-1].cycle_count if latest else 0
-            if latest and count // 10 != reported // 10:
-                reported = count
-                progress(f'  {count:3d}/{plan.steady_cycles} steady cycles, '
-                         f'C_T = {latest[-1].thrust_coefficient:.5f}')
+        spin_until(steady_enough, f'{plan.steady_cycles} steady cycles')
     finally:
         _stop(launcher)
         executor.shutdown()
         node.destroy_node()
         rclpy.shutdown(context=context)
-    if launcher.returncode not in (0,):
-        raise ExperimentError(f'the launch exited with {launcher.returncode}; see {plan.log}')
-    return read_result(plan.bag, plan.steady_cycles)
+    return launcher
 
 
 def _start_motor(node: Node, spin_until: Callable[[Callable[[], bool], str], None],

@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO, TextIO
 
-from bifr_bench.cli.stopping import StopRequest
+from bifr_bench.stopping import StopRequest
 from bifr_bench.launching.description import ProcessSpec
 
 _PR_SET_PDEATHSIG = 1

@@ -15,33 +15,34 @@ from typing import Any
 
 import rclpy
 from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallbacks
-from rclpy.executors import ExternalShutdownException
-from rclpy.node import Node
 
+from bifr_bench.cli.graph import CommandNode, command_node
 from bifr_bench.ros.messages import dict_to_message, get_message_class, message_to_dict
 from bifr_bench.testing import reliable_qos
 
 
-def _publish(node: Node, message_class: type, topic: str, values: dict[str, Any],
+def _publish(command: CommandNode, message_class: type, topic: str, values: dict[str, Any],
              count: int) -> None:
     matched = {'count': 0}
 
     def on_matched(info: Any) -> None:
         matched['count'] = info.current_count
 
-    publisher = node.create_publisher(
+    publisher = command.node.create_publisher(
         message_class, topic, reliable_qos(),
         event_callbacks=PublisherEventCallbacks(matched=on_matched))
     message = dict_to_message(values, message_class)
-    while rclpy.ok(context=node.context) and matched['count'] == 0:
-        rclpy.spin_once(node, timeout_sec=0.1)
+    while command.running() and matched['count'] == 0:
+        command.executor.spin_once(timeout_sec=0.1)
+    if not command.running():
+        return
     for _ in range(count):
         publisher.publish(message)
     publisher.wait_for_all_acked()
     print(f'published {count} on {topic}', flush=True)
 
 
-def _receive(node: Node, message_class: type, topic: str, count: int) -> None:
+def _receive(command: CommandNode, message_class: type, topic: str, count: int) -> None:
     received = {'count': 0}
 
     def on_message(message: Any) -> None:
@@ -51,11 +52,12 @@ def _receive(node: Node, message_class: type, topic: str, count: int) -> None:
     def on_matched(info: Any) -> None:
         print(f'matched {info.current_count} publisher(s)', file=sys.stderr, flush=True)
 
-    node.create_subscription(message_class, topic, on_message, reliable_qos(),
-                             event_callbacks=SubscriptionEventCallbacks(matched=on_matched))
+    command.node.create_subscription(
+        message_class, topic, on_message, reliable_qos(),
+        event_callbacks=SubscriptionEventCallbacks(matched=on_matched))
     print(f'subscribed to {topic}', file=sys.stderr, flush=True)
-    while rclpy.ok(context=node.context) and received['count'] < count:
-        rclpy.spin_once(node, timeout_sec=0.1)
+    while command.running() and received['count'] < count:
+        command.executor.spin_once(timeout_sec=0.1)
 
 
 def main(args: list[str] | None = None) -> int:
@@ -69,19 +71,13 @@ def main(args: list[str] | None = None) -> int:
     parsed = parser.parse_args(rclpy.utilities.remove_ros_args(args if args is not None
                                                                else sys.argv)[1:])
     message_class = get_message_class(parsed.type)
-    rclpy.init(args=args)
-    node = Node('msg_probe')
-    try:
+    with command_node('msg_probe', args) as command:
         if parsed.mode == 'publish':
-            _publish(node, message_class, parsed.topic, json.loads(parsed.values), parsed.count)
+            _publish(command, message_class, parsed.topic, json.loads(parsed.values),
+                     parsed.count)
         else:
-            _receive(node, message_class, parsed.topic, parsed.count)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        return 130
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+            _receive(command, message_class, parsed.topic, parsed.count)
+        return 130 if command.stop.requested else 0
 
 
 if __name__ == '__main__':

@@ -1,9 +1,12 @@
-"""SIGINT and SIGTERM as a request to stop cleanly, for the verbs that must finish their work.
+"""SIGINT and SIGTERM as a request to stop cleanly, for every bifr process.
 
-A recorder has to close its bag and a launcher has to end its children when the user presses
-Ctrl-C or a supervisor sends SIGTERM; both signals then only set an event that the verb's
-loop watches. A second signal while stopping raises ``KeyboardInterrupt`` (to hurry a
-launcher's shutdown), unless the verb must not be interrupted (a recorder closing its bag).
+A node has to destroy itself, a recorder has to close its bag and a launcher has to end its
+children when the user presses Ctrl-C or a supervisor sends SIGTERM; both signals then only
+set an event that the process's loop watches between callbacks. (rclpy's default handlers
+raise KeyboardInterrupt wherever the interpreter is, also inside the executor while it takes
+a message, which then fails with a RuntimeError.) A second signal while stopping raises
+``KeyboardInterrupt`` (to hurry the stop), unless the process must not be interrupted (a
+recorder closing its bag).
 """
 
 from __future__ import annotations
