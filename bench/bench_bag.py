@@ -73,48 +73,28 @@ def _bifr() -> str:
     return executable('bifr_bench', 'bifr')
 
 
-def _wait_for(process: subprocess.Popen[str], pattern: str, lines: list[str],
-              timeout: float) -> re.Match[str]:
-    deadline = time.monotonic() + timeout
-    assert process.stdout is not None
-    while time.monotonic() < deadline:
-        line = process.stdout.readline()
-        if not line:
-            raise RuntimeError(f'{process.args} ended before {pattern!r}:\n{"".join(lines)}')
-        lines.append(line)
-        if match := re.search(pattern, line):
-            return match
-    raise TimeoutError(f'{pattern!r} not seen within {timeout} s')
-
-
 def _step(receiver: str, rate: int, duration: float, scratch: Path) -> tuple[int, int]:
     """One rate with one receiver: (published, received)."""
+    from bifr_bench.testing import ManagedProcess
+
     count = int(rate * duration)
+    tag = f'{receiver}_{rate}_{time.monotonic_ns()}'
     if receiver == 'bare':
         argv = [sys.executable, __file__, '--bare']
         ready, done = r'^ready', r'^received (\d+)'
     else:
-        bag = scratch / f'bag_{rate}_{time.monotonic_ns()}'
-        argv = [_bifr(), 'bag', 'record', '-o', str(bag), TOPIC]
-        ready, done = r"Recording to", r'Recorded (\d+) messages'
-    lines: list[str] = []
-    process = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                               start_new_session=True)
-    try:
-        _wait_for(process, ready, lines, timeout=30)
+        argv = [_bifr(), 'bag', 'record', '-o', str(scratch / f'bag_{tag}'), TOPIC]
+        ready, done = r'Recording to', r'Recorded (\d+) messages'
+    with ManagedProcess(argv, scratch / f'{tag}.log') as process:
+        process.wait_for_output(ready, timeout=30)
         publish = subprocess.run(
             [_bifr(), 'topic', 'pub', TOPIC, TYPE, VALUES, '--rate', str(rate), '--times',
              str(count), '-w', '1'], capture_output=True, text=True, timeout=duration * 5 + 60)
         published = int(re.search(r'published (\d+)', publish.stdout).group(1))  # type: ignore
-        os.killpg(process.pid, signal.SIGINT)
-        received = int(_wait_for(process, done, lines, timeout=60).group(1))
+        process.signal(signal.SIGINT)
+        received = int(process.wait_for_output(done, timeout=60).group(1))
         process.wait(timeout=30)
-    finally:
-        if process.poll() is None:
-            os.killpg(process.pid, signal.SIGKILL)
-            process.wait()
-        if receiver != 'bare':
-            shutil.rmtree(bag, ignore_errors=True)
+    shutil.rmtree(scratch / f'bag_{tag}', ignore_errors=True)
     return published, received
 
 

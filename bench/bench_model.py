@@ -14,7 +14,6 @@ fit); ratios are measured in one run, with whatever OPENBLAS_CORETYPE is set.
 
 from __future__ import annotations
 
-import dataclasses
 import importlib.util
 import os
 import platform
@@ -27,22 +26,23 @@ from pathlib import Path
 import numpy as np
 
 from bifr_model.aerodynamics import thrust_terms
-from bifr_model.config import PITCH_KEYS, default_config
+from bifr_model.config import default_config
 from bifr_model.fit import fit_thrust
 from bifr_model.geometry import blade_elements
 from bifr_model.kinematics import flapping_profile, flapping_state, periodic_derivatives
-from bifr_model.prediction import model_cycle, predict_cycle, uniform_phase
+from bifr_model.prediction import predict_cycle, uniform_phase
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def _oracle():
-    path = ROOT / 'src' / 'bifr_model' / 'test' / 'test_aerodynamics.py'
-    spec = importlib.util.spec_from_file_location('bifr_model_oracle', path)
+def _test_module(name: str):
+    """A module of bifr_model's tests: the loop oracle and the fit's synthetic truth."""
+    path = ROOT / 'src' / 'bifr_model' / 'test' / f'{name}.py'
+    spec = importlib.util.spec_from_file_location(f'bifr_model_{name}', path)
     module = importlib.util.module_from_spec(spec)
     assert spec.loader is not None
     spec.loader.exec_module(module)
-    return module.oracle_thrust
+    return module
 
 
 def _best(function, repeat: int = 7, number: int = 20) -> float:
@@ -75,7 +75,7 @@ def main() -> None:
     grid = np.random.default_rng(0).uniform(-1, 1, (50, n))
     sin_pass = _best(lambda: np.sin(grid), number=200)
     model_time = _best(vectorised)
-    oracle = _oracle()
+    oracle = _test_module('test_aerodynamics').oracle_thrust
     reference = oracle(config, elements, phi, rate, accel, theta, 2 * np.pi * f, delta_v, dv_rate)
     oracle_time = _best(lambda: oracle(config, elements, phi, rate, accel, theta, 2 * np.pi * f,
                                        delta_v, dv_rate), repeat=3, number=1)
@@ -91,18 +91,10 @@ def main() -> None:
           f'{measured * 1e6:.1f} us')
 
     print('\n2. full fit on a 256-sample synthetic history (starts=4)')
+    fit_cases = _test_module('test_model_fit')
     for model in ('A', 'B'):
-        base = default_config(model)
-        rng = np.random.default_rng(11)
-        length = base.robot.wing_length
-        pitch = {k: base.aerodynamics.pitch[k] * 1.15 + rng.normal(scale=0.05) / length ** int(k[2])
-                 for k in PITCH_KEYS}
-        changes = dict(pitch=pitch, translational_coefficient=1.5, rotational_coefficient=2.2)
-        if model == 'B':
-            changes.update(fling_coefficient=2.8, peel_chord_fraction=0.6)
-        truth = base.replace(aerodynamics=dataclasses.replace(base.aerodynamics, **changes))
-        history = model_cycle(truth, n).thrust0
-        angle = flapping_profile(base.robot).evaluate(theta)[0]
+        base, truth = fit_cases._truth(model)
+        phase, angle, history = fit_cases._history(truth, n)
         start, wall = time.process_time(), time.perf_counter()
         result = fit_thrust(base, phase, angle, history, 1 / f)
         elapsed, wall = time.process_time() - start, time.perf_counter() - wall

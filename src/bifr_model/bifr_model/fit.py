@@ -32,8 +32,8 @@ from .config import PITCH_KEYS, AerodynamicsConfig, BenchModelConfig
 from .errors import FitError, InputError
 from .geometry import blade_elements
 from .interaction import clap_and_peel
-from .kinematics import periodic_derivatives, pitch_basis, pitch_matrix
-from .prediction import check_phase
+from .kinematics import _PITCH_SLOTS, periodic_derivatives, pitch_basis, pitch_matrix
+from .prediction import check_phase, check_samples
 
 Array = NDArray[np.float64]
 ProgressCallback = Callable[[str], None]
@@ -87,8 +87,7 @@ class _Problem:
         self.powers = np.stack([weight * x, weight * x * x, weight * x**3])  # (3, n_r)
         self.basis, self.slope = pitch_basis(self.theta)
         # Column of each pitch key in (power, basis) order of the Jacobian assembly.
-        order = {'A0': 0, 'A1': 1, 'B1': 2, 'A2': 3, 'B2': 4}
-        self.slots = [(int(k[2]) - 1, order[k[:2]]) for k in PITCH_KEYS]
+        self.slots = [_PITCH_SLOTS[k] for k in PITCH_KEYS]
         # Everything that depends on the measured kinematics only, weighted by N·dr.
         rho = config.bench.air_density
         r = self.elements.radius[:, None]
@@ -258,18 +257,11 @@ def fit_thrust(config: BenchModelConfig, phase: ArrayLike, flapping_angle: Array
         InputError: malformed arrays. FitError: no start converged to a finite result.
     """
     grid = check_phase(phase)
-    measured = np.asarray(thrust, dtype=float)
-    if measured.shape != grid.shape or not np.all(np.isfinite(measured)):
-        raise InputError(f'thrust must be finite with shape {grid.shape} like phase, '
-                         f'got shape {measured.shape}')
-    if not np.isfinite(period) or period <= 0.0:
-        raise InputError(f'period = {period!r} must be a positive number of seconds')
+    measured = check_samples(thrust, 'thrust', grid.size)
     if isinstance(starts, bool) or not isinstance(starts, int) or starts < 1:
         raise InputError(f'starts = {starts!r} must be a positive integer')
-    phi = np.asarray(flapping_angle, dtype=float)
-    if phi.shape != grid.shape:
-        raise InputError(f'flapping_angle must have shape {grid.shape}, got {phi.shape}')
-    phi, rate, accel = periodic_derivatives(phi, period, max_harmonic)
+    phi, rate, accel = periodic_derivatives(check_samples(flapping_angle, 'flapping_angle',
+                                                          grid.size), period, max_harmonic)
     problem = _Problem(config, grid, phi, rate, accel, period, measured, fit_peel)
     low, high = problem.bounds()
     first = np.clip(problem.vector(config.aerodynamics), low, high)

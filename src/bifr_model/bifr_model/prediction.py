@@ -75,7 +75,8 @@ def check_phase(phase: ArrayLike) -> Array:
     return grid
 
 
-def _samples(values: ArrayLike, name: str, size: int) -> Array:
+def check_samples(values: ArrayLike, name: str, size: int) -> Array:
+    """Validate finite samples on a phase grid of ``size`` points, shape (size,); return them."""
     x = np.asarray(values, dtype=float)
     if x.shape != (size,):
         raise InputError(f'{name} must have shape ({size},) like phase, got {x.shape}')
@@ -96,11 +97,21 @@ def cycle_terms(config: BenchModelConfig, phase: Array, flapping_angle: Array,
                         flapping_accel, 2.0 * np.pi * phase, 2.0 * np.pi / period)
 
 
+def _delta_v(delta_v: ArrayLike | None, size: int, period: float,
+             max_harmonic: int | None = None) -> tuple[Array, Array]:
+    """Δv (m/s) and Δv̇ (m/s²) on the grid; zeros for None."""
+    if delta_v is None:
+        return np.zeros(size), np.zeros(size)
+    dv, dv_rate, _ = periodic_derivatives(check_samples(delta_v, 'delta_v', size), period,
+                                          max_harmonic)
+    return dv, dv_rate
+
+
 def _prediction(config: BenchModelConfig, phase: Array, terms: ThrustTerms, period: float,
                 delta_v: Array, delta_v_rate: Array) -> CyclePrediction:
     scale = thrust_scale(config.robot, config.bench.air_density, 1.0 / period)
     thrust0 = terms.thrust()
-    thrustv = terms.thrust(delta_v, delta_v_rate) if np.any(delta_v) else thrust0.copy()
+    thrustv = terms.thrust(delta_v, delta_v_rate)
     ct0, ctv = thrust0 / scale, thrustv / scale
     mean0, meanv = cycle_mean(ct0), cycle_mean(ctv)
     return CyclePrediction(phase, ct0, ctv, mean0, meanv, relative_change(meanv, mean0),
@@ -125,15 +136,9 @@ def predict_cycle(config: BenchModelConfig, phase: ArrayLike, flapping_angle: Ar
         InputError: a malformed grid or sample array.
     """
     grid = check_phase(phase)
-    if not np.isfinite(period) or period <= 0.0:
-        raise InputError(f'period = {period!r} must be a positive number of seconds')
-    phi, rate, accel = periodic_derivatives(_samples(flapping_angle, 'flapping_angle',
-                                                     grid.size), period, max_harmonic)
-    if delta_v is None:
-        dv = dv_rate = np.zeros(grid.size)
-    else:
-        dv, dv_rate, _ = periodic_derivatives(_samples(delta_v, 'delta_v', grid.size),
-                                              period, max_harmonic)
+    phi, rate, accel = periodic_derivatives(check_samples(flapping_angle, 'flapping_angle',
+                                                          grid.size), period, max_harmonic)
+    dv, dv_rate = _delta_v(delta_v, grid.size, period, max_harmonic)
     terms = cycle_terms(config, grid, phi, rate, accel, period)
     return _prediction(config, grid, terms, period, dv, dv_rate)
 
@@ -154,9 +159,6 @@ def model_cycle(config: BenchModelConfig, samples: int = 256, frequency: float |
     grid = uniform_phase(samples)
     omega = 2.0 * np.pi * f
     phi, rate, accel = flapping_state(flapping_profile(config.robot), 2.0 * np.pi * grid, omega)
-    if delta_v is None:
-        dv = dv_rate = np.zeros(grid.size)
-    else:
-        dv, dv_rate, _ = periodic_derivatives(_samples(delta_v, 'delta_v', grid.size), 1.0 / f)
+    dv, dv_rate = _delta_v(delta_v, grid.size, 1.0 / f)
     terms = cycle_terms(config, grid, phi, rate, accel, 1.0 / f)
     return _prediction(config, grid, terms, 1.0 / f, dv, dv_rate)

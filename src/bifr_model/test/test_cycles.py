@@ -24,7 +24,7 @@ def test_resample_non_uniform_cycle() -> None:
     got = resample_cycle(p, _signal(p), 50)
     assert np.allclose(got, _signal(np.arange(50) / 50), atol=1e-5)
     grid = np.arange(50) / 50
-    assert resample_cycle(grid, _signal(grid), 50) is not None
+    assert np.array_equal(resample_cycle(grid, _signal(grid), 50), _signal(grid))
     with pytest.raises(InputError, match='share the phase'):
         resample_cycle(np.r_[grid, 0.5], np.r_[_signal(grid), 0.0], 50)
 

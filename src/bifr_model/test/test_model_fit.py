@@ -82,7 +82,7 @@ def test_fitted_configuration_is_written_and_loads(tmp_path: Path) -> None:
 def test_fit_rejects_bad_input() -> None:
     config = default_config('A')
     phase = uniform_phase(16)
-    with pytest.raises(InputError, match='thrust must be finite'):
+    with pytest.raises(InputError, match=r'thrust\[15\] = nan is not finite'):
         fit_thrust(config, phase, np.zeros(16), np.r_[np.zeros(15), np.nan], 0.1)
     with pytest.raises(InputError, match='starts'):
         fit_thrust(config, phase, np.zeros(16), np.zeros(16), 0.1, starts=0)
