@@ -52,6 +52,8 @@ def test_experiment_comes_up_and_ctrl_c_ends_every_process(launch_file: str,
         launch.signal(signal.SIGINT)
         assert launch.wait(timeout=40) == 0, launch.output()[-3000:]
     gone, alive = psutil.wait_procs(children, timeout=5)
+    for process in alive:  # not to leave them on the domain the next test reserves
+        process.kill()
     assert not alive, f'left behind: {[p.pid for p in alive]}'
     assert 'process has died' not in launch.output()
 

@@ -18,14 +18,19 @@ NODES = [
 ]
 
 
+def cells(parameter) -> str:
+    """The row's cells the code decides: name, default, allowed values."""
+    default = repr(parameter.default) if isinstance(parameter.default, str) \
+        else str(parameter.default)
+    return f'| `{parameter.name}` | `{default}` | {parameter.allowed()} |'
+
+
 def table(parameters) -> str:
     lines = ['| parameter | default | allowed | meaning |', '|---|---|---|---|']
-    for p in parameters:
-        default = repr(p.default) if isinstance(p.default, str) else str(p.default)
-        lines.append(f'| `{p.name}` | `{default}` | {p.allowed()} | {p.description} |')
+    lines += [f'{cells(p)} {p.description} |' for p in parameters]
     return '\n'.join(lines)
 
 
 if __name__ == '__main__':
     for name, parameters in NODES:
-        print(f'#### `{name}`\n\n{table(parameters)}\n')
+        print(f'### `{name}`\n\n{table(parameters)}\n')

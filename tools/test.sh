@@ -18,6 +18,8 @@ cd "$root"
 set +e
 python -m pytest -n 2 -m "not slow" "$@"
 fast=$?
+# 2: interrupted by the user (Ctrl-C); do not go on with the slow phase.
+if [ "$fast" -eq 2 ]; then exit 2; fi
 python -m pytest -m slow "$@"
 slow=$?
 set -e

@@ -95,13 +95,12 @@ class ManagedProcess:
     def start(self) -> ManagedProcess:
         """Start the process."""
         self.log_path.parent.mkdir(parents=True, exist_ok=True)
-        log = open(self.log_path, 'wb')
         # The child also ends when the test process dies without cleaning up (a killed
         # pytest): it must never linger on a domain the next test reserves.
-        self.process = subprocess.Popen(
-            self.argv, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
-            env=self.env, start_new_session=True, preexec_fn=die_with_parent)
-        log.close()
+        with open(self.log_path, 'wb') as log:
+            self.process = subprocess.Popen(
+                self.argv, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+                env=self.env, start_new_session=True, preexec_fn=die_with_parent)
         return self
 
     @property

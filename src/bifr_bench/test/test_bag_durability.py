@@ -6,6 +6,8 @@ import re
 import signal
 import subprocess
 import time
+from collections.abc import Iterator
+from contextlib import ExitStack, contextmanager
 from pathlib import Path
 
 from bifr_msgs.msg import StroboscopeFrequency
@@ -52,30 +54,26 @@ def _by_topic(bag: Path) -> dict[str, list[object]]:
 STORAGES = ('mcap', 'sqlite3')
 
 
-def _recorders(tmp_path: Path, log_dir: Path, *options: str) -> list[ManagedProcess]:
-    """One recorder per storage, of the same topics, started and ready."""
-    recorders = [ManagedProcess([BIFR, 'bag', 'record', '-s', storage, '-o',
-                                 str(tmp_path / storage), *options, *TOPICS],
-                                log_dir / f'record_{storage}.log').start()
-                 for storage in STORAGES]
-    for recorder in recorders:
-        recorder.wait_for_output('Recording to', timeout=20)
-    return recorders
+@contextmanager
+def _recorders(tmp_path: Path, log_dir: Path, *options: str) -> Iterator[list[ManagedProcess]]:
+    """One recorder per storage, of the same topics, started and ready; all stopped after."""
+    with ExitStack() as stack:
+        recorders = [stack.enter_context(ManagedProcess(
+            [BIFR, 'bag', 'record', '-s', storage, '-o', str(tmp_path / storage), *options,
+             *TOPICS], log_dir / f'record_{storage}.log')) for storage in STORAGES]
+        for recorder in recorders:
+            recorder.wait_for_output('Recording to', timeout=20)
+        yield recorders
 
 
 def test_sigterm_ends_the_recording_with_a_complete_bag(tmp_path: Path, log_dir: Path) -> None:
-    with GraphProbe() as probe:
-        recorders = _recorders(tmp_path, log_dir)
-        try:
-            sent = _publish(probe, 400, subscribers=len(recorders))
-            for recorder in recorders:
-                recorder.signal(signal.SIGTERM)
-            for recorder in recorders:
-                assert recorder.wait(timeout=20) == 0, recorder.output()
-                assert 'Recorded 440 messages on 2 topics' in recorder.output()
-        finally:
-            for recorder in recorders:
-                recorder.stop()
+    with GraphProbe() as probe, _recorders(tmp_path, log_dir) as recorders:
+        sent = _publish(probe, 400, subscribers=len(recorders))
+        for recorder in recorders:
+            recorder.signal(signal.SIGTERM)
+        for recorder in recorders:
+            assert recorder.wait(timeout=20) == 0, recorder.output()
+            assert 'Recorded 440 messages on 2 topics' in recorder.output()
     for storage in STORAGES:
         assert (tmp_path / storage / 'metadata.yaml').exists()
         assert _by_topic(tmp_path / storage) == sent
@@ -83,22 +81,18 @@ def test_sigterm_ends_the_recording_with_a_complete_bag(tmp_path: Path, log_dir:
 
 def test_sigkill_leaves_every_flushed_message_recoverable(tmp_path: Path,
                                                           log_dir: Path) -> None:
-    with GraphProbe() as probe:
-        recorders = _recorders(tmp_path, log_dir, '--flush-interval', '0.2')
-        try:
-            sent = _publish(probe, 400, subscribers=len(recorders))
-            # Wait for the flush that puts the last message on disk, then kill.
-            deadline = time.monotonic() + 20
-            for storage in STORAGES:
-                while sum(recover(tmp_path / storage, dry_run=True).counts.values()) < 440:
-                    assert time.monotonic() < deadline, f'{storage}: no flush within 20 s'
-                    time.sleep(0.05)
-            for recorder in recorders:
-                recorder.signal(signal.SIGKILL)
-                assert recorder.wait(timeout=10) == -signal.SIGKILL
-        finally:
-            for recorder in recorders:
-                recorder.stop()
+    with GraphProbe() as probe, _recorders(tmp_path, log_dir, '--flush-interval',
+                                           '0.2') as recorders:
+        sent = _publish(probe, 400, subscribers=len(recorders))
+        # Wait for the flush that puts the last message on disk, then kill.
+        deadline = time.monotonic() + 20
+        for storage in STORAGES:
+            while sum(recover(tmp_path / storage, dry_run=True).counts.values()) < 440:
+                assert time.monotonic() < deadline, f'{storage}: no flush within 20 s'
+                time.sleep(0.05)
+        for recorder in recorders:
+            recorder.signal(signal.SIGKILL)
+            assert recorder.wait(timeout=10) == -signal.SIGKILL
     for storage in STORAGES:
         bag = tmp_path / storage
         assert not (bag / 'metadata.yaml').exists()

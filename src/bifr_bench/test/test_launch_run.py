@@ -21,7 +21,6 @@ FIXTURES = Path(__file__).resolve().parent / 'launch_files'
 
 def children(process: ManagedProcess, count: int, timeout: float = 20) -> list[psutil.Process]:
     """The launcher's child processes, once there are ``count`` of them."""
-    found: list[psutil.Process] = []
     process.wait_for_output(r'(process started with pid \[\d+\][\s\S]*){%d}' % count, timeout)
     found = psutil.Process(process.pid).children(recursive=True)
     assert len(found) >= count, found
@@ -30,6 +29,8 @@ def children(process: ManagedProcess, count: int, timeout: float = 20) -> list[p
 
 def assert_all_gone(processes: list[psutil.Process]) -> None:
     alive = [p for p in processes if p.is_running() and p.status() != psutil.STATUS_ZOMBIE]
+    for process in alive:  # not to leave them on the domain the next test reserves
+        process.kill()
     assert not alive, f'left behind: {alive}'
 
 

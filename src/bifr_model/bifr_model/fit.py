@@ -233,6 +233,16 @@ class _Problem:
         return jac
 
 
+def r_squared(measured: ArrayLike, model: ArrayLike) -> float:
+    """Coefficient of determination R² = 1 − Σ(model − measured)² / Σ(measured − mean)².
+
+    NaN for a constant measurement (no variance to explain).
+    """
+    y, m = np.asarray(measured, dtype=float), np.asarray(model, dtype=float)
+    total = float(np.sum((y - y.mean()) ** 2))
+    return 1.0 - float(np.sum((m - y) ** 2)) / total if total > 0.0 else float('nan')
+
+
 def fit_thrust(config: BenchModelConfig, phase: ArrayLike, flapping_angle: ArrayLike,
                thrust: ArrayLike, period: float, *, starts: int = 4, seed: int = 0,
                fit_peel: bool = True, max_harmonic: int | None = None,
@@ -289,8 +299,6 @@ def fit_thrust(config: BenchModelConfig, phase: ArrayLike, flapping_angle: Array
     aero = problem.aerodynamics(best.x)
     model = problem.thrust(aero)
     residual = model - measured
-    total = float(np.sum((measured - measured.mean()) ** 2))
-    r_squared = 1.0 - float(np.sum(residual ** 2)) / total if total > 0.0 else float('nan')
     fitted = config.replace(aerodynamics=aero)
     parameters = {name: float(v) for name, v in zip(PITCH_KEYS, aero.pitch.values())}
     parameters['translational_coefficient'] = aero.translational_coefficient
@@ -299,5 +307,6 @@ def fit_thrust(config: BenchModelConfig, phase: ArrayLike, flapping_angle: Array
         parameters['fling_coefficient'] = aero.fling_coefficient
         parameters['interaction_angle_deg'] = aero.interaction_angle_deg
         parameters['peel_chord_fraction'] = aero.peel_chord_fraction
-    return FitResult(fitted, parameters, float(np.sqrt(np.mean(residual ** 2))), r_squared,
+    return FitResult(fitted, parameters, float(np.sqrt(np.mean(residual ** 2))),
+                     r_squared(measured, model),
                      model, problem.evaluations, len(candidates))

@@ -25,6 +25,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+from bifr_model.fit import r_squared
 from bifr_model.normalization import reference_speed, thrust_scale
 
 from bifr_bench.analysis import figures
@@ -157,12 +158,9 @@ def build_report(bags: Sequence[Path | str], output: Path,
                 model_thrust = np.mean([p.ct0 * thrust_scale(
                     config.robot, config.bench.air_density, 1.0 / c.period)
                     for c, p in pairs], axis=0)
-                residual = average.thrust - model_thrust
-                total = float(np.sum((average.thrust - average.thrust.mean()) ** 2))
-                r_squared = 1.0 - float(np.sum(residual ** 2)) / total
                 add(f'thrust_{model}.png', figures.fit_figure(
                         average.phase, average.thrust, average.thrust_spread, model_thrust,
-                        r_squared, f'Model {model}: fixed test, f = {average.frequency:.2f} Hz, '
+                        r_squared(average.thrust, model_thrust), f'Model {model}: fixed test, f = {average.frequency:.2f} Hz, '
                         f'{average.count} cycles', model_label='model node T0'),
                     f'Model {model}: load-cell thrust and model over the cycle',
                     'Phase-averaged load-cell thrust of the fixed test beside the model '

@@ -65,7 +65,9 @@ def _cluster(frequencies: Sequence[float], tolerance: float) -> list[list[int]]:
     order = sorted(range(len(frequencies)), key=lambda i: frequencies[i])
     clusters: list[list[int]] = []
     for i in order:
-        if clusters and frequencies[i] - frequencies[clusters[-1][-1]] \
+        # Against the cluster's lowest member, so that a chain of close tests cannot
+        # stretch one cluster over frequencies further apart than the tolerance.
+        if clusters and frequencies[i] - frequencies[clusters[-1][0]] \
                 <= tolerance * frequencies[i]:
             clusters[-1].append(i)
         else:

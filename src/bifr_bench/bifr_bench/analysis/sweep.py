@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from bifr_bench.analysis.errors import AnalysisError
+from bifr_bench.analysis.runs import FREQUENCY_TOLERANCE
 from bifr_bench.bag.errors import BagError
 from bifr_bench.experiments.results import ExperimentResult, ResultError, read_result
 from bifr_bench.experiments.series import ExperimentError, ExperimentPlan
@@ -63,8 +64,9 @@ def plan_sweep(output: Path, frequencies: Sequence[float], models: Sequence[str]
     """Every run of a sweep, frequency by frequency, then robot, then setup.
 
     Raises:
-        AnalysisError: a frequency that is not positive, twice the same frequency, or a
-            ``frequency:=`` among the launch arguments.
+        AnalysisError: a frequency that is not positive, twice the same frequency, two
+            within FREQUENCY_TOLERANCE of each other, or a ``frequency:=`` among the launch
+            arguments.
     """
     if not frequencies:
         raise AnalysisError('no frequency to sweep')
@@ -74,6 +76,12 @@ def plan_sweep(output: Path, frequencies: Sequence[float], models: Sequence[str]
     names = [f'{f:.2f}' for f in frequencies]
     if len(set(names)) != len(names):
         raise AnalysisError(f'frequencies {" ".join(names)}: one is given twice')
+    ordered = sorted(frequencies)
+    for low, high in zip(ordered, ordered[1:]):
+        if high - low <= FREQUENCY_TOLERANCE * high:
+            raise AnalysisError(f'frequencies {low:g} and {high:g} Hz lie within '
+                                f'{FREQUENCY_TOLERANCE:.0%} of each other: the report would '
+                                'take them for one frequency')
     if any(a.startswith('frequency:=') for a in launch_arguments):
         raise AnalysisError('frequency:= is set by the sweep; give --frequencies instead')
     runs = []

@@ -129,8 +129,10 @@ class Player:
         if on_start is not None:
             on_start()
         while not stop.is_set():
+            published = self.published
             self._play_once(stop)
-            if not self.options.loop:
+            # (a loop over a bag without messages of the played topics would spin)
+            if not self.options.loop or self.published == published:
                 break
         self._wait_for_acks(stop)
         return self.published

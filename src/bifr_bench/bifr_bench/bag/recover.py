@@ -15,6 +15,7 @@ import sqlite3
 import struct
 import tempfile
 from collections.abc import Iterator
+from contextlib import suppress
 from dataclasses import dataclass, field
 from io import BytesIO
 from pathlib import Path
@@ -90,9 +91,15 @@ def recover(source: Path | str, output: Path | str | None = None,
                 _copy(_mcap_records(stream, recovery), writer, recovery)
         else:
             _copy(_sqlite_records(databases[0]), writer, recovery)
-    finally:
+    except BaseException:
         if writer is not None:
-            writer.close()
+            # A half-copied output would block the next attempt ("exists already").
+            with suppress(BagError):
+                writer.close()
+            shutil.rmtree(output, ignore_errors=True)
+        raise
+    if writer is not None:
+        writer.close()
     return recovery
 
 

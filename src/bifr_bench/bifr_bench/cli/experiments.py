@@ -6,6 +6,7 @@ import argparse
 import os
 from pathlib import Path
 
+from bifr_bench.bag.errors import BagError
 from bifr_bench.cli.errors import CliError
 from bifr_bench.experiments.results import ModelComparison, ResultError, results_table
 from bifr_bench.experiments.series import (ExperimentError, check_run_arguments,
@@ -47,7 +48,7 @@ def run(args: argparse.Namespace) -> int:
         try:
             results[plan.robot_model, plan.setup] = run_experiment(
                 plan, progress=lambda line: print(line, flush=True))
-        except (ExperimentError, ResultError) as error:
+        except (ExperimentError, ResultError, BagError) as error:
             raise CliError(str(error)) from error
         result = results[plan.robot_model, plan.setup]
         print(f'  done: C_T = {result.thrust_coefficient:.5f} '

@@ -115,14 +115,19 @@ class RateMeter:
 
     def __init__(self, window: int):
         self.times: deque[float] = deque(maxlen=window + 1)
+        self.received = 0
+        self._reported = 0
 
     def tick(self, *_: Any) -> None:
         """Record one message arriving now."""
         self.times.append(time.monotonic())
+        self.received += 1
 
     def report(self) -> str | None:
-        """``ros2 topic hz``'s two lines, or None before two messages arrived."""
-        if len(self.times) < 2:
+        """``ros2 topic hz``'s two lines; None before two messages arrived or when none
+        arrived since the last report."""
+        fresh, self._reported = self.received > self._reported, self.received
+        if len(self.times) < 2 or not fresh:
             return None
         stamps = list(self.times)
         gaps = [b - a for a, b in zip(stamps, stamps[1:])]

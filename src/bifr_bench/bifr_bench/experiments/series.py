@@ -88,15 +88,25 @@ def run_experiment(plan: ExperimentPlan, progress: Callable[[str], None] = print
                f'robot_model:={plan.robot_model}', 'record:=true', f'bag:={plan.bag}',
                'autostart:=false', *plan.launch_arguments]
     with StopRequest() as stop:
-        launcher = _monitor(plan, command, progress, timeout, stop)
+        try:
+            with open(plan.log, 'wb') as log:
+                launcher = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT,
+                                            stdin=subprocess.DEVNULL, start_new_session=True,
+                                            preexec_fn=die_with_parent)
+        except OSError as error:
+            raise ExperimentError(f'cannot start the launch: {error}') from error
+        try:
+            _monitor(plan, launcher, progress, timeout, stop)
+        finally:
+            _stop(launcher)
     if launcher.returncode not in (0,):
         raise ExperimentError(f'the launch exited with {launcher.returncode}; see {plan.log}')
     return read_result(plan.bag, plan.steady_cycles)
 
 
-def _monitor(plan: ExperimentPlan, command: list[str], progress: Callable[[str], None],
-             timeout: float, stop: StopRequest) -> subprocess.Popen[bytes]:
-    """Start the launcher, start the motor, wait for the steady cycles, stop the launcher."""
+def _monitor(plan: ExperimentPlan, launcher: subprocess.Popen[bytes],
+             progress: Callable[[str], None], timeout: float, stop: StopRequest) -> None:
+    """Start the motor and wait for the steady cycles of the launched test."""
     context = Context()
     rclpy.init(context=context)
     node = Node('bifr_experiment_monitor', context=context)
@@ -104,10 +114,6 @@ def _monitor(plan: ExperimentPlan, command: list[str], progress: Callable[[str],
     executor.add_node(node)
     latest: list[MeanThrust] = []
     node.create_subscription(MeanThrust, '/estimator/mean_thrust', latest.append, SENSOR_QOS)
-    with open(plan.log, 'wb') as log:
-        launcher = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT,
-                                    stdin=subprocess.DEVNULL, start_new_session=True,
-                                    preexec_fn=die_with_parent)
     deadline = time.monotonic() + timeout
 
     def spin_until(done: Callable[[], bool], what: str) -> None:
@@ -141,11 +147,9 @@ def _monitor(plan: ExperimentPlan, command: list[str], progress: Callable[[str],
                                       if plan.setup == 'fixed' else ''))
         spin_until(steady_enough, f'{plan.steady_cycles} steady cycles')
     finally:
-        _stop(launcher)
         executor.shutdown()
         node.destroy_node()
         rclpy.shutdown(context=context)
-    return launcher
 
 
 def _start_motor(node: Node, spin_until: Callable[[Callable[[], bool], str], None],
@@ -175,7 +179,10 @@ def _stop(launcher: subprocess.Popen[bytes]) -> None:
     for signum, wait in ((signal.SIGINT, 30.0), (signal.SIGTERM, 10.0), (signal.SIGKILL, 5.0)):
         if launcher.poll() is not None:
             return
-        os.killpg(launcher.pid, signum)
+        try:
+            os.killpg(launcher.pid, signum)
+        except ProcessLookupError:  # it ended since the poll
+            return
         try:
             launcher.wait(wait)
             return

@@ -84,7 +84,7 @@ class LoadCellNode(SensorNode):
         motor_off = state.flapping_frequency == 0.0
         if self.settings['auto_tare'] and not self.tared and not motor_off:
             # The motor started: zero with the rest readings there are, if enough.
-            self._auto_tare(enough=self.rest_readings >= self.tare_window // 10)
+            self._auto_tare(enough=self.rest_readings >= max(1, self.tare_window // 10))
         count = self._publish(stamps, readings)
         if self.settings['auto_tare'] and not self.tared and motor_off:
             self.rest_readings += len(readings)

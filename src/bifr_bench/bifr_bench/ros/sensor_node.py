@@ -158,7 +158,10 @@ class SensorNode(Node):
         if age is None or age > 1.0:
             return Status(STALE, 'no samples' if age is None else f'no sample for {age:.1f} s',
                           values)
-        if self.configured_rate and abs(rate - self.configured_rate) > 0.05 * self.configured_rate:
+        # 5 %, but at least one sample per window: a slow sensor's count in a window
+        # is ±1 by where its samples fall.
+        tolerance = max(0.05 * self.configured_rate, 1.0 / period if period > 0 else 0.0)
+        if self.configured_rate and abs(rate - self.configured_rate) > tolerance:
             return Status(WARN, f'rate {rate:.1f} Hz, configured {self.configured_rate:g} Hz',
                           values)
         return Status(OK, 'ok', values)

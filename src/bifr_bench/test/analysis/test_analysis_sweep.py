@@ -27,6 +27,7 @@ def test_plan_names_one_bag_per_run_and_passes_the_frequency(tmp_path: Path) -> 
 
 @pytest.mark.parametrize('frequencies, arguments, message', [
     ([6.0, 6.001], (), 'one is given twice'),
+    ([6.0, 6.1], (), r'6 and 6.1 Hz lie within 2% of each other'),
     ([0.0], (), 'must be a positive number'),
     ([], (), 'no frequency'),
     ([6.0], ('frequency:=7',), 'set by the sweep'),
