@@ -6,10 +6,11 @@ from pathlib import Path
 from typing import Any
 
 import yaml
+from bifr_model.config import MODELS
 
 from bifr_bench.ros.node_main import StartupError
 
-ROBOT_MODELS = ('A', 'B')
+ROBOT_MODELS = MODELS  # a configuration file is installed for each
 
 
 def default_config_path(robot_model: str) -> Path:

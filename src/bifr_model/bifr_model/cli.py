@@ -17,8 +17,8 @@ from collections.abc import Sequence
 import numpy as np
 
 from .bench_physics import pendulum_cycle
-from .config import (BenchModelConfig, default_config, default_config_path, extra_sections,
-                     load_config, save_config)
+from .config import (MODELS, BenchModelConfig, default_config, default_config_path,
+                     extra_sections, load_config, save_config)
 from .csvio import read_columns, write_columns
 from .cycles import phase_average, resample_cycle
 from .errors import BifrModelError
@@ -108,7 +108,7 @@ def _parser() -> argparse.ArgumentParser:
 
     evaluate = commands.add_parser('evaluate', help='print mean C_T0, C_Tv and the change')
     evaluate.add_argument('config', nargs='?', help='configuration YAML (default: --model)')
-    evaluate.add_argument('--model', choices=('A', 'B'), default='A',
+    evaluate.add_argument('--model', choices=MODELS, default='A',
                           help='shipped default configuration when no file is given')
     evaluate.add_argument('--delta-v', metavar='CSV',
                           help='Δv history: columns phase (t/τ) or time (s, from a cycle '
@@ -133,7 +133,7 @@ def _parser() -> argparse.ArgumentParser:
     fit.set_defaults(run=_fit)
 
     default = commands.add_parser('default', help='print a shipped configuration')
-    default.add_argument('model', choices=('A', 'B'))
+    default.add_argument('model', choices=MODELS)
     default.set_defaults(run=_default)
     return parser
 

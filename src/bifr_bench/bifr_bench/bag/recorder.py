@@ -8,7 +8,7 @@ with their receive time, and the publishers' offered QoS profiles go into the ba
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -58,16 +58,13 @@ class Recorder:
         selection: the topics.
         discovery_period: s between two looks at the graph for new topics.
         flush_period: s between two flushes to disk (what a kill can lose at most).
-        on_error: called with the error when writing fails; recording then stops writing.
     """
 
     def __init__(self, node: Node, writer: BagWriter, selection: TopicSelection,
-                 discovery_period: float = 0.5, flush_period: float = 1.0,
-                 on_error: Callable[[BagError], None] | None = None):
+                 discovery_period: float = 0.5, flush_period: float = 1.0):
         self.node = node
         self.writer = writer
         self.selection = selection
-        self.on_error = on_error
         self.error: BagError | None = None
         self._subscriptions: dict[str, Subscription] = {}
         self._skipped: set[str] = set()
@@ -150,8 +147,6 @@ class Recorder:
 
     def _fail(self, error: BagError) -> None:
         self.error = error
-        if self.on_error is not None:
-            self.on_error(error)
 
     def stop(self) -> None:
         """Stop discovering and flushing (the caller then drains and closes the writer)."""

@@ -20,6 +20,7 @@ from bifr_bench.bag.recover import recover
 from bifr_bench.bag.typestore import bench_typestore
 from bifr_bench.bag.writer import STORAGES, BagWriter
 from bifr_bench.cli.errors import CliError
+from bifr_bench.cli.graph import absolute_topic
 from bifr_bench.stopping import StopRequest
 
 # rosbag2's default for ``--clock`` without a rate.
@@ -88,10 +89,6 @@ def default_bag_name() -> Path:
     return Path(time.strftime('rosbag2_%Y_%m_%d-%H_%M_%S'))
 
 
-def _absolute(topic: str) -> str:
-    return topic if topic.startswith('/') else '/' + topic
-
-
 def run_record(args: argparse.Namespace) -> int:
     """Record until SIGINT or SIGTERM; the bag is complete and valid either way."""
     if not args.all and not args.topics:
@@ -100,7 +97,7 @@ def run_record(args: argparse.Namespace) -> int:
         raise CliError('give either topics or -a, not both')
     if args.flush_interval <= 0 or args.polling_interval <= 0:
         raise CliError('--flush-interval and --polling-interval must be positive')
-    selection = TopicSelection(topics=tuple(_absolute(t) for t in args.topics),
+    selection = TopicSelection(topics=tuple(absolute_topic(t) for t in args.topics),
                                all_topics=args.all, include_hidden=args.include_hidden_topics)
     path: Path = args.output or default_bag_name()
     with StopRequest(interruptible=False) as stop:
@@ -155,7 +152,7 @@ def _drain(executor: SingleThreadedExecutor, writer: BagWriter, limit: float = 5
 def run_play(args: argparse.Namespace) -> int:
     """Play a bag to its end (or until SIGINT/SIGTERM, or forever with --loop)."""
     options = PlayOptions(rate=args.rate, loop=args.loop,
-                          topics=tuple(_absolute(t) for t in args.topics),
+                          topics=tuple(absolute_topic(t) for t in args.topics),
                           clock_hz=args.clock, wait_for_subscribers=args.wait_for_subscribers,
                           wait_timeout=args.wait_timeout)
     with StopRequest() as stop:

@@ -48,7 +48,6 @@ class SavitzkyGolayDifferentiator:
         self.max_gap = float(max_gap)
         smooth = savgol_coeffs(window, order, deriv=0, use='dot')
         rate = savgol_coeffs(window, order, deriv=1, delta=sample_period, use='dot')
-        self.smoothing_coefficients: np.ndarray = smooth
         self.derivative_coefficients: np.ndarray = rate
         # The ring buffer's oldest sample sits at index p; coefficient k (oldest first)
         # must multiply ring[(p + k) % N]: one pre-rolled (2, N) matrix per p.
@@ -72,11 +71,6 @@ class SavitzkyGolayDifferentiator:
     def noise_gain(self) -> float:
         """1/s: standard deviation of the derivative per unit of white input noise, ‖h‖₂."""
         return float(np.linalg.norm(self.derivative_coefficients))
-
-    @property
-    def smoothing_noise_gain(self) -> float:
-        """1: standard deviation of the smoothed value per unit of white input noise."""
-        return float(np.linalg.norm(self.smoothing_coefficients))
 
     def derivative_gain(self, frequency: np.ndarray) -> np.ndarray:
         """|H(f)| / (2πf): amplitude of the estimated derivative relative to the true one.

@@ -30,15 +30,16 @@ from bifr_bench.estimation.cycles import (CycleSegmenter, Maximum, evaluate_peri
 from bifr_bench.estimation.diagnostics import (STREAMS, CycleDropReason, DiagnosticsSnapshot,
                                                DropReason, StreamCounters, StreamStatus)
 from bifr_bench.estimation.differentiator import SavitzkyGolayDifferentiator
-from bifr_bench.estimation.markers import FLAPPING_MARKERS, PENDULUM_MARKERS, marker_angles
+from bifr_bench.estimation.markers import (FLAPPING_MARKERS, MARKER_IDS, PENDULUM_MARKERS,
+                                           marker_angles)
 from bifr_bench.estimation.mean_thrust import MeanThrustAccumulator, pendulum_thrust
 from bifr_bench.estimation.results import Cycle, DeltaVBatch, EstimatorOutput, MeanThrustEstimate
 from bifr_bench.estimation.settings import EstimatorSettings
 from bifr_bench.estimation.signals import SampleBuffer, interval_mean, resample
 from bifr_bench.estimation.steady import SteadyStateDetector
 
-_MARKER_COUNT = 6
-_STANDARD_IDS = np.arange(1, _MARKER_COUNT + 1)
+_MARKER_COUNT = len(MARKER_IDS)
+_STANDARD_IDS = np.array(MARKER_IDS)
 # Periods remembered to judge a new one (median: robust to one false maximum).
 _PERIOD_MEMORY = 5
 # Samples kept before the oldest needed time, s: neighbours for interpolation.

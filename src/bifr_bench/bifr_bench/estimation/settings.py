@@ -7,10 +7,10 @@ import numbers
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from bifr_bench.estimation.errors import SettingsError
+from bifr_model.bench_physics import SETUPS
+from bifr_model.config import MODELS as ROBOT_MODELS
 
-SETUPS = ('fixed', 'oscillatory')
-ROBOT_MODELS = ('A', 'B')
+from bifr_bench.estimation.errors import SettingsError
 
 #: Signature of the caller's normalization: C_T = f(T in N, f in Hz), dimensionless.
 ThrustCoefficient = Callable[[float, float], float]

@@ -11,7 +11,6 @@ from __future__ import annotations
 import os
 import signal
 import subprocess
-import sys
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -22,13 +21,12 @@ from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 
+from bifr_model.bench_physics import SETUPS
 from bifr_msgs.msg import MeanThrust
 from bifr_bench.experiments.results import ExperimentResult, read_result
 from bifr_bench.launching.runner import die_with_parent
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.stopping import StopRequest
-
-SETUPS = ('fixed', 'oscillatory')
 
 
 class ExperimentError(RuntimeError):
@@ -203,8 +201,3 @@ def plan_series(output: Path, models: tuple[str, ...], setups: tuple[str, ...] =
                            output / 'logs' / f'{setup}_{model}.log', steady_cycles,
                            launch_arguments)
             for model in models for setup in setups]
-
-
-def stderr_progress(line: str) -> None:
-    """Print a progress line at once."""
-    print(line, file=sys.stderr, flush=True)

@@ -9,7 +9,6 @@ those of the pure core (bifr_bench.estimation, docs/estimator.md).
 
 from __future__ import annotations
 
-import time
 from functools import partial
 from typing import Any
 
@@ -75,7 +74,6 @@ class EstimatorNode(Node):
         for topic, cls in INPUT_TOPICS.items():
             self.create_subscription(cls, topic, partial(self._on_sample, topic), SENSOR_QOS)
         self.received = 0
-        self.last_receive_wall: float | None = None
         self.snapshot = None
         self.create_timer(s['poll_period'], self._poll)
         DiagnosticsPublisher(self, self._status)
@@ -87,7 +85,6 @@ class EstimatorNode(Node):
         # The core screens every sample (NaN, disorder, gaps) and counts what it drops.
         self.io.feed(topic, message)
         self.received += 1
-        self.last_receive_wall = time.monotonic()
 
     def _poll(self) -> None:
         if self.io.origin_ns is None:

@@ -13,7 +13,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-MARKER_IDS = np.arange(1, 7)
+from bifr_bench.estimation import markers
+
+MARKER_IDS = np.array(markers.MARKER_IDS)
 
 
 def rotation_from_rpy(roll: float, pitch: float, yaw: float) -> np.ndarray:

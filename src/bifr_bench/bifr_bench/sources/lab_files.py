@@ -21,6 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
+from bifr_bench.estimation.markers import MARKER_IDS
 from bifr_bench.sources.errors import LabFileError
 
 
@@ -123,7 +124,7 @@ def read_mocap(path: str | Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     ids = _numbers(path, rows, _column(path, header, ('marker_id', 'id')), 2)
     coordinates = np.column_stack([_numbers(path, rows, _column(path, header, (axis,)), 2)
                                    for axis in axes]) * scale
-    bad = ~np.isin(ids, np.arange(1, 7))
+    bad = ~np.isin(ids, MARKER_IDS)
     if np.any(bad):
         line = int(np.argmax(bad)) + 2
         raise LabFileError(f'{path}:{line}: marker id {ids[bad][0]:g} is not one of 1..6')
