@@ -140,14 +140,10 @@ class Estimator:
         Returns:
             Whether the sample was accepted (else it was counted as dropped).
         """
-        counters = self._counters['encoder']
-        try:
-            stamp, pendulum_angle = float(stamp), float(pendulum_angle)
-        except (TypeError, ValueError):
-            counters.drop(DropReason.MALFORMED)
+        sample = self._floats('encoder', stamp, pendulum_angle)
+        if sample is None or not self._screen('encoder', sample[0], math.isfinite(sample[1])):
             return False
-        if not self._screen('encoder', stamp, math.isfinite(pendulum_angle)):
-            return False
+        stamp, pendulum_angle = sample
         self._encoder.append(stamp, pendulum_angle)
         self._differentiator.add(stamp, pendulum_angle)
         if self._comparisons:
@@ -166,14 +162,10 @@ class Estimator:
         Returns:
             Whether the sample was accepted.
         """
-        counters = self._counters['load_cell']
-        try:
-            stamp, force = float(stamp), float(force)
-        except (TypeError, ValueError):
-            counters.drop(DropReason.MALFORMED)
+        sample = self._floats('load_cell', stamp, force)
+        if sample is None or not self._screen('load_cell', sample[0], math.isfinite(sample[1])):
             return False
-        if not self._screen('load_cell', stamp, math.isfinite(force)):
-            return False
+        stamp, force = sample
         if self._tare is None:
             if self._tare_start is None:
                 self._tare_start = stamp
@@ -245,14 +237,12 @@ class Estimator:
         Returns:
             Whether the reading was accepted.
         """
-        counters = self._counters['stroboscope']
-        try:
-            stamp, frequency = float(stamp), float(frequency)
-        except (TypeError, ValueError):
-            counters.drop(DropReason.MALFORMED)
+        sample = self._floats('stroboscope', stamp, frequency)
+        if sample is None:
             return False
+        stamp, frequency = sample
         if math.isfinite(frequency) and frequency <= 0 and math.isfinite(stamp):
-            counters.drop(DropReason.OUT_OF_RANGE)
+            self._counters['stroboscope'].drop(DropReason.OUT_OF_RANGE)
             return False
         if not self._screen('stroboscope', stamp, math.isfinite(frequency)):
             return False
@@ -336,6 +326,14 @@ class Estimator:
             warnings=tuple(warnings))
 
     # ----------------------------------------------------------------- intake
+
+    def _floats(self, stream: str, stamp: object, value: object) -> tuple[float, float] | None:
+        """(stamp, value) as floats, or None once the sample is counted as malformed."""
+        try:
+            return float(stamp), float(value)  # type: ignore[arg-type]
+        except (TypeError, ValueError):
+            self._counters[stream].drop(DropReason.MALFORMED)
+            return None
 
     def _screen(self, stream: str, stamp: float, valid_value: bool) -> bool:
         """Accept or drop a sample by its stamp and value; count either way."""

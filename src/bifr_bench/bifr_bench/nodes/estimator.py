@@ -9,6 +9,7 @@ those of the pure core (bifr_bench.estimation, docs/estimator.md).
 
 from __future__ import annotations
 
+from dataclasses import fields
 from functools import partial
 from typing import Any
 
@@ -16,6 +17,7 @@ from rclpy.node import Node
 
 from bifr_bench.config import ROBOT_MODELS, load_model_config, resolve_config_path
 from bifr_bench.estimation import Estimator, SettingsError
+from bifr_bench.estimation.settings import SETUPS, EstimatorSettings
 from bifr_bench.ros.diagnostics import OK, WARN, DiagnosticsPublisher, Status
 from bifr_bench.ros.estimator_io import INPUT_TOPICS, OUTPUT_TOPICS, EstimatorIO
 from bifr_bench.ros.estimator_io import estimator_settings
@@ -25,7 +27,7 @@ from bifr_bench.ros.qos import SENSOR_QOS
 
 PARAMETERS = [
     Parameter('setup', 'fixed', 'the test: "fixed" (load cell) or "oscillatory" (pendulum)',
-              choices=('fixed', 'oscillatory')),
+              choices=SETUPS),
     Parameter('robot_model', 'A', 'robot on the bench, selects the default config_file',
               choices=ROBOT_MODELS),
     Parameter('config_file', '', 'per-robot configuration file (empty: the installed one of '
@@ -34,22 +36,24 @@ PARAMETERS = [
     Parameter('poll_period', 0.02, 'time between two publications of the outputs, s',
               minimum=0.001, maximum=1.0),
 ]
-# Method parameters: passed to EstimatorSettings under the same names.
+# Method parameters: passed to EstimatorSettings under the same names, with its defaults.
+_CORE_DEFAULTS = {f.name: f.default for f in fields(EstimatorSettings)}
 METHOD_PARAMETERS = [
-    Parameter('phase_grid_size', 128, 'points of the phase grid t/tau = k/n', minimum=8,
-              maximum=4096),
-    Parameter('differentiator_window', 31, 'Savitzky-Golay window of the differentiator, '
-              'encoder samples (odd); latency (N-1)/2 samples', minimum=5, maximum=201),
-    Parameter('differentiator_order', 3, 'polynomial order of the differentiator',
-              minimum=2, maximum=6),
-    Parameter('steady_cycles', 5, 'cycles the steady-state rule looks at', minimum=2,
-              maximum=1000),
-    Parameter('steady_angle_tolerance', 2e-3, 'largest spread of the per-cycle mean '
-              'pendulum angle over steady_cycles, rad', minimum=0.0, maximum=1.0,
-              exclusive_minimum=True),
-    Parameter('steady_frequency_tolerance', 0.01, 'largest relative spread of the per-cycle '
-              'frequency over steady_cycles', minimum=0.0, maximum=1.0,
-              exclusive_minimum=True),
+    Parameter('phase_grid_size', _CORE_DEFAULTS['phase_grid_size'],
+              'points of the phase grid t/tau = k/n', minimum=8, maximum=4096),
+    Parameter('differentiator_window', _CORE_DEFAULTS['differentiator_window'],
+              'Savitzky-Golay window of the differentiator, encoder samples (odd); latency '
+              '(N-1)/2 samples', minimum=5, maximum=201),
+    Parameter('differentiator_order', _CORE_DEFAULTS['differentiator_order'],
+              'polynomial order of the differentiator', minimum=2, maximum=6),
+    Parameter('steady_cycles', _CORE_DEFAULTS['steady_cycles'],
+              'cycles the steady-state rule looks at', minimum=2, maximum=1000),
+    Parameter('steady_angle_tolerance', _CORE_DEFAULTS['steady_angle_tolerance'],
+              'largest spread of the per-cycle mean pendulum angle over steady_cycles, rad',
+              minimum=0.0, maximum=1.0, exclusive_minimum=True),
+    Parameter('steady_frequency_tolerance', _CORE_DEFAULTS['steady_frequency_tolerance'],
+              'largest relative spread of the per-cycle frequency over steady_cycles',
+              minimum=0.0, maximum=1.0, exclusive_minimum=True),
     Parameter('staleness_timeout', 2.0, 'how far a sensor stream may lag the newest one '
               'before it counts as stale and cycles close without it, s',
               minimum=0.0, maximum=60.0, exclusive_minimum=True),

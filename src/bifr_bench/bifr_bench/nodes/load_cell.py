@@ -7,6 +7,7 @@ of readings becomes the zero.
 
 from __future__ import annotations
 
+from dataclasses import fields
 from pathlib import Path
 
 import numpy as np
@@ -22,20 +23,25 @@ from bifr_bench.sensors.load_cell import LoadCellModel, LoadCellSettings, Tare
 from bifr_bench.sensors.sampling import TruthSampler
 from bifr_bench.sources.lab_files import read_load_cell
 
+_DEFAULTS = LoadCellSettings()
 PARAMETERS = [
-    Parameter('rate', 1000.0, 'DAQ sampling rate, Hz', minimum=0.0, maximum=20000.0,
+    Parameter('rate', _DEFAULTS.rate, 'DAQ sampling rate, Hz', minimum=0.0, maximum=20000.0,
               exclusive_minimum=True),
-    Parameter('mount_natural_frequency', 250.0, 'natural frequency of mount and cell, Hz',
-              minimum=0.0, maximum=1e5, exclusive_minimum=True),
-    Parameter('mount_damping_ratio', 0.05, 'damping ratio of mount and cell, 1',
-              minimum=0.0, maximum=10.0, exclusive_minimum=True),
-    Parameter('filter_cutoff', 100.0, 'cut-off of the analog low-pass before the DAQ, Hz',
-              minimum=0.0, maximum=1e4, exclusive_minimum=True),
-    Parameter('noise', 5e-4, 'standard deviation of the measurement noise, N',
+    Parameter('mount_natural_frequency', _DEFAULTS.mount_natural_frequency,
+              'natural frequency of mount and cell, Hz', minimum=0.0, maximum=1e5,
+              exclusive_minimum=True),
+    Parameter('mount_damping_ratio', _DEFAULTS.mount_damping_ratio,
+              'damping ratio of mount and cell, 1', minimum=0.0, maximum=10.0,
+              exclusive_minimum=True),
+    Parameter('filter_cutoff', _DEFAULTS.filter_cutoff,
+              'cut-off of the analog low-pass before the DAQ, Hz', minimum=0.0, maximum=1e4,
+              exclusive_minimum=True),
+    Parameter('noise', _DEFAULTS.noise, 'standard deviation of the measurement noise, N',
               minimum=0.0, maximum=10.0),
-    Parameter('offset', 0.05, 'reading at zero load before tare, N', minimum=-100.0,
-              maximum=100.0),
-    Parameter('drift', 2e-6, 'slow drift of the offset, N/s', minimum=-1.0, maximum=1.0),
+    Parameter('offset', _DEFAULTS.offset, 'reading at zero load before tare, N',
+              minimum=-100.0, maximum=100.0),
+    Parameter('drift', _DEFAULTS.drift, 'slow drift of the offset, N/s', minimum=-1.0,
+              maximum=1.0),
     Parameter('tare_window', 1.0, 'length of the average the tare takes, s', minimum=0.0,
               maximum=60.0, exclusive_minimum=True),
     Parameter('auto_tare', True, 'with source "sim": tare once by itself from the readings '
@@ -53,10 +59,7 @@ class LoadCellNode(SensorNode):
     def setup_sensor(self) -> None:
         s = self.settings
         try:
-            sensor = LoadCellSettings(
-                rate=s['rate'], mount_natural_frequency=s['mount_natural_frequency'],
-                mount_damping_ratio=s['mount_damping_ratio'], filter_cutoff=s['filter_cutoff'],
-                noise=s['noise'], offset=s['offset'], drift=s['drift'])
+            sensor = LoadCellSettings(**{f.name: s[f.name] for f in fields(LoadCellSettings)})
         except ValueError as error:
             raise StartupError(str(error)) from error
         self.model = LoadCellModel(sensor, seed=s['seed'])
