@@ -54,7 +54,10 @@ def _run(log_dir: Path, setup: str, model: str, steady_cycles: int) -> dict[str,
         last = means.messages[-1].last_cycle_index
         probe.spin_until(lambda: any(p.cycle_index == last for p in predictions.messages), 10,
                          'the prediction of the last cycle')
-        probe.spin_for(1.1)   # one more diagnostics period
+        # The estimator's diagnostics after the last cycle: wait for its next status.
+        seen = _statuses(diagnostics.messages, 'estimator')
+        probe.spin_until(lambda: _statuses(diagnostics.messages, 'estimator') > seen, 5,
+                         "the estimator's next diagnostics")
     return {'state': state.decoded(), 'cycles': cycles.messages, 'means': means.messages,
             'predictions': predictions.messages, 'diagnostics': diagnostics.messages}
 
@@ -63,6 +66,10 @@ def _truth(states: list[BenchState], name: str) -> tuple[np.ndarray, np.ndarray]
     times = np.concatenate([to_seconds(m.header.stamp) + np.arange(len(m.thrust))
                             * m.sample_period for m in states])
     return times, np.concatenate([np.asarray(getattr(m, name)) for m in states])
+
+
+def _statuses(messages: list[DiagnosticArray], node: str) -> int:
+    return sum(s.name.endswith(node) for m in messages for s in m.status)
 
 
 def _diagnostic(messages: list[DiagnosticArray], node: str, key: str) -> str:

@@ -72,6 +72,10 @@ def _frame(origin_ns: int, t: float, positions: np.ndarray, visible: np.ndarray)
     return message
 
 
+def _statuses(messages: list[DiagnosticArray]) -> int:
+    return sum(s.name.endswith('estimator') for m in messages for s in m.status)
+
+
 def _last_values(messages: list[DiagnosticArray]) -> dict[str, str]:
     status = [s for m in messages for s in m.status if s.name.endswith('estimator')][-1]
     return {v.key: v.value for v in status.values}
@@ -133,7 +137,10 @@ def test_faults_are_counted_and_the_estimates_recover(log_dir: Path) -> None:
             probe.spin_for(0.005)
         probe.spin_until(lambda: any(to_seconds(m.header.stamp) - origin_ns * 1e-9 > 16.0
                                      for m in means.messages), 20, 'means after the restart')
-        probe.spin_for(1.2)
+        # Its diagnostics after the restart: wait for the next status.
+        seen = _statuses(diagnostics.messages)
+        probe.spin_until(lambda: _statuses(diagnostics.messages) > seen, 5,
+                         "the estimator's next diagnostics")
         assert estimator.poll() is None, 'the estimator must keep running'
 
     values = _last_values(diagnostics.messages)
