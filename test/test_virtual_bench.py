@@ -16,7 +16,7 @@ from std_srvs.srv import Trigger
 
 from bifr_bench.estimation.markers import flapping_angle_from_markers
 from bifr_bench.ros.time import to_nanoseconds, to_seconds
-from bifr_bench.testing import GraphProbe, ManagedProcess, node_command
+from bifr_bench.testing import GraphProbe, ManagedProcess, node_command, reliable_qos
 from bifr_bench.config import default_config_path
 from bifr_model.config import load_config
 from bifr_model.prediction import model_cycle
@@ -57,45 +57,101 @@ def _graph(log_dir: Path, setup: str, model: str, extra: dict[str, object] | Non
         yield processes
 
 
+def _node_reports(messages: list[DiagnosticArray], node: str) -> list[dict[str, str]]:
+    """The key/values of every /diagnostics status of ``node``, in the order received."""
+    return [{v.key: v.value for v in status.values} for message in messages
+            for status in message.status if status.name.lstrip('/') == node]
+
+
 def test_every_topic_at_its_rate_with_monotonic_stamps(log_dir: Path) -> None:
-    expected = {'load_cell/wrench': (WrenchStamped, 1000.0),
-                'pendulum/joint_states': (JointState, 1000.0),
-                'mocap/markers': (MarkerFrame, 200.0),
-                'stroboscope/frequency': (StroboscopeFrequency, 2.0),
-                'bench/state': (BenchState, 100.0)}
-    with GraphProbe() as probe, _graph(log_dir, 'oscillatory', 'A', {'start_delay': 0.0}):
-        collectors = {topic: probe.subscribe('/' + topic, cls, raw=True)
-                      for topic, (cls, _) in expected.items()}
+    """Rates are judged by the header stamps, losses by counts against each publisher's own.
+
+    Receive times say nothing about a rate: DDS delivers in bursts (a reliable writer's
+    repairs, a reader catching up), so a window of receive times holds several per cent more
+    or fewer messages than were sampled in it. The stamps are the sample clock; the sensor
+    nodes' diagnostics count what they published. The probe matches every sensor before the
+    bench starts, so each sensor's whole output must arrive: received == published.
+    """
+    sensors = {'load_cell': ('load_cell/wrench', WrenchStamped, 1000.0),
+               'pendulum': ('pendulum/joint_states', JointState, 1000.0),
+               'mocap': ('mocap/markers', MarkerFrame, 200.0),
+               'stroboscope': ('stroboscope/frequency', StroboscopeFrequency, 2.0)}
+    duration, state_period = 8.0, 0.01   # s of bench time; s per BenchState message
+    # A reader history that holds the whole run: the probe (one Python thread) may lag on a
+    # loaded machine, and a reader whose history is full drops the oldest samples; DDS
+    # stores and acknowledges what arrives whatever the probe's pace.
+    qos = reliable_qos(depth=round(2 * duration * 1000))
+    with GraphProbe() as probe, contextlib.ExitStack() as stack:
+        collectors = {node: probe.subscribe('/' + topic, cls, qos, raw=True)
+                      for node, (topic, cls, _) in sensors.items()}
+        state = probe.subscribe('/bench/state', BenchState, qos, raw=True)
         diagnostics = probe.subscribe('/diagnostics', DiagnosticArray)
-        probe.spin_until(lambda: all(c.messages for c in collectors.values()), 30,
-                         'a first message on every topic')
-        probe.spin_for(6.0)
-    # Every node reports its health once a second; the sensors their achieved rate.
-    statuses = {}
-    for message in diagnostics.messages:
-        for status in message.status:
-            statuses[status.name.lstrip('/')] = {v.key: v.value for v in status.values}
-    assert {'bench_sim', 'load_cell', 'pendulum', 'mocap', 'stroboscope'} <= set(statuses)
-    for node, rate in (('load_cell', 1000.0), ('pendulum', 1000.0), ('mocap', 200.0)):
-        values = statuses[node]
+        for name in sensors:
+            stack.enter_context(ManagedProcess(node_command(name, {'robot_model': 'A'}),
+                                               log_dir / f'{name}.log'))
+        probe.spin_until(lambda: all(c.matched for c in collectors.values()), 30,
+                         'the probe matched to every sensor')
+        bench = stack.enter_context(ManagedProcess(node_command('bench_sim', {
+            'setup': 'oscillatory', 'robot_model': 'A', 'start_delay': 0.0,
+            'duration': duration}), log_dir / 'bench_sim.log'))
+        # bench_sim ends after `duration` s of bench time, however slow the machine.
+        probe.spin_until(lambda: bench.poll() is not None, 120, 'the end of the bench run')
+        assert bench.poll() == 0, bench.output()[-3000:]
+
+        def final_count(node: str) -> int | None:
+            """The node's published count once two reports agree (its stream has ended)."""
+            counts = [int(r['published_samples']) for r in _node_reports(diagnostics.messages,
+                                                                         node)]
+            return counts[-1] if len(counts) >= 2 and counts[-1] == counts[-2] else None
+
+        def all_delivered() -> bool:
+            finals = {node: final_count(node) for node in sensors}
+            return all(n is not None and len(collectors[node].messages) >= n
+                       for node, n in finals.items())
+
+        try:
+            probe.spin_until(all_delivered, 60, 'every published sample delivered')
+        except TimeoutError as error:
+            counts = {node: (len(collectors[node].messages), final_count(node))
+                      for node in sensors}
+            raise AssertionError(f'(received, published) per sensor: {counts}') from error
+    for node, (topic, _, rate) in sensors.items():
+        reports = _node_reports(diagnostics.messages, node)
+        published = int(reports[-1]['published_samples'])
+        messages = collectors[node].decoded()
+        assert len(messages) == published, f'{topic}: {len(messages)} of {published} received'
+        stamps = np.array([to_nanoseconds(m.header.stamp) for m in messages])
+        periods = np.diff(stamps)
+        assert np.all(periods > 0), f'{topic}: stamps not increasing'
+        # The sample clock: every period is the nominal one (to the stamps' rounding to
+        # 1 ns), so the rate over the whole run is exact and no sample is missing.
+        np.testing.assert_allclose(periods, 1e9 / rate, rtol=0, atol=2, err_msg=topic)
+        # A sensor that discovered the bench late missed its first batches (not a loss:
+        # it never published them); what it did publish spans most of the run.
+        assert (stamps[-1] - stamps[0]) * 1e-9 >= duration / 2, f'{topic}: {len(stamps)}'
+        values = reports[-1]
         assert float(values['configured_rate_hz']) == rate
-        assert float(values['achieved_rate_hz']) == pytest.approx(rate, rel=0.05), node
         assert values['invalid_samples'] == '0'
-        assert float(values['last_sample_age_s']) < 0.5
-    for topic, (_, rate) in expected.items():
-        collector = collectors[topic]
-        stamps = np.array([to_seconds(m.header.stamp) for m in collector.decoded()])
-        assert np.all(np.diff(stamps) > 0), f'{topic}: stamps not increasing'
-        received = np.array(collector.receive_times)
-        window = (received >= received[0] + 1.0) & (received <= received[-1])
-        span = received[window][-1] - received[window][0]
-        count = np.count_nonzero(window) - 1
+        # The node's own achieved rate, reported over the elapsed second: a report taken
+        # while the stream ran (its count grew since the previous one and the next). The
+        # median, because a report whose second holds the stream's start or end is partial.
+        counts = [int(r['published_samples']) for r in reports]
+        streaming = [reports[k] for k in range(1, len(reports) - 1)
+                     if counts[k - 1] > 0 and counts[k + 1] > counts[k] > counts[k - 1]]
         if rate >= 100:
-            assert count / span == pytest.approx(rate, rel=0.02), topic
-            assert (len(stamps) - 1) / (stamps[-1] - stamps[0]) == pytest.approx(rate, rel=1e-6)
-        else:
-            periods = np.diff(stamps)
-            np.testing.assert_allclose(periods, 1.0 / rate, rtol=1e-6)
+            assert len(streaming) >= 3, f'{node}: {len(streaming)} reports while streaming'
+            achieved = [float(r['achieved_rate_hz']) for r in streaming]
+            assert np.median(achieved) == pytest.approx(rate, rel=0.05), node
+            assert np.median([float(r['last_sample_age_s']) for r in streaming]) < 0.5, node
+    # The ground truth: batches of 10 samples every 10 ms of bench time, none missing after
+    # the first one received (the probe may match bench_sim after its first messages).
+    truth = state.decoded()
+    motor_times = np.array([m.motor_time for m in truth])
+    np.testing.assert_allclose(np.diff(motor_times), state_period, atol=1e-9)
+    assert motor_times[-1] == pytest.approx(duration - state_period, abs=1e-9)
+    assert all(len(m.thrust) == 10 for m in truth)
+    stamps = np.array([to_nanoseconds(m.header.stamp) for m in truth])
+    np.testing.assert_allclose(np.diff(stamps), state_period * 1e9, rtol=0, atol=2)
 
 
 def test_fixed_test_mean_load_cell_force_after_tare(log_dir: Path) -> None:
@@ -211,8 +267,12 @@ def test_csv_source_replays_a_lab_file_with_its_timing(log_dir: Path) -> None:
     np.testing.assert_allclose((stamps - stamps[0]) * 1e-9, file_times - file_times[0],
                                atol=1e-9)
     np.testing.assert_array_equal([m.position[0] for m in encoder.messages], file_angles)
-    received = np.array(encoder.receive_times)
-    assert received[-1] - received[0] == pytest.approx(file_times[-1] - file_times[0], rel=0.1)
+    # Paced at the file's timing: never a sample before its stamp (the stamps are the node's
+    # system clock, as receive_wall is), and not systematically late. (A window of receive
+    # times would measure DDS's bursts, not the pacing.)
+    lateness = np.array(encoder.receive_wall) - stamps * 1e-9
+    assert np.min(lateness) > -1e-3
+    assert np.median(lateness) < 0.25
 
 
 def test_bad_parameters_stop_the_node_with_a_named_error(log_dir: Path, tmp_path: Path) -> None:

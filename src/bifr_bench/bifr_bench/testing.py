@@ -25,7 +25,7 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy, HistoryPolicy, DurabilityPolicy
 
-from bifr_bench.launching.runner import die_with_parent
+from bifr_bench.children import dying_with_parent
 
 
 # Fast DDS derives its ports from the domain id; ids above 232 overflow the port range.
@@ -99,8 +99,9 @@ class ManagedProcess:
         # pytest): it must never linger on a domain the next test reserves.
         with open(self.log_path, 'wb') as log:
             self.process = subprocess.Popen(
-                self.argv, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
-                env=self.env, start_new_session=True, preexec_fn=die_with_parent)
+                dying_with_parent(self.argv, env=self.env), stdout=log,
+                stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, env=self.env,
+                start_new_session=True)
         return self
 
     @property

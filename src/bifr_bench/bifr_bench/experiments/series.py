@@ -24,7 +24,7 @@ from rclpy.node import Node
 from bifr_model.bench_physics import SETUPS
 from bifr_msgs.msg import MeanThrust
 from bifr_bench.experiments.results import ExperimentResult, read_result
-from bifr_bench.launching.runner import die_with_parent
+from bifr_bench.children import dying_with_parent
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.stopping import StopRequest
 
@@ -88,9 +88,9 @@ def run_experiment(plan: ExperimentPlan, progress: Callable[[str], None] = print
     with StopRequest() as stop:
         try:
             with open(plan.log, 'wb') as log:
-                launcher = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT,
-                                            stdin=subprocess.DEVNULL, start_new_session=True,
-                                            preexec_fn=die_with_parent)
+                launcher = subprocess.Popen(dying_with_parent(command), stdout=log,
+                                            stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+                                            start_new_session=True)
         except OSError as error:
             raise ExperimentError(f'cannot start the launch: {error}') from error
         try:

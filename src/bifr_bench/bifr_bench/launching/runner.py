@@ -10,7 +10,6 @@ at once. The launch ends when every process has ended.
 
 from __future__ import annotations
 
-import ctypes
 import os
 import shlex
 import signal
@@ -23,26 +22,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO, TextIO
 
+from bifr_bench.children import dying_with_parent
 from bifr_bench.stopping import StopRequest
 from bifr_bench.launching.description import ProcessSpec
-
-_PR_SET_PDEATHSIG = 1
-
-
-try:
-    _LIBC: ctypes.CDLL | None = ctypes.CDLL(None, use_errno=True)  # loaded before any fork
-except OSError:
-    _LIBC = None
-
-
-def die_with_parent() -> None:
-    """In a child (as preexec_fn): get SIGTERM when the parent dies, even by SIGKILL (Linux)."""
-    if _LIBC is not None:
-        try:
-            _LIBC.prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
-        except AttributeError:
-            pass
-
 
 @dataclass
 class _Running:
@@ -106,9 +88,9 @@ class LaunchRunner:
         env.setdefault('PYTHONUNBUFFERED', '1')
         try:
             process = subprocess.Popen(
-                list(spec.argv), stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
-                stderr=subprocess.PIPE, env=env, cwd=spec.cwd, start_new_session=True,
-                preexec_fn=die_with_parent)
+                dying_with_parent(spec.argv, spec.cwd, env), stdin=subprocess.DEVNULL,
+                stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env, cwd=spec.cwd,
+                start_new_session=True)
         except OSError as error:
             self.say('ERROR', label, f"failed to start '{shlex.join(spec.argv)}': "
                                      f'{error.strerror} ({spec.source})')

@@ -37,7 +37,12 @@ class RateCounter:
         self.total += count
 
     def rate(self, interval: float) -> float:
-        """Events per second since the previous call, over ``interval`` seconds."""
+        """Events per second since the previous call, which was ``interval`` seconds ago.
+
+        ``interval`` must be the time that really elapsed, not a timer's nominal period: a
+        tick that fires late holds more events, and divided by the nominal period it would
+        read as a higher rate.
+        """
         count = self.total - self._at_last_report
         self._at_last_report = self.total
         return count / interval if interval > 0 else 0.0
@@ -48,19 +53,23 @@ class DiagnosticsPublisher:
 
     Args:
         node: the node.
-        status: called once a period with the period's length in seconds; returns the status.
-        period: seconds between two publications.
+        status: called once a period with the seconds that elapsed since the previous call
+            (by the node's clock, which drives the timer; a late tick gets its true length);
+            returns the status.
+        period: nominal seconds between two publications.
     """
 
     def __init__(self, node: Node, status: Callable[[float], Status], period: float = 1.0):
         self._node = node
         self._status = status
-        self._period = period
         self._publisher = node.create_publisher(DiagnosticArray, '/diagnostics', SENSOR_QOS)
+        self._last_ns = node.get_clock().now().nanoseconds
         self._timer = node.create_timer(period, self._publish)
 
     def _publish(self) -> None:
-        status = self._status(self._period)
+        now_ns = self._node.get_clock().now().nanoseconds
+        elapsed, self._last_ns = (now_ns - self._last_ns) * 1e-9, now_ns
+        status = self._status(elapsed)
         message = DiagnosticArray()
         message.header.stamp = self._node.get_clock().now().to_msg()
         message.status = [DiagnosticStatus(

@@ -1,0 +1,56 @@
+"""Children started through ``dying_with_parent`` end when their parent is killed."""
+
+from __future__ import annotations
+
+import signal
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import psutil
+import pytest
+
+from bifr_bench.children import dying_with_parent
+
+
+def test_a_child_gets_sigterm_when_its_parent_is_killed(tmp_path: Path) -> None:
+    # The parent runs threads when it forks: the case preexec_fn is unsafe for.
+    parent_code = textwrap.dedent('''
+        import subprocess, sys, threading, time
+        from bifr_bench.children import dying_with_parent
+        for _ in range(4):
+            threading.Thread(target=time.sleep, args=(600,), daemon=True).start()
+        child = subprocess.Popen(dying_with_parent([sys.executable, '-c',
+                                                    'import time; time.sleep(600)']))
+        print(child.pid, flush=True)
+        time.sleep(600)
+    ''')
+    parent = subprocess.Popen([sys.executable, '-c', parent_code], stdout=subprocess.PIPE,
+                              text=True)
+    try:
+        assert parent.stdout is not None
+        child = psutil.Process(int(parent.stdout.readline()))
+        # setpriv has exec'd the command: the same pid runs Python itself.
+        assert 'python' in Path(child.exe()).name
+        parent.send_signal(signal.SIGKILL)
+        parent.wait(timeout=30)
+        # (Its exit code goes to whoever adopted it, not to this test.)
+        _, alive = psutil.wait_procs([child], timeout=30)
+        assert not alive, 'the child outlived its killed parent'
+    finally:
+        parent.kill()
+
+
+def test_an_unrunnable_command_raises_as_popen_would(tmp_path: Path) -> None:
+    with pytest.raises(FileNotFoundError):
+        dying_with_parent(['bifr-no-such-program'])
+    with pytest.raises(FileNotFoundError):
+        dying_with_parent([str(tmp_path / 'missing')])
+    script = tmp_path / 'not_executable'
+    script.write_text('#!/bin/sh\n')
+    with pytest.raises(PermissionError):
+        dying_with_parent([str(script)])
+    # A relative path is looked up in the child's working directory.
+    script.chmod(0o755)
+    assert dying_with_parent(['./not_executable'], cwd=tmp_path)[-1] == './not_executable'
