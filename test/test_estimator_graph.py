@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import math
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -23,8 +24,12 @@ from bifr_msgs.msg import BenchState, CycleKinematics, CyclePrediction, MeanThru
 pytestmark = pytest.mark.slow
 
 
-def _run(log_dir: Path, setup: str, model: str, steady_cycles: int) -> dict[str, list]:
-    """Run the whole graph until the estimator has ``steady_cycles`` steady cycles."""
+def _run(log_dir: Path, setup: str, model: str, steady_cycles: int,
+         cpu_hogs: int = 0) -> dict[str, list]:
+    """Run the whole graph until the estimator has ``steady_cycles`` steady cycles.
+
+    ``cpu_hogs`` busy processes (one core each) run beside the graph.
+    """
     sensor = 'load_cell' if setup == 'fixed' else 'pendulum'
     nodes = {sensor: {}, 'mocap': {}, 'stroboscope': {}, 'estimator': {'setup': setup},
              'model': {}, 'bench_sim': {'setup': setup, 'autostart': False}}
@@ -34,6 +39,9 @@ def _run(log_dir: Path, setup: str, model: str, steady_cycles: int) -> dict[str,
         means = probe.subscribe('/estimator/mean_thrust', MeanThrust)
         predictions = probe.subscribe('/model/prediction', CyclePrediction)
         diagnostics = probe.subscribe('/diagnostics', DiagnosticArray)
+        for k in range(cpu_hogs):
+            stack.enter_context(ManagedProcess([sys.executable, '-c', 'while True: pass'],
+                                               log_dir / f'cpu_hog_{k}.log'))
         for name, params in nodes.items():
             stack.enter_context(ManagedProcess(node_command(name, {'robot_model': model,
                                                                    **params}),
@@ -49,8 +57,15 @@ def _run(log_dir: Path, setup: str, model: str, steady_cycles: int) -> dict[str,
             future = client.call_async(Trigger.Request())
             probe.spin_until(future.done, 10, client.srv_name)
             assert future.result().success, future.result().message
-        probe.spin_until(lambda: len(means.messages) >= steady_cycles, 90,
-                         f'{steady_cycles} steady cycles')
+        try:
+            probe.spin_until(lambda: len(means.messages) >= steady_cycles, 90,
+                             f'{steady_cycles} steady cycles')
+        except TimeoutError as error:
+            last = [(s.message, {v.key: v.value for v in s.values})
+                    for m in diagnostics.messages[-20:] for s in m.status
+                    if s.name.endswith('estimator')]
+            raise AssertionError(f'{len(cycles.messages)} cycles, {len(means.messages)} '
+                                 f'means; the estimator said: {last[-3:]}') from error
         last = means.messages[-1].last_cycle_index
         probe.spin_until(lambda: any(p.cycle_index == last for p in predictions.messages), 10,
                          'the prediction of the last cycle')
@@ -149,3 +164,22 @@ def test_fixed_test_estimates(log_dir: Path) -> None:
     assert mean.thrust_coefficient == pytest.approx(expected, rel=0.02)
     assert math.isfinite(mean.thrust_standard_error) and mean.thrust_standard_error > 0
     _check_model_node(run, model)
+
+
+def test_steady_cycles_and_every_prediction_beside_a_cpu_hog(log_dir: Path) -> None:
+    """A busy process takes one of the two cores: the estimator keeps up (it takes its
+    queued samples in bulk), closes every cycle after the start complete, and the model
+    node answers each one."""
+    run = _run(log_dir, 'oscillatory', 'A', steady_cycles=20, cpu_hogs=1)
+    mean, steady, true_thrust = _last_mean_and_truth(run, 'thrust')
+    assert mean.thrust == pytest.approx(true_thrust, rel=0.01)
+    assert mean.cycle_count == len(steady) >= 20
+    first = steady[0].cycle_index
+    later = [c for c in run['cycles'] if first <= c.cycle_index <= mean.last_cycle_index]
+    # No cycle after the first steady one closed without a stream (a lost or stale input).
+    incomplete = [c.cycle_index for c in later if not np.all(np.isfinite(c.delta_v))]
+    assert not incomplete, f'cycles closed incomplete: {incomplete}'
+    assert _diagnostic(run['diagnostics'], 'estimator', 'encoder.gaps') == '0'
+    predicted = {p.cycle_index for p in run['predictions']}
+    assert {c.cycle_index for c in later} <= predicted
+    _check_model_node(run, 'A')

@@ -23,7 +23,9 @@ def test_sample_bag_replayed_offline_equals_live(setup: str, model: str) -> None
     # The recorder and the live estimator did not start at the same sample: the first
     # cycles of one lack samples the other has. Once both runs are steady, their inputs are
     # the same samples and the numbers agree to rounding: the differentiator's uniform grid
-    # starts at each run's first encoder sample, which moves the last bits (~1e-12).
+    # starts at each run's first encoder sample, which moves the last bits (~1e-12 of the
+    # profile's amplitude; which bits, depends on the machine's numpy kernels). A value
+    # near a zero crossing is judged on the profile's scale, not its own.
     common = sorted(k for k in set(live_cycles) & set(offline_cycles)
                     if live_cycles[k].steady and offline_cycles[k].steady)
     assert len(common) >= 10
@@ -33,16 +35,18 @@ def test_sample_bag_replayed_offline_equals_live(setup: str, model: str) -> None
         assert a.mean_thrust == pytest.approx(b.mean_thrust, rel=1e-9, nan_ok=True)
         assert a.mean_pendulum_angle == pytest.approx(b.mean_pendulum_angle, rel=1e-9)
         for field in ('phase', 'flapping_angle', 'flapping_rate', 'delta_v', 'thrust'):
-            np.testing.assert_allclose(getattr(a, field), getattr(b, field), rtol=1e-9,
-                                       atol=1e-12, err_msg=field)
+            expected = np.asarray(getattr(b, field))
+            np.testing.assert_allclose(getattr(a, field), expected, rtol=1e-9,
+                                       atol=1e-10 * np.max(np.abs(expected)), err_msg=field)
     live_predictions, offline_predictions = by_start(live.predictions), by_start(
         offline.predictions)
     predicted = sorted(set(live_predictions) & set(offline_predictions) & set(common))
     assert len(predicted) >= 10
     for start in predicted:
         a, b = live_predictions[start], offline_predictions[start]
-        np.testing.assert_allclose(a.thrust_coefficient_with_vibration,
-                                   b.thrust_coefficient_with_vibration, rtol=1e-9, atol=1e-12)
+        expected = np.asarray(b.thrust_coefficient_with_vibration)
+        np.testing.assert_allclose(a.thrust_coefficient_with_vibration, expected, rtol=1e-9,
+                                   atol=1e-10 * np.max(np.abs(expected)))
         assert a.mean_thrust_coefficient_no_vibration == pytest.approx(
             b.mean_thrust_coefficient_no_vibration, rel=1e-9)
         assert a.relative_change == pytest.approx(b.relative_change, rel=1e-6, abs=1e-12)

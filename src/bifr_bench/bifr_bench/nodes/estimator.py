@@ -24,6 +24,10 @@ from bifr_bench.ros.estimator_io import estimator_settings
 from bifr_bench.ros.node_main import StartupError, run_node
 from bifr_bench.ros.parameters import Parameter, declare_parameters
 from bifr_bench.ros.qos import SENSOR_QOS
+from bifr_bench.ros.queued import queued_messages
+
+# Messages one input callback takes at most: 0.25 s of the 1 kHz streams.
+_DRAIN_LIMIT = 250
 
 PARAMETERS = [
     Parameter('setup', 'fixed', 'the test: "fixed" (load cell) or "oscillatory" (pendulum)',
@@ -75,8 +79,10 @@ class EstimatorNode(Node):
         self.io = EstimatorIO(Estimator(settings), s['joint_name'])
         self.publishers_ = {topic: self.create_publisher(cls, topic, SENSOR_QOS)
                             for topic, cls in OUTPUT_TOPICS.items()}
-        for topic, cls in INPUT_TOPICS.items():
-            self.create_subscription(cls, topic, partial(self._on_sample, topic), SENSOR_QOS)
+        self.inputs = {topic: self.create_subscription(cls, topic,
+                                                       partial(self._on_sample, topic),
+                                                       SENSOR_QOS)
+                       for topic, cls in INPUT_TOPICS.items()}
         self.received = 0
         self.snapshot = None
         self.create_timer(s['poll_period'], self._poll)
@@ -89,6 +95,11 @@ class EstimatorNode(Node):
         # The core screens every sample (NaN, disorder, gaps) and counts what it drops.
         self.io.feed(topic, message)
         self.received += 1
+        # And whatever else of the topic is waiting (a sensor's burst, or a backlog after
+        # a stall), bounded so that the other topics and the poll timer get their turn.
+        for queued in queued_messages(self.inputs[topic], _DRAIN_LIMIT):
+            self.io.feed(topic, queued)
+            self.received += 1
 
     def _poll(self) -> None:
         if self.io.origin_ns is None:

@@ -8,7 +8,9 @@ driven by the cycle's measured φ, without vibration (C_T0) and with its measure
 from __future__ import annotations
 
 import time
+from collections import Counter
 
+import numpy as np
 from bifr_model.config import BenchModelConfig
 from bifr_model.errors import BifrModelError
 from bifr_model.prediction import predict_cycle
@@ -60,6 +62,17 @@ def prediction_message(config: BenchModelConfig, cycle: CycleKinematics,
     return message
 
 
+def rejection_reason(cycle: CycleKinematics) -> str:
+    """A short name of why ``cycle`` cannot be predicted, for the diagnostics' tallies."""
+    for field, what in (('flapping_angle', 'no_flapping_angle'), ('delta_v', 'no_delta_v')):
+        values = np.asarray(getattr(cycle, field), dtype=float)
+        if values.size and not np.all(np.isfinite(values)):
+            return what     # the estimator closed the cycle without that stream
+    if not (np.isfinite(cycle.period) and cycle.period > 0):
+        return 'bad_period'
+    return 'model_error'
+
+
 class ModelNode(Node):
     """Answers every CycleKinematics with the model's CyclePrediction."""
 
@@ -75,7 +88,8 @@ class ModelNode(Node):
         self.publisher = self.create_publisher(CyclePrediction, 'model/prediction', SENSOR_QOS)
         self.create_subscription(CycleKinematics, 'estimator/cycles', self._on_cycle, SENSOR_QOS)
         self.predicted = 0
-        self.rejected = 0
+        # Every cycle received is predicted or rejected for one counted reason.
+        self.rejected: Counter[str] = Counter()
         self.last_error = ''
         self.compute_fraction_max = 0.0
         self.compute_fraction_last = 0.0
@@ -86,7 +100,7 @@ class ModelNode(Node):
         try:
             message = prediction_message(self.config, cycle, self.settings['max_harmonic'])
         except BifrModelError as error:
-            self.rejected += 1
+            self.rejected[rejection_reason(cycle)] += 1
             self.last_error = f'cycle {cycle.cycle_index}: {error}'
             self.get_logger().warning(self.last_error)
             return
@@ -96,10 +110,15 @@ class ModelNode(Node):
         self.compute_fraction_max = max(self.compute_fraction_max, self.compute_fraction_last)
 
     def _status(self, period: float) -> Status:
-        values = {'cycles_predicted': self.predicted, 'cycles_rejected': self.rejected,
-                  'compute_fraction_of_period_last': self.compute_fraction_last,
-                  'compute_fraction_of_period_max': self.compute_fraction_max,
-                  'last_error': self.last_error or 'none'}
+        values: dict[str, object] = {
+            'cycles_received': self.predicted + self.rejected.total(),
+            'cycles_predicted': self.predicted,
+            'cycles_rejected': self.rejected.total(),
+            **{f'cycles_rejected.{reason}': count
+               for reason, count in sorted(self.rejected.items())},
+            'compute_fraction_of_period_last': self.compute_fraction_last,
+            'compute_fraction_of_period_max': self.compute_fraction_max,
+            'last_error': self.last_error or 'none'}
         if self.compute_fraction_last > 0.1:
             return Status(WARN, 'per-cycle compute above 10% of the period', values)
         return Status(OK, 'ok', values)
