@@ -62,25 +62,31 @@ def test_replayed_bag_gives_the_live_outputs_again(log_dir: Path) -> None:
     bag = ROOT / 'bags' / 'oscillatory_A'
     command = [executable('bifr_bench', 'bifr'), 'launch', 'bifr_bench', 'replay.launch.xml',
                f'bag:={bag}', 'setup:=oscillatory', 'robot_model:=A']
+    live = recorded_outputs(bag)
+    live_cycles = by_start(live.cycles)
+    last_steady = max(k for k, c in live_cycles.items() if c.steady)
     with GraphProbe() as probe:
         cycles = probe.subscribe('/replay/estimator/cycles', CycleKinematics)
         predictions = probe.subscribe('/replay/model/prediction', CyclePrediction)
         with ManagedProcess(command, log_dir / 'launch.log') as launch:
             probe.spin_until(lambda: 'player-1]: process has finished cleanly' in
                              launch.output(), 60, 'the end of the replay')
-            probe.spin_for(1.0)   # the last cycle closes ~30 ms after its end
+            # The bag holds the samples that closed every cycle the live estimator closed:
+            # the replay's estimator and model answer the last one too.
+            probe.spin_until(lambda: last_steady in by_start(predictions.messages), 30,
+                             'the prediction of the last steady live cycle')
             launch.signal(signal.SIGINT)
             assert launch.wait(timeout=40) == 0, launch.output()[-3000:]
-    live = recorded_outputs(bag)
-    live_cycles, replayed = by_start(live.cycles), by_start(cycles.messages)
+    replayed = by_start(cycles.messages)
     common = [k for k in sorted(set(live_cycles) & set(replayed))
               if live_cycles[k].steady and replayed[k].steady]
     assert len(common) >= 10
     for start in common:
         for field in ('flapping_angle', 'delta_v'):
-            np.testing.assert_allclose(getattr(replayed[start], field),
-                                       getattr(live_cycles[start], field), rtol=1e-9,
-                                       atol=1e-12)
+            # To rounding, on the profile's scale (see test_offline.py).
+            expected = np.asarray(getattr(live_cycles[start], field))
+            np.testing.assert_allclose(getattr(replayed[start], field), expected, rtol=1e-9,
+                                       atol=1e-10 * np.max(np.abs(expected)))
     live_predictions, replayed_predictions = by_start(live.predictions), by_start(
         predictions.messages)
     for start in common:

@@ -25,6 +25,11 @@ from bifr_msgs.msg import BenchState, MarkerFrame, StroboscopeFrequency
 
 pytestmark = pytest.mark.slow
 
+# A reader history that holds a whole run at 1 kHz (a minute): the probe (one Python
+# thread) may lag on a loaded machine, and a reader whose history is full drops the oldest
+# samples; DDS stores and acknowledges what arrives whatever the probe's pace.
+_WHOLE_RUN = reliable_qos(depth=60_000)
+
 
 def _bench_config(model: str):
     """The configuration the nodes run with (the installed per-robot file)."""
@@ -77,14 +82,10 @@ def test_every_topic_at_its_rate_with_monotonic_stamps(log_dir: Path) -> None:
                'mocap': ('mocap/markers', MarkerFrame, 200.0),
                'stroboscope': ('stroboscope/frequency', StroboscopeFrequency, 2.0)}
     duration, state_period = 8.0, 0.01   # s of bench time; s per BenchState message
-    # A reader history that holds the whole run: the probe (one Python thread) may lag on a
-    # loaded machine, and a reader whose history is full drops the oldest samples; DDS
-    # stores and acknowledges what arrives whatever the probe's pace.
-    qos = reliable_qos(depth=round(2 * duration * 1000))
     with GraphProbe() as probe, contextlib.ExitStack() as stack:
-        collectors = {node: probe.subscribe('/' + topic, cls, qos, raw=True)
+        collectors = {node: probe.subscribe('/' + topic, cls, _WHOLE_RUN, raw=True)
                       for node, (topic, cls, _) in sensors.items()}
-        state = probe.subscribe('/bench/state', BenchState, qos, raw=True)
+        state = probe.subscribe('/bench/state', BenchState, _WHOLE_RUN, raw=True)
         diagnostics = probe.subscribe('/diagnostics', DiagnosticArray)
         for name in sensors:
             stack.enter_context(ManagedProcess(node_command(name, {'robot_model': 'A'}),
@@ -159,8 +160,8 @@ def test_fixed_test_mean_load_cell_force_after_tare(log_dir: Path) -> None:
     with GraphProbe() as probe, _graph(log_dir, 'fixed', model,
                                        {'autostart': False, 'spin_up_time': 1.0},
                                        sensors=('load_cell',)):
-        wrench = probe.subscribe('/load_cell/wrench', WrenchStamped, raw=True)
-        state = probe.subscribe('/bench/state', BenchState)
+        wrench = probe.subscribe('/load_cell/wrench', WrenchStamped, _WHOLE_RUN, raw=True)
+        state = probe.subscribe('/bench/state', BenchState, _WHOLE_RUN)
         tare = probe.node.create_client(Trigger, '/load_cell/tare')
         start_motor = probe.node.create_client(Trigger, '/bench_sim/start_motor')
         probe.spin_until(lambda: len(wrench.messages) > 300 and tare.service_is_ready()
@@ -201,9 +202,9 @@ def test_oscillatory_moment_balance_and_periodic_vibration(log_dir: Path, model:
     settle = 8.0    # s after the motor starts: 2 s spin-up, then the transient decays (≈1 s)
     with GraphProbe() as probe, _graph(log_dir, 'oscillatory', model, {'start_delay': 0.0},
                                        sensors=('pendulum', 'mocap')):
-        encoder = probe.subscribe('/pendulum/joint_states', JointState, raw=True)
-        markers = probe.subscribe('/mocap/markers', MarkerFrame, raw=True)
-        state = probe.subscribe('/bench/state', BenchState)
+        encoder = probe.subscribe('/pendulum/joint_states', JointState, _WHOLE_RUN, raw=True)
+        markers = probe.subscribe('/mocap/markers', MarkerFrame, _WHOLE_RUN, raw=True)
+        state = probe.subscribe('/bench/state', BenchState, _WHOLE_RUN)
         probe.spin_until(lambda: bool(state.messages), 30, 'the bench state')
         epoch = _epoch(state.messages)
         probe.spin_until(lambda: to_seconds(state.messages[-1].header.stamp)
