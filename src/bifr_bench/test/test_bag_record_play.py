@@ -155,15 +155,18 @@ def test_play_loops_at_rate_publishes_clock_and_selects_topics(tmp_path: Path,
         with ManagedProcess([BIFR, 'bag', 'play', str(bag), '--loop', '--rate', '0.5',
                              '--topics', WRENCH, '--clock', '200',
                              '--wait-for-subscribers', '1'], log_dir / 'play.log') as player:
-            probe.spin_until(lambda: len(wrenches.messages) >= 120, timeout=60,
-                             what='two and a half loops')
+            probe.spin_until(lambda: len(wrenches.messages) >= 150, timeout=60,
+                             what='three loops')
             player.signal(signal.SIGINT)
             assert player.wait(timeout=20) == 0, player.output()
     assert markers.messages == []
     assert wrenches.messages[:50] == [_wrench(i) for i in range(50)]
     assert wrenches.messages[50:100] == [_wrench(i) for i in range(50)]
-    loop = wrenches.receive_times[50:100]  # at rate 0.5, a loop of 0.49 s takes 0.98 s
-    assert 0.85 < loop[-1] - loop[0] < 1.3, loop[-1] - loop[0]
+    assert wrenches.messages[100:150] == [_wrench(i) for i in range(50)]
+    # At rate 0.5 a loop of 0.49 s takes 0.98 s (0.49 s at rate 1). Only receive times show
+    # the pacing; two whole loops make a delivery burst at either end a small part of it.
+    loops = wrenches.receive_times[50:150]
+    assert 1.6 < loops[-1] - loops[0] < 3.0, loops[-1] - loops[0]
     assert clock.messages, 'no /clock message'
     ticks = [c.clock.sec * 10**9 + c.clock.nanosec for c in clock.messages]
     assert all(stamps[0] <= t <= stamps[-1] for t in ticks)

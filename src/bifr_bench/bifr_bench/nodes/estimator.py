@@ -9,10 +9,12 @@ those of the pure core (bifr_bench.estimation, docs/estimator.md).
 
 from __future__ import annotations
 
+from collections import Counter
 from dataclasses import fields
 from functools import partial
 from typing import Any
 
+from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 
 from bifr_bench.config import ROBOT_MODELS, load_model_config, resolve_config_path
@@ -79,10 +81,14 @@ class EstimatorNode(Node):
         self.io = EstimatorIO(Estimator(settings), s['joint_name'])
         self.publishers_ = {topic: self.create_publisher(cls, topic, SENSOR_QOS)
                             for topic, cls in OUTPUT_TOPICS.items()}
-        self.inputs = {topic: self.create_subscription(cls, topic,
-                                                       partial(self._on_sample, topic),
-                                                       SENSOR_QOS)
-                       for topic, cls in INPUT_TOPICS.items()}
+        # Samples DDS reports lost on the way (a stalled estimator whose publishers' history
+        # overflowed): counted per topic, beside the core's own gap counts.
+        self.lost: Counter[str] = Counter()
+        self.inputs = {topic: self.create_subscription(
+            cls, topic, partial(self._on_sample, topic), SENSOR_QOS,
+            event_callbacks=SubscriptionEventCallbacks(
+                message_lost=partial(self._on_lost, topic)))
+            for topic, cls in INPUT_TOPICS.items()}
         self.received = 0
         self.snapshot = None
         self.create_timer(s['poll_period'], self._poll)
@@ -101,6 +107,9 @@ class EstimatorNode(Node):
             self.io.feed(topic, queued)
             self.received += 1
 
+    def _on_lost(self, topic: str, info: Any) -> None:
+        self.lost[topic] += info.total_count_change
+
     def _poll(self) -> None:
         if self.io.origin_ns is None:
             return
@@ -118,8 +127,10 @@ class EstimatorNode(Node):
     def _status(self, period: float) -> Status:
         if self.snapshot is None:
             return Status(WARN, 'no sensor sample yet', {'received_messages': self.received})
-        values: dict[str, object] = {'received_messages': self.received,
-                                     **self.snapshot.key_values()}
+        values: dict[str, object] = {
+            'received_messages': self.received,
+            **{f'lost_in_transport.{topic}': self.lost[topic] for topic in INPUT_TOPICS},
+            **self.snapshot.key_values()}
         if self.snapshot.warnings:
             return Status(WARN, '; '.join(self.snapshot.warnings), values)
         return Status(OK, 'ok', values)

@@ -1,0 +1,79 @@
+"""Faults a real bench lives through, injected into real processes: a stalled estimator
+(SIGSTOP, then SIGCONT) and a sensor node killed and started again."""
+
+from __future__ import annotations
+
+import contextlib
+import signal
+import time
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+from diagnostic_msgs.msg import DiagnosticArray
+
+from bifr_bench.ros.time import to_seconds
+from bifr_bench.testing import GraphProbe, ManagedProcess, node_command
+from bifr_msgs.msg import CycleKinematics, MeanThrust
+
+pytestmark = pytest.mark.slow
+
+_NODES = ('bench_sim', 'pendulum', 'mocap', 'stroboscope', 'estimator')
+
+
+def _estimator_reports(messages: list[DiagnosticArray]) -> list[dict[str, str]]:
+    return [{v.key: v.value for v in s.values} for m in messages for s in m.status
+            if s.name.endswith('estimator') and s.values and 'encoder.gaps' in
+            {v.key for v in s.values}]
+
+
+@contextlib.contextmanager
+def _oscillatory_graph(log_dir: Path) -> Iterator[dict[str, ManagedProcess]]:
+    params = {'bench_sim': {'setup': 'oscillatory', 'start_delay': 0.0},
+              'estimator': {'setup': 'oscillatory'}}
+    with contextlib.ExitStack() as stack:
+        yield {name: stack.enter_context(ManagedProcess(
+            node_command(name, {'robot_model': 'A', **params.get(name, {})}),
+            log_dir / f'{name}.log')) for name in _NODES}
+
+
+def _steady_cycle_after(cycles: list[CycleKinematics], wall: float) -> bool:
+    return any(c.steady and to_seconds(c.header.stamp) > wall for c in cycles)
+
+
+@pytest.mark.parametrize('stall', [3.0, 8.0])
+def test_a_stalled_estimator_catches_up_or_counts_what_it_lost(log_dir: Path,
+                                                               stall: float) -> None:
+    """The sensors' queues hold 5 s (depth 5000 at 1 kHz): a 3 s stall loses nothing, an
+    8 s stall loses about 3 s of encoder samples, counted; either way the node lives on
+    and publishes steady cycles and means again."""
+    with GraphProbe() as probe, _oscillatory_graph(log_dir) as nodes:
+        cycles = probe.subscribe('/estimator/cycles', CycleKinematics)
+        means = probe.subscribe('/estimator/mean_thrust', MeanThrust)
+        diagnostics = probe.subscribe('/diagnostics', DiagnosticArray)
+        probe.spin_until(lambda: len(means.messages) >= 3, 90, 'steady means')
+        estimator = nodes['estimator']
+        estimator.signal(signal.SIGSTOP)
+        stopped_at = time.time()
+        probe.spin_for(stall)   # the fault's length, not a wait for the graph
+        estimator.signal(signal.SIGCONT)
+        resumed_at = time.time()
+        probe.spin_until(lambda: _steady_cycle_after(cycles.messages, resumed_at + 2.0), 90,
+                         'a steady cycle after the stall')
+        seen = len(_estimator_reports(diagnostics.messages))
+        probe.spin_until(lambda: len(_estimator_reports(diagnostics.messages)) > seen + 1,
+                         10, "the estimator's diagnostics after it")
+        assert estimator.poll() is None, estimator.output()[-3000:]
+    report = _estimator_reports(diagnostics.messages)[-1]
+    lost = int(report['lost_in_transport.pendulum/joint_states'])
+    gaps = int(report['encoder.gaps'])
+    if stall < 5.0:
+        assert (lost, gaps) == (0, 0), report
+    else:
+        # DDS says how many; the core saw the hole as one gap.
+        assert 1000 < lost < 1000 * (stall - 3.0), report
+        assert gaps >= 1, report
+    # The cycles that span the stall's hole are not steady; the mean resumes after it.
+    hole = [c for c in cycles.messages if stopped_at - 1 < to_seconds(c.header.stamp) < resumed_at]
+    assert hole, 'the estimator closed the cycles of the stall after it'
+    assert means.messages[-1].last_cycle_index > max(c.cycle_index for c in hole)
