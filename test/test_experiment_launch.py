@@ -86,7 +86,7 @@ def test_replayed_bag_gives_the_live_outputs_again(log_dir: Path) -> None:
             # To rounding, on the profile's scale (see test_offline.py).
             expected = np.asarray(getattr(live_cycles[start], field))
             np.testing.assert_allclose(getattr(replayed[start], field), expected, rtol=1e-9,
-                                       atol=1e-10 * np.max(np.abs(expected)))
+                                       atol=1e-10 * np.max(np.abs(expected), initial=0.0))
     live_predictions, replayed_predictions = by_start(live.predictions), by_start(
         predictions.messages)
     for start in common:

@@ -77,3 +77,38 @@ def test_a_stalled_estimator_catches_up_or_counts_what_it_lost(log_dir: Path,
     hole = [c for c in cycles.messages if stopped_at - 1 < to_seconds(c.header.stamp) < resumed_at]
     assert hole, 'the estimator closed the cycles of the stall after it'
     assert means.messages[-1].last_cycle_index > max(c.cycle_index for c in hole)
+
+
+def test_a_sensor_killed_and_restarted_is_a_reported_gap(log_dir: Path) -> None:
+    """SIGKILL of the encoder's node, a new one 2 s later: the estimator says the stream
+    went stale and had a gap, the cycles across the hole are not steady, the running mean
+    does not join the cycles before and after it, and steady cycles resume."""
+    with GraphProbe() as probe, _oscillatory_graph(log_dir) as nodes:
+        cycles = probe.subscribe('/estimator/cycles', CycleKinematics)
+        means = probe.subscribe('/estimator/mean_thrust', MeanThrust)
+        diagnostics = probe.subscribe('/diagnostics', DiagnosticArray)
+        probe.spin_until(lambda: len(means.messages) >= 3, 90, 'steady means')
+        nodes['pendulum'].signal(signal.SIGKILL)
+        nodes['pendulum'].wait(timeout=10)
+        killed_at = time.time()
+        probe.spin_for(2.0)   # the fault's length
+        with ManagedProcess(node_command('pendulum', {'robot_model': 'A'}),
+                            log_dir / 'pendulum_restarted.log'):
+            restarted_at = time.time()
+            probe.spin_until(lambda: _steady_cycle_after(cycles.messages, restarted_at), 90,
+                             'a steady cycle after the restart')
+            before = len(means.messages)
+            probe.spin_until(lambda: len(means.messages) > before + 2, 30, 'means after it')
+            assert nodes['estimator'].poll() is None, nodes['estimator'].output()[-3000:]
+    report = _estimator_reports(diagnostics.messages)[-1]
+    assert int(report['encoder.gaps']) >= 1, report
+    assert any('encoder' in s.message and 'stale' in s.message for m in diagnostics.messages
+               for s in m.status if s.name.endswith('estimator')), 'the stale encoder'
+    hole = [c for c in cycles.messages if killed_at <= to_seconds(c.header.stamp) + c.period
+            and to_seconds(c.header.stamp) < restarted_at]
+    assert hole and not any(c.steady for c in hole)
+    # The last mean counts only steady cycles after the hole.
+    last = means.messages[-1]
+    after = [c for c in cycles.messages if c.steady and to_seconds(c.header.stamp) > killed_at
+             and c.cycle_index <= last.last_cycle_index]
+    assert last.cycle_count <= len(after), (last.cycle_count, len(after))

@@ -36,8 +36,9 @@ def test_sample_bag_replayed_offline_equals_live(setup: str, model: str) -> None
         assert a.mean_pendulum_angle == pytest.approx(b.mean_pendulum_angle, rel=1e-9)
         for field in ('phase', 'flapping_angle', 'flapping_rate', 'delta_v', 'thrust'):
             expected = np.asarray(getattr(b, field))
+            scale = np.max(np.abs(expected), initial=0.0)
             np.testing.assert_allclose(getattr(a, field), expected, rtol=1e-9,
-                                       atol=1e-10 * np.max(np.abs(expected)), err_msg=field)
+                                       atol=1e-10 * scale, err_msg=field)
     live_predictions, offline_predictions = by_start(live.predictions), by_start(
         offline.predictions)
     predicted = sorted(set(live_predictions) & set(offline_predictions) & set(common))
@@ -46,7 +47,7 @@ def test_sample_bag_replayed_offline_equals_live(setup: str, model: str) -> None
         a, b = live_predictions[start], offline_predictions[start]
         expected = np.asarray(b.thrust_coefficient_with_vibration)
         np.testing.assert_allclose(a.thrust_coefficient_with_vibration, expected, rtol=1e-9,
-                                   atol=1e-10 * np.max(np.abs(expected)))
+                                   atol=1e-10 * np.max(np.abs(expected), initial=0.0))
         assert a.mean_thrust_coefficient_no_vibration == pytest.approx(
             b.mean_thrust_coefficient_no_vibration, rel=1e-9)
         assert a.relative_change == pytest.approx(b.relative_change, rel=1e-6, abs=1e-12)

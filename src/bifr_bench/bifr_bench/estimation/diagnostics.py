@@ -106,7 +106,8 @@ class DiagnosticsSnapshot:
         cycles_steady: of which steady.
         cycles_incomplete: reported cycles a stream did not cover (not steady).
         cycles_dropped: reason → cycles not reported.
-        mean_resets: times the running mean restarted (operating point changed).
+        mean_resets: times the running mean restarted (the operating point changed, or
+            a stream did not cover a cycle: the mean never joins cycles across a hole).
         buffered_samples: samples held in memory (bounded: a few seconds of data).
         warnings: human-readable problems, empty when all is well.
     """

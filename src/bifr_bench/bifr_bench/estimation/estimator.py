@@ -520,6 +520,10 @@ class Estimator:
         else:
             self._steady.reset()
             self._cycles_incomplete += 1
+            # A hole in a stream: the running mean never joins the cycles on its two sides.
+            if self._accumulator.count:
+                self._accumulator.reset()
+                self._mean_resets += 1
         steady = verdict is not None and verdict.steady
         self._cycle_frequencies.append(frequency)
         stroboscope = self._stroboscope_at(end)

@@ -75,4 +75,8 @@ def test_load_cell_stopping_for_two_seconds_and_restarting(run, result):
     for cycle in (c for c in faulty.cycles if c.start_time > 6.0):
         assert cycle.mean_thrust == reference[cycle.index].mean_thrust
     assert faulty.means[-1].thrust == pytest.approx(0.07, rel=0.01)
-    assert final.mean_resets == 0
+    # The running mean restarted at the hole: it holds the steady cycles after it only.
+    assert final.mean_resets == 1
+    after = [c for c in faulty.cycles if c.steady and c.start_time > 6.0
+             and c.index <= faulty.means[-1].last_cycle_index]
+    assert faulty.means[-1].cycle_count == len(after)

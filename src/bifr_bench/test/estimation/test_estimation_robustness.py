@@ -169,7 +169,11 @@ def test_encoder_stopping_for_two_seconds_and_restarting(run, clean):
             assert not cycle.steady
     assert final.cycles_dropped == {}
     assert_same_cycles_after(result, clean, after=6.2)
-    assert final.mean_resets == 0
+    # The running mean restarted at the hole: it holds the steady cycles after it only.
+    assert final.mean_resets == 1
+    assert result.means[-1].cycle_count == len(
+        [c for c in result.cycles if c.steady and c.start_time > 6.0
+         and c.index <= result.means[-1].last_cycle_index])
     assert_final_mean_correct(result)
     # Steady again after K clean cycles.
     first_back = min(c.index for c in result.cycles if c.start_time > 6.0 + latency)
