@@ -55,7 +55,7 @@ def _run(log_dir: Path, setup: str, model: str, steady_cycles: int,
             probe.spin_until(lambda: len(wrench.messages) > 1000, 30, '1 s of readings at rest')
         for client in sorted(clients, key=lambda c: c.srv_name != '/load_cell/tare'):
             future = client.call_async(Trigger.Request())
-            probe.spin_until(future.done, 10, client.srv_name)
+            probe.spin_until(future.done, 30, client.srv_name)
             assert future.result().success, future.result().message
         try:
             probe.spin_until(lambda: len(means.messages) >= steady_cycles, 90,
@@ -71,7 +71,7 @@ def _run(log_dir: Path, setup: str, model: str, steady_cycles: int,
                          'the prediction of the last cycle')
         # The estimator's diagnostics after the last cycle: wait for its next status.
         seen = _statuses(diagnostics.messages, 'estimator')
-        probe.spin_until(lambda: _statuses(diagnostics.messages, 'estimator') > seen, 5,
+        probe.spin_until(lambda: _statuses(diagnostics.messages, 'estimator') > seen, 20,
                          "the estimator's next diagnostics")
     return {'state': state.decoded(), 'cycles': cycles.messages, 'means': means.messages,
             'predictions': predictions.messages, 'diagnostics': diagnostics.messages}

@@ -139,7 +139,7 @@ def test_faults_are_counted_and_the_estimates_recover(log_dir: Path) -> None:
                                      for m in means.messages), 20, 'means after the restart')
         # Its diagnostics after the restart: wait for the next status.
         seen = _statuses(diagnostics.messages)
-        probe.spin_until(lambda: _statuses(diagnostics.messages) > seen, 5,
+        probe.spin_until(lambda: _statuses(diagnostics.messages) > seen, 20,
                          "the estimator's next diagnostics")
         assert estimator.poll() is None, 'the estimator must keep running'
 

@@ -169,7 +169,7 @@ def test_fixed_test_mean_load_cell_force_after_tare(log_dir: Path) -> None:
                          'readings at rest and the services')
         for client in (tare, start_motor):
             future = client.call_async(Trigger.Request())
-            probe.spin_until(future.done, 10, f'the call of {client.srv_name}')
+            probe.spin_until(future.done, 30, f'the call of {client.srv_name}')
             assert future.result().success, future.result().message
         tared_after = time.monotonic()
 

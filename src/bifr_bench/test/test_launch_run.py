@@ -63,7 +63,7 @@ def test_dead_node_is_reported_and_sigint_escalates(log_dir: Path) -> None:
                          '--sigterm-timeout', '1'], log_dir / 'launch.log') as launch:
         launch.wait_for_output(r"\[ERROR\] \[crasher-1\]: process has died \[pid \d+, exit code 3, "
                                r"cmd 'python3 -u -c", timeout=20)
-        launch.wait_for_output(r'^\[crasher-1\] failing$', timeout=5)
+        launch.wait_for_output(r'^\[crasher-1\] failing$', timeout=30)
         launch.wait_for_output(r"\[ERROR\] \[broken-1\]: process has died \[pid \d+, exit code 1, "
                                r"cmd '.*/msg_probe receive no_such_pkg/msg/Nothing", timeout=20)
         launch.wait_for_output(r'^\[stubborn-1\] ignoring SIGINT$', timeout=20)

@@ -1,0 +1,176 @@
+#!/usr/bin/env python3
+"""Soak: the oscillatory graph with the recorder for a long run — losses, memory, CPU.
+
+    tools/setup.sh && source tools/env.sh && python bench/bench_soak.py [--minutes 10]
+
+Runs `bifr launch bifr_bench oscillatory_test.launch.xml record:=true duration:=...` (bench_sim
+ends the run by itself after the given bench time; the other nodes then idle and report),
+samples every process's RSS and CPU every --sample-every seconds, and afterwards reads the
+whole bag back, decoding every message. Per topic it prints what the publisher says it
+published (its last /diagnostics in the bag), what the bag holds, and the difference; the
+samples missing inside the recorded stream (holes in the stamp grid) separately from those
+published before the recorder had matched the publisher. Per process: RSS at the first and
+last sample and its growth per minute, and mean CPU (% of one core). Not a test: it asserts
+nothing; run it on an otherwise idle machine and state the load beside the figures.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from collections import Counter, defaultdict
+from pathlib import Path
+
+import numpy as np
+import psutil
+
+from bifr_bench.bag.reader import read_messages
+from bifr_bench.ros.time import to_nanoseconds
+from bifr_bench.testing import executable, reserve_domain
+
+# Sensor topics: (publishing node, sample period in ns). bench/state: batches of 10 samples.
+SENSOR_TOPICS = {'/pendulum/joint_states': ('pendulum', 1_000_000),
+                 '/mocap/markers': ('mocap', 5_000_000),
+                 '/stroboscope/frequency': ('stroboscope', 500_000_000)}
+START_DELAY = 3.0  # s, the launch file's default rest before the motor starts
+
+
+def _label(process: psutil.Process) -> str:
+    try:
+        argv = process.cmdline()
+    except psutil.Error:
+        return f'pid {process.pid}'
+    if 'record' in argv:
+        return 'recorder'
+    if 'launch' in argv:
+        return 'launch'
+    nodes = [Path(w).name for w in argv if '/lib/bifr_bench/' in w and not w.endswith('/bifr')]
+    return nodes[0] if nodes else Path(argv[0]).name if argv else f'pid {process.pid}'
+
+
+def _sample(launch: psutil.Process, history: dict[str, list[tuple[float, int, float]]]) -> None:
+    """Append (time, RSS bytes, CPU seconds) of every process of the launch."""
+    now = time.monotonic()
+    for process in [launch, *launch.children(recursive=True)]:
+        try:
+            with process.oneshot():
+                cpu = process.cpu_times()
+                history[f'{_label(process)} ({process.pid})'].append(
+                    (now, process.memory_info().rss, cpu.user + cpu.system))
+        except psutil.Error:
+            continue
+
+
+def _last_reports(messages: list[object]) -> dict[str, dict[str, str]]:
+    reports: dict[str, dict[str, str]] = {}
+    for message in messages:
+        for status in message.status:  # type: ignore[attr-defined]
+            reports[status.name.lstrip('/')] = {v.key: v.value for v in status.values}
+    return reports
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
+    parser.add_argument('--minutes', type=float, default=10.0, help='bench time of the run')
+    parser.add_argument('--sample-every', type=float, default=30.0,
+                        help='seconds between two RSS/CPU samples')
+    parser.add_argument('--model', default='A', choices=('A', 'B'))
+    parser.add_argument('-o', '--output', type=Path, default=None,
+                        help='directory for the bag and the log (default: a temporary one)')
+    args = parser.parse_args()
+    if not (args.minutes > 0 and args.sample_every > 0):
+        parser.error('--minutes and --sample-every must be positive')
+    out = args.output or Path(tempfile.mkdtemp(prefix='bifr-soak-'))
+    out.mkdir(parents=True, exist_ok=True)
+    bag = out / 'bag'
+    domain, _lock = reserve_domain()
+    env = {**os.environ, 'ROS_DOMAIN_ID': str(domain),
+           'ROS_AUTOMATIC_DISCOVERY_RANGE': 'LOCALHOST'}
+    duration = START_DELAY + 60.0 * args.minutes
+    command = [executable('bifr_bench', 'bifr'), 'launch', 'bifr_bench',
+               'oscillatory_test.launch.xml', f'robot_model:={args.model}', 'record:=true',
+               f'bag:={bag}', f'duration:={duration:g}']
+    print(f'soak: oscillatory test of Model {args.model}, {args.minutes:g} min with the '
+          f'recorder (load average {os.getloadavg()[0]:.1f}) ...', flush=True)
+    history: dict[str, list[tuple[float, int, float]]] = defaultdict(list)
+    with open(out / 'launch.log', 'wb') as log:
+        launched = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, env=env,
+                                    start_new_session=True)
+    launch = psutil.Process(launched.pid)
+    try:
+        time.sleep(5.0)   # the nodes start; the first sample sees them all
+        next_sample = time.monotonic()
+        while True:
+            names = {_label(p) for p in launch.children(recursive=True)}
+            if time.monotonic() >= next_sample:
+                _sample(launch, history)
+                next_sample += args.sample_every
+            if 'bench_sim' not in names:
+                break   # the run is over: bench_sim has run its duration
+            if launched.poll() is not None:
+                print(f'the launch ended early ({launched.returncode}); see {out}/launch.log')
+                return 1
+            time.sleep(0.5)
+        _sample(launch, history)
+        time.sleep(3.0)   # two more diagnostics of every node reach the bag
+    finally:
+        os.killpg(launched.pid, signal.SIGINT)
+        launched.wait(timeout=60)
+    print(f'launch ended with {launched.returncode}; reading {bag} back ...', flush=True)
+    counts: Counter[str] = Counter()
+    stamps: dict[str, list[int]] = defaultdict(list)
+    diagnostics = []
+    for item in read_messages(bag):   # decodes every message: the bag's integrity
+        counts[item.topic] += 1
+        header = getattr(item.message, 'header', None)
+        if item.topic in SENSOR_TOPICS and header is not None:
+            stamps[item.topic].append(to_nanoseconds(header.stamp))
+        if item.topic == '/diagnostics':
+            diagnostics.append(item.message)
+    reports = _last_reports(diagnostics)
+    print(f'\n{sum(counts.values())} messages decoded end to end\n')
+    print(f'{"topic":28} {"published":>10} {"in bag":>10} {"lost":>6} '
+          f'{"holes":>6} {"before match":>12}')
+    for topic, (node, period) in SENSOR_TOPICS.items():
+        published = int(reports.get(node, {}).get('published_samples', -1))
+        grid = np.asarray(stamps[topic])
+        inside = int(round((grid[-1] - grid[0]) / period)) + 1 if grid.size else 0
+        holes = inside - grid.size
+        print(f'{topic:28} {published:>10} {counts[topic]:>10} '
+              f'{published - counts[topic]:>6} {holes:>6} {published - inside:>12}')
+    estimator, model = reports.get('estimator', {}), reports.get('model', {})
+    print(f'{"/estimator/cycles":28} {estimator.get("cycles.completed", "?"):>10} '
+          f'{counts["/estimator/cycles"]:>10}')
+    print(f'{"/estimator/mean_thrust":28} {estimator.get("cycles.steady", "?"):>10} '
+          f'{counts["/estimator/mean_thrust"]:>10}')
+    print(f'{"/model/prediction":28} {model.get("cycles_predicted", "?"):>10} '
+          f'{counts["/model/prediction"]:>10}')
+    print(f'\nestimator: cycles incomplete {estimator.get("cycles.incomplete", "?")}, '
+          f'encoder gaps {estimator.get("encoder.gaps", "?")}, lost in transport '
+          f'{estimator.get("lost_in_transport.pendulum/joint_states", "?")} encoder samples; '
+          f'model rejected {model.get("cycles_rejected", "?")} cycles')
+    # Growth over the second half: the first minutes fill the DDS histories (depth 5000)
+    # and the estimator's buffers, a one-off; a leak goes on growing.
+    print(f'\n{"process":28} {"RSS first":>10} {"RSS last":>10} {"growth, 2nd half":>17} '
+          f'{"CPU":>7}')
+    for name, samples in sorted(history.items()):
+        if len(samples) < 3:
+            continue
+        (t0, rss0, cpu0), (t1, rss1, cpu1) = samples[0], samples[-1]
+        tm, rssm, _ = samples[len(samples) // 2]
+        print(f'{name:28} {rss0 / 2**20:>8.1f}MB {rss1 / 2**20:>8.1f}MB '
+              f'{(rss1 - rssm) / 2**20 / ((t1 - tm) / 60):>+11.2f}MB/min '
+              f'{100 * (cpu1 - cpu0) / (t1 - t0):>6.1f}%')
+    print(f'\nload average at the end {os.getloadavg()[0]:.1f}; bag and log in {out}')
+    print(f'reproduce: python bench/bench_soak.py --minutes {args.minutes:g} '
+          f'--model {args.model}')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
