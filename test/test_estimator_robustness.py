@@ -171,3 +171,57 @@ def test_faults_are_counted_and_the_estimates_recover(log_dir: Path) -> None:
         true = np.interp(grid, data['time'], data['delta_v'])
         error = np.sqrt(np.mean((np.asarray(cycle.delta_v) - true) ** 2))
         assert error < 0.05 * (true.max() - true.min()) / 2
+
+
+def test_a_clock_that_goes_back_restarts_the_estimator(log_dir: Path) -> None:
+    """The sensors' clock jumps 60 s back mid-run (a restarted simulation, a looped
+    recording): the node starts its core afresh on the new clock, says so, and publishes
+    steady cycles and means stamped on it."""
+    data = _recording('A')
+    jump_at, jump = 8.0, 60.0   # s of data; s back
+    with GraphProbe() as probe, ManagedProcess(
+            node_command('estimator', {'setup': 'oscillatory', 'robot_model': 'A'}),
+            log_dir / 'estimator.log') as estimator:
+        encoder = probe.node.create_publisher(JointState, '/pendulum/joint_states', SENSOR_QOS)
+        mocap = probe.node.create_publisher(MarkerFrame, '/mocap/markers', SENSOR_QOS)
+        means = probe.subscribe('/estimator/mean_thrust', MeanThrust)
+        cycles = probe.subscribe('/estimator/cycles', CycleKinematics)
+        diagnostics = probe.subscribe('/diagnostics', DiagnosticArray)
+        probe.spin_until(lambda: encoder.get_subscription_count() > 0
+                         and mocap.get_subscription_count() > 0 and means.matched > 0
+                         and cycles.matched > 0, 30, 'the estimator')
+        origin_ns = time.time_ns()
+        back = lambda t: t - jump if t >= jump_at else t  # noqa: E731
+        k = j = 0
+        start = time.monotonic()
+        while k < len(data['time']):
+            now = time.monotonic() - start
+            while k < len(data['time']) and data['time'][k] <= now:
+                encoder.publish(_joint_state(origin_ns, back(float(data['time'][k])),
+                                             float(data['gamma'][k])))
+                k += 1
+            while j < len(data['frame_time']) and data['frame_time'][j] <= now:
+                t = float(data['frame_time'][j])
+                mocap.publish(_frame(origin_ns, back(t), data['positions'][j],
+                                     data['visible'][j]))
+                j += 1
+            probe.spin_for(0.005)
+        origin = origin_ns * 1e-9
+        new_clock = lambda m: to_seconds(m.header.stamp) - origin < 0  # noqa: E731
+        probe.spin_until(lambda: any(new_clock(c) and c.steady for c in cycles.messages)
+                         and any(m.last_cycle_index >= 0 and new_clock(m)
+                                 for m in means.messages), 30, 'steady means on the new clock')
+        seen = _statuses(diagnostics.messages)
+        probe.spin_until(lambda: _statuses(diagnostics.messages) > seen, 20,
+                         "the estimator's next diagnostics")
+        assert estimator.poll() is None, 'the estimator must keep running'
+    assert _last_values(diagnostics.messages)['estimator_restarts'] == '1'
+    assert 'went back: the estimator starts afresh' in estimator.output()
+    # On the new clock the mean is right again.
+    last = means.messages[-1]
+    clean = [c for c in cycles.messages if c.steady and new_clock(c)
+             and c.cycle_index <= last.last_cycle_index][-last.cycle_count:]
+    first = to_seconds(clean[0].header.stamp) - origin + jump
+    end = to_seconds(clean[-1].header.stamp) - origin + jump + clean[-1].period
+    window = (data['time'] >= first) & (data['time'] < end)
+    assert last.thrust == pytest.approx(np.mean(data['thrust'][window]), rel=0.01)

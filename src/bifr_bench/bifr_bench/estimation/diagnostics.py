@@ -33,6 +33,10 @@ class CycleDropReason(enum.StrEnum):
     IRREGULAR_PERIOD = 'irregular_period'  # a period off the recent ones or the range
 
 
+# Out-of-order samples in a row after which a stream's clock counts as gone back (a
+# restarted simulation, a looped recording), not as a few disordered samples.
+CLOCK_JUMP_SAMPLES = 20
+
 SENSOR_STREAMS = ('encoder', 'load_cell', 'markers', 'stroboscope')
 DERIVED_STREAMS = ('flapping_angle', 'marker_pendulum_angle')
 STREAMS = SENSOR_STREAMS + DERIVED_STREAMS
@@ -78,6 +82,11 @@ class StreamStatus:
     stale: bool
     required: bool
     backward_run: int
+
+    @property
+    def clock_went_back(self) -> bool:
+        """The stream's stamps restarted in the past (``CLOCK_JUMP_SAMPLES`` in a row)."""
+        return self.backward_run >= CLOCK_JUMP_SAMPLES
 
     @property
     def dropped_total(self) -> int:

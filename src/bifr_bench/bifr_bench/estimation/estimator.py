@@ -44,8 +44,6 @@ _STANDARD_IDS = np.array(MARKER_IDS)
 _PERIOD_MEMORY = 5
 # Samples kept before the oldest needed time, s: neighbours for interpolation.
 _TRIM_MARGIN = 0.1
-# Out-of-order samples in a row that mean a clock reset rather than a disordered sample.
-_CLOCK_JUMP_SAMPLES = 20
 # Largest correction of the phase origin by the cycle's Fourier fit, cycles.
 _ORIGIN_SEARCH = 0.05
 
@@ -294,7 +292,7 @@ class Estimator:
                                   age=age, stale=age > timeout, required=required,
                                   backward_run=counters.backward_run)
             streams[name] = status
-            if counters.backward_run >= _CLOCK_JUMP_SAMPLES:
+            if status.clock_went_back:
                 warnings.append(f'{name}: {counters.backward_run} stamps in a row older than '
                                 f'{counters.last_stamp:.3f} s: its clock went back; restart '
                                 'the estimator')

@@ -78,7 +78,10 @@ class EstimatorNode(Node):
             settings = estimator_settings(config, s['setup'], **method)
         except SettingsError as error:
             raise StartupError(str(error)) from error
+        self.estimator_settings = settings
         self.io = EstimatorIO(Estimator(settings), s['joint_name'])
+        # Times the core was recreated because a required stream's clock went back.
+        self.restarts = 0
         self.publishers_ = {topic: self.create_publisher(cls, topic, SENSOR_QOS)
                             for topic, cls in OUTPUT_TOPICS.items()}
         # Samples DDS reports lost on the way (a stalled estimator whose publishers' history
@@ -123,12 +126,24 @@ class EstimatorNode(Node):
         for mean in output.mean_thrust:
             self.publishers_['estimator/mean_thrust'].publish(self.io.mean_thrust_message(mean))
         self.snapshot = output.diagnostics
+        jumped = [name for name, stream in self.snapshot.streams.items()
+                  if stream.required and stream.clock_went_back]
+        if jumped:
+            # A restarted bench or a looped recording: the samples before and after share
+            # nothing, and the core never follows a clock back. Start afresh on the new one
+            # (the samples it took as out of order are lost, and counted here).
+            self.restarts += 1
+            self.get_logger().warning(
+                f'the clock of {", ".join(jumped)} went back: the estimator starts afresh '
+                f'(restart {self.restarts})')
+            self.io = EstimatorIO(Estimator(self.estimator_settings), self.io.joint_name)
 
     def _status(self, period: float) -> Status:
         if self.snapshot is None:
             return Status(WARN, 'no sensor sample yet', {'received_messages': self.received})
         values: dict[str, object] = {
             'received_messages': self.received,
+            'estimator_restarts': self.restarts,
             **{f'lost_in_transport.{topic}': self.lost[topic] for topic in INPUT_TOPICS},
             **self.snapshot.key_values()}
         if self.snapshot.warnings:
