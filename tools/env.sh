@@ -18,6 +18,11 @@ fi
 if [ -f "$bifr_root/install/setup.bash" ]; then
   source "$bifr_root/install/setup.bash"
 fi
+# `bifr` on PATH (tools/bin holds only it), as a ros2 verb is after sourcing a setup file.
+case ":$PATH:" in
+  *":$bifr_root/tools/bin:"*) ;;
+  *) export PATH="$bifr_root/tools/bin:$PATH" ;;
+esac
 [ -n "$bifr_nounset" ] && set -u
 export ROS_LOG_DIR="${ROS_LOG_DIR:-$bifr_root/build/ros-log}"
 unset bifr_nounset

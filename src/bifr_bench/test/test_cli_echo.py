@@ -45,11 +45,12 @@ def test_echo_once_csv_and_fields_on_live_topics(log_dir: Path) -> None:
         field = bifr('echo', WRENCH[0], '--once', '--field', 'wrench.force.z')
         assert field.stdout == '-2.25\n---\n', field.stderr
 
+        # an array field prints as Python prints it, as ros2topic's echo.py does
+        # (`print(submsg, end='\n---\n')` for a value that is no message)
         markers = bifr('echo', FRAME[0], '--once', '--field', 'markers')
         assert markers.returncode == 0, markers.stderr
-        listed = yaml.safe_load(markers.stdout.rsplit('---', 1)[0])
-        assert [m['id'] for m in listed] == [1, 2]
-        assert listed[0]['position']['x'] == 0.5 and listed[1]['visible'] is False
+        assert markers.stdout.startswith('[bifr_msgs.msg.Marker(id=1, '), markers.stdout
+        assert markers.stdout.endswith('visible=False)]\n---\n'), markers.stdout
 
         wrong = bifr('echo', WRENCH[0], '--once', '--field', 'wrench.forces.x')
         assert wrong.returncode == 1 and wrong.stdout == ''
@@ -60,13 +61,36 @@ def test_echo_once_csv_and_fields_on_live_topics(log_dir: Path) -> None:
 
 
 def test_unknown_topic_and_type_are_clear_errors() -> None:
-    missing = bifr('echo', '/no_such_topic', '--timeout', '1')
+    missing = bifr('echo', '/no_such_topic', '--spin-time', '1')
     assert missing.returncode == 1
-    assert 'no publisher of /no_such_topic appeared within 1 s' in missing.stderr
+    assert 'could not determine the type of /no_such_topic: no publisher of /no_such_topic ' \
+        'appeared within 1 s' in missing.stderr
     bad_type = bifr('echo', '/x', 'geometry_msgs/msg/NoSuchType')
     assert bad_type.returncode == 1 and 'is not installed' in bad_type.stderr
 
 
+
+
+def test_pub_once_reaches_a_running_subscriber_and_echo_timeout_ends_it(
+        log_dir: Path) -> None:
+    """`topic pub -1` waits for one subscription (ros2's -w default with -1/-t), so each of
+    three messages reaches a subscriber that is already running; `echo --timeout` then ends
+    the echo with exit 0, as in ros2."""
+    probe = executable('bifr_bench', 'msg_probe')
+    topic, kind = '/twin/once', 'std_msgs/msg/String'
+    with ManagedProcess([probe, 'receive', kind, topic, '--count', '3'],
+                        log_dir / 'probe.log') as receiver:
+        receiver.wait_for_output('subscribed to', timeout=30)
+        for n in range(3):
+            sent = bifr('topic', 'pub', '-1', topic, kind, f'{{data: m{n}}}')
+            assert sent.returncode == 0 and f'published 1 on {topic}' in sent.stdout, sent
+        assert receiver.wait(timeout=30) == 0
+        assert [line for line in receiver.output().splitlines() if line.startswith('{')] == \
+            [f'{{"data": "m{n}"}}' for n in range(3)]
+    start = time.monotonic()
+    quiet = bifr('echo', topic, kind, '--timeout', '2')
+    assert quiet.returncode == 0 and quiet.stdout == '', quiet
+    assert 1.9 < time.monotonic() - start < 30
 
 
 def _until(command: tuple[str, ...], expected: str, timeout: float = 30) -> str:
@@ -87,6 +111,15 @@ def test_topic_list_info_and_hz(log_dir: Path) -> None:
         assert f'{WRENCH[0]} [{WRENCH[1]}]' in listing.splitlines()
         info = _until(('topic', 'info', WRENCH[0]), 'Publisher count: 1')
         assert info.splitlines()[:2] == [f'Type: {WRENCH[1]}', 'Publisher count: 1']
+        # -v: ros2topic/verb/info.py's blank lines and rclpy's TopicEndpointInfo text
+        verbose = _until(('topic', 'info', '-v', WRENCH[0]), 'Publisher count: 1')
+        assert verbose.startswith(f'Type: {WRENCH[1]}\n\nPublisher count: 1\n\n'
+                                  'Node name: bifr_topic_pub\n'), verbose
+        assert 'Endpoint type: PUBLISHER' in verbose and 'Reliability: RELIABLE' in verbose
+        counted = _until(('topic', 'list', '-c'), '\n')
+        assert int(counted) >= 1
+        listed = _until(('topic', 'list', '-v'), WRENCH[0])
+        assert f' * {WRENCH[0]} [{WRENCH[1]}] 1 publisher' in listed.splitlines()
         with ManagedProcess([BIFR, 'topic', 'hz', WRENCH[0]], log_dir / 'hz.log') as hz:
             rates = []
             while len(rates) < 3:

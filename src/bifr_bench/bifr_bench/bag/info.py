@@ -10,6 +10,9 @@ import yaml
 
 from bifr_bench.bag.reader import open_bag
 
+# rosbag2's storage identifiers of the storage files' suffixes.
+STORAGE_OF_SUFFIX = {'.mcap': 'mcap', '.db3': 'sqlite3'}
+
 
 @dataclass(frozen=True)
 class TopicSummary:
@@ -49,14 +52,22 @@ def summarize(path: Path | str) -> BagSummary:
     """
     path = Path(path)
     with open_bag(path) as reader:
-        info = yaml.safe_load((path / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+        if path.is_file():
+            # A storage file, as `ros2 bag info x.mcap` accepts: its own summary, no
+            # metadata.yaml (rosbags reads .mcap and .db3 files alone).
+            info = {'relative_file_paths': [path.name],
+                    'storage_identifier': STORAGE_OF_SUFFIX.get(path.suffix, path.suffix)}
+            size = path.stat().st_size
+        else:
+            info = yaml.safe_load((path / 'metadata.yaml').read_text())[
+                'rosbag2_bagfile_information']
+            size = sum(p.stat().st_size for p in path.iterdir() if p.is_file())
         topics = tuple(
             TopicSummary(name, topic.msgtype or '', topic.msgcount,
                          topic.connections[0].ext.serialization_format
                          if topic.connections else 'cdr')
             for name, topic in sorted(reader.topics.items()))
         files = tuple(Path(p).name for p in info['relative_file_paths'])
-        size = sum(p.stat().st_size for p in path.iterdir() if p.is_file())
         return BagSummary(
             path=path, files=files, size=size,
             storage=info['storage_identifier'], ros_distro=str(reader.ros_distro or ''),

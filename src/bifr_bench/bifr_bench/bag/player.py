@@ -38,6 +38,7 @@ class PlayOptions:
         wait_for_subscribers: before playing, wait until the played topics have this many
             matching subscriptions in all (``ros2 topic pub -w`` for a whole bag).
         wait_timeout: s to wait for them (an error after that).
+        remap: (bag topic, topic to publish on) pairs (``--remap old:=new``).
     """
 
     rate: float = 1.0
@@ -46,6 +47,7 @@ class PlayOptions:
     clock_hz: float | None = None
     wait_for_subscribers: int = 0
     wait_timeout: float = 30.0
+    remap: tuple[tuple[str, str], ...] = ()
 
 
 class Player:
@@ -71,6 +73,7 @@ class Player:
             connections = list(reader.connections)
         in_bag = {c.topic for c in connections}
         missing = [t for t in options.topics if t not in in_bag]
+        missing += [old for old, _ in options.remap if old not in in_bag and old not in missing]
         if missing:
             raise BagError(f'{self.path} has no topic {", ".join(missing)} '
                            f'(it has: {", ".join(sorted(in_bag))})')
@@ -87,7 +90,8 @@ class Player:
             ext = connection.ext
             offered = ext.offered_qos_profiles if isinstance(ext, ConnectionExtRosbag2) else []
             self.publishers[connection.topic] = node.create_publisher(
-                message_class, connection.topic, playback_qos(offered))
+                message_class, dict(options.remap).get(connection.topic, connection.topic),
+                playback_qos(offered))
         self.clock: Publisher | None = None
         if options.clock_hz is not None:
             if options.clock_hz <= 0:

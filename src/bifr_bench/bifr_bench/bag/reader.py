@@ -45,6 +45,8 @@ def open_bag(path: Path | str) -> Iterator[Reader]:
     if path.is_dir() and not (path / 'metadata.yaml').exists():
         raise BagError(f'{path} has no metadata.yaml: the recording did not finish; '
                        f'`bifr bag recover {path}` rebuilds a complete bag from it')
+    if path.is_file() and path.suffix not in ('.mcap', '.db3'):
+        raise BagError(f'{path} is no bag: give a bag directory or its .mcap or .db3 file')
     try:
         reader = Reader(path)
         reader.open()

@@ -13,13 +13,13 @@ from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
 from bifr_bench.bag.errors import BagError
-from bifr_bench.bag.info import format_summary, summarize
+from bifr_bench.bag.info import STORAGE_OF_SUFFIX, format_summary, summarize
 from bifr_bench.bag.player import Player, PlayOptions
 from bifr_bench.bag.recorder import Recorder, TopicSelection
 from bifr_bench.bag.recover import recover
 from bifr_bench.bag.typestore import bench_typestore
 from bifr_bench.bag.writer import STORAGES, BagWriter
-from bifr_bench.cli.errors import CliError
+from bifr_bench.cli.errors import CliError, finite_float
 from bifr_bench.cli.graph import absolute_topic
 from bifr_bench.stopping import StopRequest
 
@@ -34,17 +34,20 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     record = verbs.add_parser('record', help='record topics into a new bag',
                               description='Record topics into a new bag (rosbag2 format 9).')
     record.add_argument('topics', nargs='*', metavar='TOPIC', help='topics to record')
-    record.add_argument('-a', '--all', action='store_true',
-                        help='record every topic, also those that appear later')
+    record.add_argument('--topics', nargs='+', default=[], dest='topic_list', metavar='TOPIC',
+                        help='topics to record (as Jazzy\'s ros2 bag record --topics)')
+    record.add_argument('-a', '--all', '--all-topics', action='store_true', dest='all',
+                        help='record every topic, also those that appear later (services '
+                             'are not recorded)')
     record.add_argument('--include-hidden-topics', action='store_true',
                         help='with -a, also record hidden topics (/_name)')
     record.add_argument('-o', '--output', type=Path,
                         help='bag directory to create (default: rosbag2_YYYY_MM_DD-HH_MM_SS)')
     record.add_argument('-s', '--storage', choices=sorted(STORAGES), default='mcap',
                         help='storage format (default: mcap)')
-    record.add_argument('--polling-interval', type=float, default=100.0, metavar='MS',
+    record.add_argument('-p', '--polling-interval', type=finite_float, default=100.0, metavar='MS',
                         help='ms between two looks at the graph for new topics (default: 100)')
-    record.add_argument('--flush-interval', type=float, default=1.0, metavar='S',
+    record.add_argument('--flush-interval', type=finite_float, default=1.0, metavar='S',
                         help='s between two flushes to disk: at most what a kill -9 loses '
                              '(default: 1)')
     record.set_defaults(run=run_record)
@@ -53,23 +56,32 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                             description='Publish the messages of a bag with their recorded '
                                         'timing and QoS.')
     play.add_argument('bag', type=Path, help='bag directory')
-    play.add_argument('-r', '--rate', type=float, default=1.0,
+    play.add_argument('-s', '--storage', choices=sorted(STORAGES),
+                      help="the bag's storage (default: found from its files)")
+    play.add_argument('-m', '--remap', '--remappings', nargs='+', default=[],
+                      metavar='OLD:=NEW', help='publish topic OLD of the bag on NEW')
+    play.add_argument('-r', '--rate', type=finite_float, default=1.0,
                       help='rate factor: 2 plays twice as fast (default: 1)')
     play.add_argument('-l', '--loop', action='store_true', help='play over and over')
     play.add_argument('--topics', nargs='+', default=[], metavar='TOPIC',
                       help='play only these topics')
-    play.add_argument('--clock', type=float, nargs='?', const=DEFAULT_CLOCK_HZ, metavar='HZ',
+    play.add_argument('--clock', type=finite_float, nargs='?', const=DEFAULT_CLOCK_HZ, metavar='HZ',
                       help='publish the bag time on /clock at HZ '
                            f'(default without HZ: {DEFAULT_CLOCK_HZ:g})')
     play.add_argument('--wait-for-subscribers', type=int, default=0, metavar='N',
                       help='start once the played topics have N matching subscriptions in '
                            'all')
-    play.add_argument('--wait-timeout', type=float, default=30.0, metavar='S',
+    play.add_argument('--wait-timeout', type=finite_float, default=30.0, metavar='S',
                       help='s to wait for those subscribers (default: 30)')
     play.set_defaults(run=run_play)
 
     info = verbs.add_parser('info', help='summarize a bag', description='Summarize a bag.')
-    info.add_argument('bag', type=Path, help='bag directory')
+    info.add_argument('bag', type=Path, help='bag directory, or one of its storage files')
+    info.add_argument('-s', '--storage', choices=sorted(STORAGES),
+                      help="the bag's storage (default: found from its files)")
+    info.add_argument('-v', '--verbose', action='store_true',
+                      help="also the services' request/response counts (bifr bags hold no "
+                           'services: the same output)')
     info.set_defaults(run=run_info)
 
     rescue = verbs.add_parser(
@@ -91,13 +103,14 @@ def default_bag_name() -> Path:
 
 def run_record(args: argparse.Namespace) -> int:
     """Record until SIGINT or SIGTERM; the bag is complete and valid either way."""
-    if not args.all and not args.topics:
+    topics = [*args.topics, *args.topic_list]
+    if not args.all and not topics:
         raise CliError('name the topics to record, or give -a to record all')
-    if args.all and args.topics:
+    if args.all and topics:
         raise CliError('give either topics or -a, not both')
     if args.flush_interval <= 0 or args.polling_interval <= 0:
         raise CliError('--flush-interval and --polling-interval must be positive')
-    selection = TopicSelection(topics=tuple(absolute_topic(t) for t in args.topics),
+    selection = TopicSelection(topics=tuple(absolute_topic(t) for t in topics),
                                all_topics=args.all, include_hidden=args.include_hidden_topics)
     path: Path = args.output or default_bag_name()
     with StopRequest(interruptible=False) as stop:
@@ -149,9 +162,30 @@ def _drain(executor: SingleThreadedExecutor, writer: BagWriter, limit: float = 5
         quiet = quiet + 1 if writer.message_count == before else 0
 
 
+def _remappings(rules: list[str]) -> tuple[tuple[str, str], ...]:
+    pairs = []
+    for rule in rules:
+        old, sep, new = rule.partition(':=')
+        if not sep or not old or not new:
+            raise CliError(f"--remap {rule}: give OLD:=NEW, e.g. /load_cell/wrench:=/lc/wrench")
+        pairs.append((absolute_topic(old), absolute_topic(new)))
+    return tuple(pairs)
+
+
+def _check_storage(bag: Path, storage: str | None) -> None:
+    """``-s``: the storage the user expects must be the bag's (bifr finds it by itself)."""
+    if storage is None:
+        return
+    suffix = {name: ext for ext, name in STORAGE_OF_SUFFIX.items()}[storage]
+    files = [bag] if bag.is_file() else list(bag.glob('*' + suffix)) if bag.is_dir() else []
+    if bag.exists() and not any(f.suffix == suffix for f in files):
+        raise CliError(f'{bag} is no {storage} bag (no *{suffix} file)')
+
+
 def run_play(args: argparse.Namespace) -> int:
     """Play a bag to its end (or until SIGINT/SIGTERM, or forever with --loop)."""
-    options = PlayOptions(rate=args.rate, loop=args.loop,
+    _check_storage(args.bag, args.storage)
+    options = PlayOptions(remap=_remappings(args.remap),rate=args.rate, loop=args.loop,
                           topics=tuple(absolute_topic(t) for t in args.topics),
                           clock_hz=args.clock, wait_for_subscribers=args.wait_for_subscribers,
                           wait_timeout=args.wait_timeout)
@@ -174,6 +208,7 @@ def run_play(args: argparse.Namespace) -> int:
 
 def run_info(args: argparse.Namespace) -> int:
     """Print a bag's summary."""
+    _check_storage(args.bag, args.storage)
     try:
         print(format_summary(summarize(args.bag)))
     except BagError as error:

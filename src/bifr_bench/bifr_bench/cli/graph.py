@@ -51,6 +51,10 @@ def command_node(name: str, args: list[str] | None = None) -> Iterator[CommandNo
             rclpy.try_shutdown()
 
 
+class NoPublisher(CliError):
+    """No publisher of a topic appeared within the time given."""
+
+
 @dataclass(frozen=True)
 class TopicOnGraph:
     """A topic that has publishers: its type and the QoS profiles they offer."""
@@ -77,7 +81,8 @@ def wait_for_publishers(command: CommandNode, topic: str, timeout: float,
         the topic, or None when the command was stopped before a publisher appeared.
 
     Raises:
-        CliError: no publisher within ``timeout``, or the topic has several types.
+        NoPublisher: no publisher within ``timeout``.
+        CliError: the topic has several types.
     """
     node = command.node
     deadline = time.monotonic() + timeout
@@ -95,7 +100,7 @@ def wait_for_publishers(command: CommandNode, topic: str, timeout: float,
             return TopicOnGraph(topic, chosen, offered)
         if timeout and time.monotonic() > deadline:
             known = sorted(name for name, _ in node.get_topic_names_and_types())
-            raise CliError(f'no publisher of {topic} appeared within {timeout:g} s '
+            raise NoPublisher(f'no publisher of {topic} appeared within {timeout:g} s '
                            f'(topics on the graph: {", ".join(known) or "none"})')
         command.executor.spin_once(timeout_sec=0.05)
     return None

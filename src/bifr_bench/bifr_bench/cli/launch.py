@@ -8,7 +8,7 @@ import shlex
 import time
 from pathlib import Path
 
-from bifr_bench.cli.errors import CliError
+from bifr_bench.cli.errors import CliError, finite_float
 from bifr_bench.stopping import StopRequest
 from bifr_bench.launching.description import LaunchPlan
 from bifr_bench.launching.errors import LaunchError
@@ -25,9 +25,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help='show the arguments the file declares and exit')
     parser.add_argument('-p', '--print', action='store_true', dest='print_plan',
                         help='print the command line of every process and exit')
-    parser.add_argument('--sigterm-timeout', type=float, default=5.0, metavar='S',
+    parser.add_argument('--sigterm-timeout', type=finite_float, default=5.0, metavar='S',
                         help='s after SIGINT before a process gets SIGTERM (default: 5)')
-    parser.add_argument('--sigkill-timeout', type=float, default=5.0, metavar='S',
+    parser.add_argument('--sigkill-timeout', type=finite_float, default=5.0, metavar='S',
                         help='s after SIGTERM before a process gets SIGKILL (default: 5)')
     parser.set_defaults(run=run)
 
@@ -64,7 +64,7 @@ def run(args: argparse.Namespace) -> int:
     """Run the launch file until its processes end or SIGINT/SIGTERM."""
     try:
         path, arguments = _split_words(args.words)
-        plan = load(path, arguments)
+        plan = load(path, arguments, listing=args.show_args)
     except LaunchError as error:
         raise CliError(str(error)) from error
     if args.show_args:

@@ -16,12 +16,12 @@ import argparse
 import sys
 
 from bifr_bench.cli import bag, echo, experiments, fit, launch, report, sweep, topic
-from bifr_bench.cli.errors import CliError
+from bifr_bench.cli.errors import CliError, OneLineParser
 
 
 def build_parser() -> argparse.ArgumentParser:
     """The parser of every verb."""
-    parser = argparse.ArgumentParser(prog='bifr', description=__doc__,
+    parser = OneLineParser(prog='bifr', description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     commands = parser.add_subparsers(dest='command', metavar='COMMAND', required=True)
     launch.add_arguments(commands.add_parser(

@@ -14,7 +14,7 @@ from rclpy.topic_or_service_is_hidden import topic_or_service_is_hidden
 
 from bifr_bench.bag.qos import bench_qos, subscription_qos
 from bifr_bench.cli import echo
-from bifr_bench.cli.errors import CliError
+from bifr_bench.cli.errors import CliError, finite_float
 from bifr_bench.cli.graph import CommandNode, absolute_topic, command_node, wait_for_publishers
 from bifr_bench.ros.messages import MessageTypeError, dict_to_message, get_message_class
 
@@ -27,9 +27,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                                description='List the topics on the graph.')
     listing.add_argument('-t', '--show-types', action='store_true',
                          help='show each topic type')
+    listing.add_argument('-c', '--count-topics', action='store_true',
+                         help='print only the number of topics discovered')
+    listing.add_argument('-v', '--verbose', action='store_true',
+                         help='published and subscribed topics with their endpoint counts')
     listing.add_argument('--include-hidden-topics', action='store_true',
                          help='also list hidden topics (/_name)')
-    listing.add_argument('--spin-time', type=float, default=1.5, metavar='S',
+    listing.add_argument('--spin-time', type=finite_float, default=1.5, metavar='S',
                          help='s to spend discovering the graph (default: 1.5)')
     listing.set_defaults(run=run_list)
 
@@ -37,8 +41,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                             description="Print a topic's type and its publisher and "
                                         'subscription counts.')
     info.add_argument('topic')
-    info.add_argument('--spin-time', type=float, default=1.5, metavar='S',
-                      help='s to spend discovering the graph (default: 1.5)')
+    info.add_argument('-v', '--verbose', action='store_true',
+                      help='print each endpoint: node, type hash, GID, QoS')
+    info.add_argument('--spin-time', type=finite_float, default=10.0, metavar='S',
+                      help='s to wait at most for the topic to appear (default: 10)')
     info.set_defaults(run=run_info)
 
     hz = verbs.add_parser('hz', help="a topic's publishing rate",
@@ -46,7 +52,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     hz.add_argument('topic')
     hz.add_argument('-w', '--window', type=int, default=10000, metavar='N',
                     help='rate over the last N messages (default: 10000)')
-    hz.add_argument('--timeout', type=float, default=10.0, metavar='S',
+    hz.add_argument('--wall-time', action='store_true',
+                    help='rate by the wall clock: what bifr always does (it never reads '
+                         '/clock), accepted as ros2 topic hz accepts it')
+    hz.add_argument('--timeout', type=finite_float, default=10.0, metavar='S',
                     help='s to wait for a publisher of the topic; 0: forever (default: 10)')
     hz.set_defaults(run=run_hz)
 
@@ -57,21 +66,28 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     pub.add_argument('type', help='message type, e.g. std_msgs/msg/String')
     pub.add_argument('values', nargs='?', default='{}',
                      help="field values in YAML, e.g. \"{data: hello}\" (default: {})")
-    pub.add_argument('-r', '--rate', type=float, default=1.0, metavar='HZ',
+    pub.add_argument('-r', '--rate', type=finite_float, default=1.0, metavar='HZ',
                      help='publishing rate, timer-paced; a late timer call catches up, so '
                           'the mean rate is exact (default: 1)')
-    pub.add_argument('-t', '--times', type=int, default=0, metavar='N',
-                     help='publish N messages, then exit (default: until Ctrl-C)')
-    pub.add_argument('-1', '--once', action='store_true', help='publish one message and exit')
-    pub.add_argument('-w', '--wait-matching-subscriptions', type=int, default=0, metavar='N',
-                     help='start publishing once N subscriptions matched (default: 0)')
-    pub.add_argument('--timeout', type=float, default=30.0, metavar='S',
+    # -1 and -t exclude each other, as in ros2topic/verb/pub.py (Jazzy).
+    count = pub.add_mutually_exclusive_group()
+    count.add_argument('-1', '--once', action='store_true', help='publish one message and exit')
+    count.add_argument('-t', '--times', type=int, default=0, metavar='N',
+                       help='publish N messages, then exit (default: until Ctrl-C)')
+    pub.add_argument('-w', '--wait-matching-subscriptions', type=int, default=None, metavar='N',
+                     help='start publishing once N subscriptions matched (default: 1 with '
+                          '-1/-t, else 0, as ros2 topic pub)')
+    pub.add_argument('--timeout', type=finite_float, default=30.0, metavar='S',
                      help='s to wait for those subscriptions (default: 30)')
     pub.set_defaults(run=run_pub)
 
     echo_parser = verbs.add_parser('echo', help='print the messages of a topic (= bifr echo)',
                                    description='Print the messages of a topic.')
     echo.add_arguments(echo_parser)
+
+
+# s the endpoint counts of a found topic must hold before `topic info` trusts them.
+SETTLE = 0.5
 
 
 def _discover(command: CommandNode, seconds: float) -> None:
@@ -81,32 +97,70 @@ def _discover(command: CommandNode, seconds: float) -> None:
 
 
 def run_list(args: argparse.Namespace) -> int:
-    """Print the topics (and types) the graph has after a discovery time."""
+    """Print the topics (and types) the graph has after a discovery time.
+
+    The layouts of ros2topic/verb/list.py (Jazzy): names (``-t``: ``name [types]``), the
+    count alone (``-c``), or (``-v``) ``Published topics:`` and ``Subscribed topics:`` with
+    `` * name [types] N publisher(s)`` lines.
+    """
     with command_node('bifr_topic_list') as command:
         _discover(command, args.spin_time)
         if not command.running():
             return 0
-        for name, types in sorted(command.node.get_topic_names_and_types()):
-            if topic_or_service_is_hidden(name) and not args.include_hidden_topics:
-                continue
-            print(f'{name} [{", ".join(types)}]' if args.show_types else name)
+        node = command.node
+        topics = [(name, types) for name, types in sorted(node.get_topic_names_and_types())
+                  if args.include_hidden_topics or not topic_or_service_is_hidden(name)]
+        if args.count_topics:
+            print(len(topics))
+        elif args.verbose:
+            for kind, count in (('Published', node.count_publishers),
+                                ('Subscribed', node.count_subscribers)):
+                print(f'\n{kind} topics:')
+                noun = 'publisher' if kind == 'Published' else 'subscriber'
+                for name, types in topics:
+                    if n := count(name):
+                        print(f' * {name} [{", ".join(types)}] {n} {noun}{"s" if n > 1 else ""}')
+        else:
+            for name, types in topics:
+                print(f'{name} [{", ".join(types)}]' if args.show_types else name)
     return 0
 
 
 def run_info(args: argparse.Namespace) -> int:
-    """Print a topic's type, publisher count and subscription count."""
+    """Print a topic's type, publisher count and subscription count (``-v``: each endpoint).
+
+    Without a daemon, discovery is what this command waits for: it spins until the topic is
+    on the graph and its endpoint counts have held for ``SETTLE`` s, at most ``--spin-time``
+    s, instead of looking once after a fixed time (a loaded machine discovers late).
+    """
     topic = absolute_topic(args.topic)
     with command_node('bifr_topic_info') as command:
-        _discover(command, args.spin_time)
+        node = command.node
+        deadline = time.monotonic() + args.spin_time
+        seen: tuple[int, int] | None = None
+        settled_at = 0.0
+        while command.running() and (now := time.monotonic()) < deadline:
+            if dict(node.get_topic_names_and_types()).get(topic):
+                counts = (node.count_publishers(topic), node.count_subscribers(topic))
+                if counts != seen:
+                    seen, settled_at = counts, now
+                elif now - settled_at >= SETTLE:
+                    break
+            command.executor.spin_once(timeout_sec=0.05)
         if not command.running():
             return 0
-        node = command.node
         types = dict(node.get_topic_names_and_types()).get(topic)
         if not types:
-            raise CliError(f'unknown topic {topic}')
-        print(f'Type: {", ".join(types)}')
-        print(f'Publisher count: {node.count_publishers(topic)}')
-        print(f'Subscription count: {node.count_subscribers(topic)}')
+            raise CliError(f'unknown topic {topic} (not seen within {args.spin_time:g} s)')
+        # ros2topic/verb/info.py (Jazzy): with -v every line ends in a blank line, and each
+        # endpoint prints as rclpy's TopicEndpointInfo prints itself.
+        end = '\n\n' if args.verbose else '\n'
+        print(f'Type: {types[0] if len(types) == 1 else types}', end=end)
+        for kind, endpoints in (('Publisher', node.get_publishers_info_by_topic(topic)),
+                                ('Subscription', node.get_subscriptions_info_by_topic(topic))):
+            print(f'{kind} count: {len(endpoints)}', end=end)
+            for endpoint in endpoints if args.verbose else ():
+                print(endpoint, end=end)
     return 0
 
 
@@ -165,11 +219,23 @@ def run_hz(args: argparse.Namespace) -> int:
     return 0
 
 
+def wait_count(times: int, wait: int | None) -> int:
+    """How many subscriptions ``topic pub`` waits for before the first message.
+
+    As ros2topic/verb/pub.py (ros2cli 0.32, Jazzy): ``-w`` when given, else 1 when a count is
+    given (``-1``/``-t N``: a bounded run that would otherwise publish into the void), else 0.
+    """
+    return wait if wait is not None else int(times != 0)
+
+
 def run_pub(args: argparse.Namespace) -> int:
     """Publish until the count is reached (then wait for the acknowledgements) or Ctrl-C."""
     if args.rate <= 0:
         raise CliError('--rate must be positive')
+    if args.times < 0 or (args.wait_matching_subscriptions or 0) < 0:
+        raise CliError('--times and --wait-matching-subscriptions must not be negative')
     times = 1 if args.once else args.times
+    wanted = wait_count(times, args.wait_matching_subscriptions)
     topic = absolute_topic(args.topic)
     try:
         message_class = get_message_class(args.type)
@@ -183,11 +249,11 @@ def run_pub(args: argparse.Namespace) -> int:
         publisher = command.node.create_publisher(message_class, topic, bench_qos())
         sent = {'count': 0}
         deadline = time.monotonic() + args.timeout
-        while publisher.get_subscription_count() < args.wait_matching_subscriptions:
+        while publisher.get_subscription_count() < wanted:
             if not command.running():
                 return 0
             if time.monotonic() > deadline:
-                raise CliError(f'{args.wait_matching_subscriptions} subscription(s) of '
+                raise CliError(f'{wanted} subscription(s) of '
                                f'{topic} did not match within {args.timeout:g} s')
             command.executor.spin_once(timeout_sec=0.02)
         start = time.monotonic()

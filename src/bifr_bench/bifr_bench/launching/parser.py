@@ -19,7 +19,6 @@ Every other tag or attribute is an error naming it — bifr never ignores part o
 
 from __future__ import annotations
 
-import shlex
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -27,7 +26,8 @@ from pathlib import Path
 from bifr_bench.launching.description import OUTPUTS, ArgumentSpec, LaunchPlan, ProcessSpec
 from bifr_bench.launching.errors import LaunchError
 from bifr_bench.launching.executables import find_executable
-from bifr_bench.launching.substitutions import Scope, SubstitutionError, evaluate
+from bifr_bench.launching.substitutions import (Scope, SubstitutionError, evaluate,
+                                                split_command)
 from bifr_bench.launching.xml_tree import Element, parse_file
 
 _CONDITIONS = frozenset({'if', 'unless'})
@@ -64,21 +64,28 @@ class _Context:
     namespace: str
     path: Path
     depth: int = 0
+    listing: bool = False  # only the declared arguments are wanted (--show-args)
 
     def scope(self) -> Scope:
         return Scope(self.variables, self.path)
 
     def child(self, path: Path | None = None) -> _Context:
         return _Context(dict(self.variables), self.namespace, path or self.path,
-                        self.depth + (path is not None))
+                        self.depth + (path is not None), self.listing)
 
 
-def load(path: Path | str, arguments: Mapping[str, str] | None = None) -> LaunchPlan:
+def load(path: Path | str, arguments: Mapping[str, str] | None = None,
+         listing: bool = False) -> LaunchPlan:
     """Evaluate a launch file into the processes it starts.
 
     Args:
         path: the XML launch file.
         arguments: ``name:=value`` arguments of the command line.
+        listing: only collect the declared arguments (``--show-args``): a required argument
+            that is not given is no error, no process is evaluated, and a condition that
+            cannot be evaluated without it counts as true, so that every ``<arg>`` of the
+            file and of the files it includes is listed — once per name, as ros2 launch's
+            ``LaunchDescription.get_launch_arguments`` lists them.
 
     Raises:
         LaunchError: anything bifr cannot run, with file and line.
@@ -86,7 +93,7 @@ def load(path: Path | str, arguments: Mapping[str, str] | None = None) -> Launch
     path = Path(path).resolve()
     arguments = dict(arguments or {})
     plan = LaunchPlan()
-    context = _Context(dict(arguments), '', path)
+    context = _Context(dict(arguments), '', path, listing=listing)
     _load_file(path, context, plan)
     declared = {argument.name for argument in plan.arguments}
     undeclared = sorted(set(arguments) - declared)
@@ -173,7 +180,21 @@ def _actions(elements: list[Element], context: _Context, plan: LaunchPlan) -> No
         _check_attributes(element)
         if element.tag != 'group':
             _check_children(element)
-        if not _enabled(element, context):
+        if context.listing and element.tag in ('node', 'executable'):
+            continue
+        try:
+            enabled = _enabled(element, context)
+        except LaunchError:
+            if not context.listing:
+                raise
+            enabled = True
+        if not enabled:
+            continue
+        if context.listing and element.tag == 'let':
+            try:
+                _let(element, context, plan)
+            except LaunchError:
+                pass  # its value needs an argument not given: nothing to list depends on it
             continue
         handler = _HANDLERS[element.tag]
         handler(element, context, plan)
@@ -181,17 +202,25 @@ def _actions(elements: list[Element], context: _Context, plan: LaunchPlan) -> No
 
 def _arg(element: Element, context: _Context, plan: LaunchPlan) -> None:
     name = _required(element, 'name', context)
-    default = _value(element, 'default', context, required=False)
+    try:
+        default = _value(element, 'default', context, required=False)
+    except LaunchError:
+        if not context.listing:
+            raise
+        default = element.attributes['default']  # it needs an argument not given: as written
     choices = tuple(_required(c, 'value', context) for c in element.children)
     if name not in context.variables:
-        if default is None:
+        if default is None and not context.listing:
             raise element.error(f"argument '{name}' has no default and was not given: "
                                 f'add {name}:=VALUE')
-        context.variables[name] = default
-    if choices and context.variables[name] not in choices:
+        if default is not None:
+            context.variables[name] = default
+    if choices and name in context.variables and context.variables[name] not in choices:
         raise element.error(f"argument '{name}' is '{context.variables[name]}'; "
                             f"choose from {', '.join(choices)}")
     description = element.attributes.get('description', '')
+    if any(declared.name == name for declared in plan.arguments):
+        return  # declared again (an included file): listed once, as ros2 launch lists it
     plan.arguments.append(ArgumentSpec(name, default, description, choices,
                                        f'{element.path}:{element.line}'))
 
@@ -210,8 +239,12 @@ def _include(element: Element, context: _Context, plan: LaunchPlan) -> None:
         raise element.error(f'includes nest deeper than {_MAX_INCLUDE_DEPTH} (a cycle?)')
     child = context.child(file.resolve())
     for argument in element.children:
-        child.variables[_required(argument, 'name', context)] = _required(argument, 'value',
-                                                                          context)
+        try:
+            child.variables[_required(argument, 'name', context)] = _required(argument, 'value',
+                                                                              context)
+        except LaunchError:
+            if not context.listing:
+                raise
     _load_file(file.resolve(), child, plan)
 
 
@@ -253,11 +286,15 @@ def _env(element: Element, context: _Context) -> tuple[tuple[str, str], ...]:
 
 
 def _split(element: Element, name: str, context: _Context) -> list[str]:
-    text = _value(element, name, context, required=False) or ''
+    """A command-line attribute split as ros2 launch splits it (literal text, then
+    substitution: see substitutions.split_command)."""
+    raw = element.attributes.get(name)
+    if raw is None:
+        return []
     try:
-        return shlex.split(text)
-    except ValueError as error:
-        raise element.error(f'{name}="{text}": {error}') from error
+        return split_command(raw, context.scope())
+    except SubstitutionError as error:
+        raise element.error(f'{name}="{raw}": {error}') from error
 
 
 def _node(element: Element, context: _Context, plan: LaunchPlan) -> None:

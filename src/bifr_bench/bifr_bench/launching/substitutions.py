@@ -9,6 +9,7 @@ Arguments may be single-quoted and may hold substitutions themselves. Anything e
 from __future__ import annotations
 
 import os
+import shlex
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -41,6 +42,73 @@ def evaluate(text: str, scope: Scope) -> str:
     value, end = _text(text, 0, scope, stop='')
     assert end == len(text)
     return value
+
+
+def split_command(text: str, scope: Scope) -> list[str]:
+    """A command line (``<executable cmd>``, ``<node args>``) as ros2 launch splits it.
+
+    As launch's ``ExecuteProcess._parse_cmdline`` (launch 3.4, Jazzy): each piece of literal
+    text is split like a shell line (``shlex``) *before* substitution, and a substitution's
+    value is never split: ``-o $(var bag)`` is two arguments whatever spaces the bag path
+    holds. A piece touching a substitution (``$(var d)/x``) joins its argument; white space
+    ends it. A quote is part of one piece, so a quote around a substitution is an error, as
+    upstream (``'$(var a)'``: no closing quotation).
+
+    Raises:
+        SubstitutionError: a malformed substitution or an unbalanced quote in a piece.
+    """
+    arguments: list[str] = []
+    current: list[str] = []
+
+    def close() -> None:
+        nonlocal current
+        if current:  # a substitution whose value is empty is an (empty) argument
+            arguments.append(''.join(current))
+        current = []
+
+    for literal, piece in _pieces(text, scope):
+        if not literal:
+            current.append(piece)
+            continue
+        try:
+            tokens = shlex.split(piece)
+        except ValueError as error:
+            raise SubstitutionError(f"{error} in '{piece}' (a quote cannot span a "
+                                    'substitution)') from error
+        if not tokens:  # white space only: it separates two substitutions
+            close()
+            continue
+        if piece[0].isspace() and current:
+            close()
+        current.append(tokens[0])
+        if len(tokens) > 1:
+            close()
+            arguments.extend(tokens[1:-1])
+            current.append(tokens[-1])
+        if piece[-1].isspace():
+            close()
+    close()
+    return arguments
+
+
+def _pieces(text: str, scope: Scope) -> list[tuple[bool, str]]:
+    """``text`` as pieces: (True, literal text) and (False, a substitution's value)."""
+    pieces: list[tuple[bool, str]] = []
+    literal: list[str] = []
+    i = 0
+    while i < len(text):
+        if text.startswith('$(', i):
+            if literal:
+                pieces.append((True, ''.join(literal)))
+                literal = []
+            value, i = _substitution(text, i + 2, scope)
+            pieces.append((False, value))
+        else:
+            literal.append(text[i])
+            i += 1
+    if literal:
+        pieces.append((True, ''.join(literal)))
+    return pieces
 
 
 def _text(text: str, i: int, scope: Scope, stop: str) -> tuple[str, int]:

@@ -7,6 +7,9 @@
   </arg>
   <arg name="with_talker" default="true"/>
   <let name="greeting" value="hello from $(var model)"/>
+  <!-- A substitution's value is one argument, spaces and all (ros2 launch splits the
+       literal text only); a quote around a substitution would be an error. -->
+  <let name="talk" value="print(&quot;$(var greeting)&quot;); import time; time.sleep(600)"/>
   <group>
     <push-ros-namespace namespace="bench"/>
     <node pkg="bifr_bench" exec="msg_probe" name="listener" output="screen"
@@ -19,5 +22,5 @@
   <executable cmd="python3 -u -c 'import time; print(&quot;ticker up&quot;); time.sleep(600)'"
               name="ticker" output="screen"/>
   <executable if="$(var with_talker)" name="talker" output="screen"
-              cmd="python3 -u -c 'print(&quot;$(var greeting)&quot;); import time; time.sleep(600)'"/>
+              cmd="python3 -u -c $(var talk)"/>
 </launch>

@@ -1,0 +1,148 @@
+"""bifr's verbs behave like their ros2 twins: output formats, command-line splitting, flags.
+
+Each expectation below is taken from the upstream code of ROS 2 Jazzy, read for this test:
+
+* rosidl_runtime_py 0.13 ``rosidl_runtime_py/convert.py`` (``message_to_yaml``,
+  ``message_to_csv``, ``_convert_value``, ``__abbreviate_array_info``), which
+  ``ros2 topic echo`` calls. rosidl_runtime_py has no wheel, so its rules are written out
+  here as the literal text they produce for these messages: ``bytes`` become
+  ``''.join(chr(c) ...)`` (``level: "\\x03"``); CSV values are ``str(v)`` (``b'\\x03'``), an
+  array's elements joined by ``,`` (an empty array leaves an empty column); ``--no-arr``
+  puts ``<sequence type: T, length: N>`` / ``<array type: T[N]>``; ``--no-str`` puts
+  ``<string length: <N>>``; a cut array ends in ``'...'``.
+* ros2cli 0.32 ``ros2topic/verb/echo.py``: a ``--field`` that selects no message prints
+  ``print(submsg, end='\\n---\\n')``.
+* ros2cli 0.32 ``ros2topic/verb/pub.py``: ``-w`` defaults to ``int(times != 0)``.
+* launch 3.4 ``launch/actions/execute_process.py`` ``_parse_cmdline``: literal text is split
+  with shlex before substitution; a substitution's value stays one argument.
+* launch 3.4 ``LaunchDescription.get_launch_arguments`` via ros2launch's
+  ``print_arguments_of_launch_description``: each argument once, included files' too.
+"""
+
+from __future__ import annotations
+
+import subprocess
+from pathlib import Path
+
+import pytest
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import PoseWithCovariance
+from std_msgs.msg import ByteMultiArray, Float64MultiArray, String
+
+from bifr_bench.cli.formatting import to_csv, to_yaml
+from bifr_bench.cli.topic import wait_count
+from bifr_bench.launching.parser import load
+from bifr_bench.launching.substitutions import Scope, SubstitutionError, split_command
+from bifr_bench.testing import executable
+
+BIFR = executable('bifr_bench', 'bifr')
+LAUNCH = Path(__file__).resolve().parents[1] / 'launch'
+
+
+def diagnostics() -> DiagnosticArray:
+    return DiagnosticArray(status=[DiagnosticStatus(
+        level=b'\x03', name='load_cell', message='stale',
+        values=[KeyValue(key='rate', value='0')])])
+
+
+def test_byte_fields_print_as_rosidl_runtime_py_prints_them() -> None:
+    assert to_yaml(diagnostics()) == (
+        'header:\n'
+        '  stamp:\n'
+        '    sec: 0\n'
+        '    nanosec: 0\n'
+        "  frame_id: ''\n"
+        'status:\n'
+        '- level: "\\x03"\n'          # a `byte` is a string of chr(3), not a list
+        '  name: load_cell\n'
+        '  message: stale\n'
+        "  hardware_id: ''\n"
+        '  values:\n'
+        '  - key: rate\n'
+        "    value: '0'\n")
+    assert to_csv(diagnostics()) == "0,0,,b'\\x03',load_cell,stale,,rate,0"
+    byte_array = ByteMultiArray(data=[b'\x01', b'A'])
+    assert to_yaml(byte_array).endswith('data:\n- "\\x01"\n- A\n')
+    assert to_csv(byte_array) == ",0,b'\\x01',b'A'"
+
+
+def test_csv_keeps_empty_arrays_as_empty_columns() -> None:
+    # layout.dim (empty), layout.data_offset, data: three columns whether or not empty
+    assert to_csv(Float64MultiArray(data=[1.0, 2.5])) == ',0,1.0,2.5'
+    assert to_csv(Float64MultiArray()) == ',0,'
+    assert to_csv(Float64MultiArray(data=[1.0, 2.0, 3.0]), truncate_length=2) == \
+        ',0,1.0,2.0,...'
+
+
+def test_no_arr_and_no_str_placeholders_name_the_type() -> None:
+    assert 'status: <sequence type: diagnostic_msgs/msg/DiagnosticStatus, length: 1>\n' in \
+        to_yaml(diagnostics(), no_arr=True).replace("'", '')
+    assert to_csv(diagnostics(), no_arr=True) == \
+        '0,0,,<sequence type: diagnostic_msgs/msg/DiagnosticStatus, length: 1>'
+    assert to_yaml(PoseWithCovariance(), no_arr=True).endswith(
+        "covariance: '<array type: double[36]>'\n")
+    assert to_yaml(String(data='abc'), no_str=True) == "data: '<string length: <3>>'\n"
+    assert to_csv(String(data='abc'), no_str=True) == '<string length: <3>>'
+
+
+def test_truncation_and_fixed_arrays() -> None:
+    text = to_yaml(Float64MultiArray(data=[1.0, 2.0, 3.0]), truncate_length=2)
+    assert text.endswith("data:\n- 1.0\n- 2.0\n- '...'\n")
+    assert to_yaml(String(data='abcdef'), truncate_length=3) == 'data: abc...\n'
+    # a fixed-size array is a numpy array: its elements print as Python floats
+    assert to_yaml(PoseWithCovariance(), truncate_length=2).endswith(
+        "covariance:\n- 0.0\n- 0.0\n- '...'\n")
+
+
+def test_a_selected_field_that_is_no_message_prints_as_python_prints_it() -> None:
+    data = Float64MultiArray(data=[1.0, 2.5]).data
+    assert to_yaml(data) == "array('d', [1.0, 2.5])\n"
+    assert to_csv(data) == "array('d', [1.0, 2.5])"
+    assert to_yaml(-2.25) == '-2.25\n'
+    assert to_yaml('lc') == 'lc\n'
+
+
+@pytest.mark.parametrize('times, wait, expected', [
+    (1, None, 1), (3, None, 1), (0, None, 0), (1, 0, 0), (0, 2, 2)])
+def test_topic_pub_waits_for_a_subscriber_when_it_counts(times: int, wait: int | None,
+                                                         expected: int) -> None:
+    assert wait_count(times, wait) == expected
+
+
+def test_command_lines_are_split_before_substitution() -> None:
+    scope = Scope({'bag': 'runs/my bag', 'empty': '', 'd': '/opt/x'}, Path('/x/a.launch.xml'))
+    assert split_command('bifr bag record -a -o $(var bag)', scope) == \
+        ['bifr', 'bag', 'record', '-a', '-o', 'runs/my bag']
+    assert split_command("$(var d)/bin/run 'two words' --out=$(var bag)/o x", scope) == \
+        ['/opt/x/bin/run', 'two words', '--out=runs/my bag/o', 'x']
+    assert split_command('$(var d) $(var bag)', scope) == ['/opt/x', 'runs/my bag']
+    assert split_command('echo $(var empty) end', scope) == ['echo', '', 'end']
+    with pytest.raises(SubstitutionError, match='quote cannot span a substitution'):
+        split_command("python3 -c 'print(\"$(var bag)\")'", scope)
+
+
+def test_show_args_lists_required_arguments_and_each_once() -> None:
+    for name in ('bench.launch.xml', 'replay.launch.xml'):
+        plan = load(LAUNCH / name, listing=True)
+        names = [a.name for a in plan.arguments]
+        assert names and len(names) == len(set(names)), names
+        assert plan.processes == []
+    replay = {a.name: a for a in load(LAUNCH / 'replay.launch.xml', listing=True).arguments}
+    assert replay['bag'].default is None  # required
+    shown = subprocess.run([BIFR, 'launch', str(LAUNCH / 'replay.launch.xml'), '--show-args'],
+                           capture_output=True, text=True, timeout=60)
+    assert shown.returncode == 0, shown.stderr
+    assert "'bag':" in shown.stdout and '(required)' in shown.stdout
+
+
+@pytest.mark.parametrize('argv, flag', [
+    (['topic', 'pub', '/x', 'std_msgs/msg/String', '-r', 'nan'], '-r/--rate'),
+    (['echo', '/x', '--timeout', 'nan'], '--timeout'),
+    (['bag', 'play', 'b', '--wait-timeout', 'nan'], '--wait-timeout'),
+    (['bag', 'play', 'b', '-r', 'inf'], '-r/--rate'),
+])
+def test_non_finite_numbers_are_refused_in_one_line(argv: list[str], flag: str) -> None:
+    result = subprocess.run([BIFR, *argv], capture_output=True, text=True, timeout=60)
+    assert result.returncode == 2 and result.stdout == ''
+    assert result.stderr.count('\n') == 1, result.stderr
+    assert f'argument {flag}:' in result.stderr and 'is not a finite number' in result.stderr
