@@ -33,7 +33,7 @@ from bifr_bench.cli.formatting import to_csv, to_yaml
 from bifr_bench.cli.topic import wait_count
 from bifr_bench.launching.parser import load
 from bifr_bench.launching.substitutions import Scope, SubstitutionError, split_command
-from bifr_bench.testing import executable
+from bifr_bench.testing import ManagedProcess, executable
 
 BIFR = executable('bifr_bench', 'bifr')
 LAUNCH = Path(__file__).resolve().parents[1] / 'launch'
@@ -146,3 +146,51 @@ def test_non_finite_numbers_are_refused_in_one_line(argv: list[str], flag: str) 
     assert result.returncode == 2 and result.stdout == ''
     assert result.stderr.count('\n') == 1, result.stderr
     assert f'argument {flag}:' in result.stderr and 'is not a finite number' in result.stderr
+
+
+SAMPLE = Path(__file__).resolve().parents[3] / 'bags' / 'fixed_A'
+
+
+def test_bag_info_takes_a_storage_file_as_ros2_bag_info_does() -> None:
+    (storage,) = SAMPLE.glob('*.mcap')
+    of_dir = subprocess.run([BIFR, 'bag', 'info', str(SAMPLE)], capture_output=True,
+                            text=True, timeout=60)
+    of_file = subprocess.run([BIFR, 'bag', 'info', str(storage)], capture_output=True,
+                             text=True, timeout=60)
+    assert of_dir.returncode == 0 and of_file.returncode == 0, of_file.stderr
+    # the same topics, counts and times; the file alone has no metadata.yaml beside it
+    keep = ('Files:', 'Storage id:', 'Duration:', 'Start:', 'End:', 'Messages:', 'Topic')
+    assert [line for line in of_file.stdout.splitlines() if line.lstrip().startswith(keep)] == \
+        [line for line in of_dir.stdout.splitlines() if line.lstrip().startswith(keep)]
+    wrong = subprocess.run([BIFR, 'bag', 'info', str(SAMPLE / 'metadata.yaml')],
+                           capture_output=True, text=True, timeout=60)
+    assert wrong.returncode == 1 and 'is no bag' in wrong.stderr
+    assert 'Traceback' not in wrong.stderr
+
+
+def test_bifr_is_on_path_after_sourcing_env_sh(tmp_path: Path) -> None:
+    root = Path(__file__).resolve().parents[3]
+    shell = subprocess.run(
+        ['bash', '-c', f'source {root}/tools/env.sh && cd {tmp_path} && command -v bifr && '
+                       'bifr bag info --help'],
+        capture_output=True, text=True, timeout=120, env={'PATH': '/usr/bin:/bin',
+                                                         'HOME': str(tmp_path)})
+    assert shell.returncode == 0, shell.stderr
+    assert shell.stdout.splitlines()[0] == str(root / 'tools' / 'bin' / 'bifr')
+    assert 'usage: bifr bag info' in shell.stdout
+
+
+def test_bag_play_remaps_topics(log_dir: Path) -> None:
+    """`bag play --remap OLD:=NEW` (rosbag2's -m) publishes a bag topic under another name."""
+    probe = executable('bifr_bench', 'msg_probe')
+    with ManagedProcess([probe, 'receive', 'bifr_msgs/msg/StroboscopeFrequency', '/twin/freq',
+                         '--count', '2'], log_dir / 'probe.log') as receiver:
+        receiver.wait_for_output('subscribed to', timeout=30)
+        with ManagedProcess([BIFR, 'bag', 'play', str(SAMPLE), '-r', '4',
+                             '--topics', '/stroboscope/frequency',
+                             '-m', '/stroboscope/frequency:=/twin/freq',
+                             '--wait-for-subscribers', '1'], log_dir / 'play.log') as player:
+            assert receiver.wait(timeout=60) == 0
+            assert player.stop() == 0
+    received = [line for line in receiver.output().splitlines() if line.startswith('{')]
+    assert len(received) == 2 and '"frequency"' in received[0], receiver.output()
