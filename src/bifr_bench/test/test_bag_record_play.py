@@ -90,7 +90,8 @@ def test_record_play_record_gives_the_same_messages(tmp_path: Path, log_dir: Pat
             assert 'Published 360 messages' in player.output()
         assert recorder.stop() == 0, recorder.output()
     assert recorded(second) == sent
-    assert (second / 'second.db3').exists() and (first / 'first.mcap').exists()
+    # rosbag2's names of the first storage file: BAG_0.db3, BAG_0.mcap
+    assert (second / 'second_0.db3').exists() and (first / 'first_0.mcap').exists()
 
 
 def test_metadata_is_rosbag2_version_9_with_qos_and_type_hashes(tmp_path: Path,
@@ -103,7 +104,7 @@ def test_metadata_is_rosbag2_version_9_with_qos_and_type_hashes(tmp_path: Path,
             assert recorder.stop() == 0, recorder.output()
     info = yaml.safe_load((bag / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
     assert info['version'] == 9 and info['storage_identifier'] == 'sqlite3'
-    assert info['relative_file_paths'] == ['bag.db3'] and info['message_count'] == 30
+    assert info['relative_file_paths'] == ['bag_0.db3'] and info['message_count'] == 30
     topics = {t['topic_metadata']['name']: t for t in info['topics_with_message_count']}
     wrench = topics[WRENCH]['topic_metadata']
     assert wrench['type'] == 'geometry_msgs/msg/WrenchStamped'

@@ -21,14 +21,23 @@ Each expectation below is taken from the upstream code of ROS 2 Jazzy, read for 
 
 from __future__ import annotations
 
+import json
 import subprocess
 from pathlib import Path
 
 import pytest
+import yaml
+from ament_index_python.packages import get_package_share_directory
+from geometry_msgs.msg import WrenchStamped
+from mcap.reader import make_reader
+from rclpy.serialization import serialize_message
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import PoseWithCovariance
 from std_msgs.msg import ByteMultiArray, Float64MultiArray, String
 
+from bifr_bench.bag import read_messages
+from bifr_bench.bag.typestore import bench_typestore
+from bifr_bench.bag.writer import BagWriter
 from bifr_bench.cli.formatting import to_csv, to_yaml
 from bifr_bench.cli.topic import wait_count
 from bifr_bench.launching.parser import load
@@ -194,3 +203,29 @@ def test_bag_play_remaps_topics(log_dir: Path) -> None:
             assert player.stop() == 0
     received = [line for line in receiver.output().splitlines() if line.startswith('{')]
     assert len(received) == 2 and '"frequency"' in received[0], receiver.output()
+
+
+@pytest.mark.parametrize('storage, suffix', [('mcap', '.mcap'), ('sqlite3', '.db3')])
+def test_storage_files_are_named_and_described_as_rosbag2_writes_them(
+        tmp_path: Path, storage: str, suffix: str) -> None:
+    """rosbag2 (Jazzy) names the first storage file ``BAG_0.mcap`` and rosbag2_storage_mcap
+    puts ``topic_type_hash`` (RIHS01) in each channel's metadata; read back with Foxglove's
+    own mcap reader."""
+    bag = tmp_path / 'run'
+    writer = BagWriter(bag, storage, bench_typestore())
+    wrench = writer.add_topic('/load_cell/wrench', 'geometry_msgs/msg/WrenchStamped', [])
+    writer.write(wrench, 1_000, serialize_message(WrenchStamped()))
+    writer.close()
+    assert sorted(p.name for p in bag.iterdir()) == ['metadata.yaml', f'run_0{suffix}']
+    info = yaml.safe_load((bag / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+    assert info['relative_file_paths'] == [f'run_0{suffix}']
+    assert [m.message for m in read_messages(bag)] == [WrenchStamped()]
+    if storage != 'mcap':
+        return
+    with open(bag / 'run_0.mcap', 'rb') as stream:
+        channels = make_reader(stream).get_summary().channels
+    (channel,) = channels.values()
+    expected = json.loads((Path(get_package_share_directory('geometry_msgs')) / 'msg' /
+                           'WrenchStamped.json').read_text())['type_hashes'][0]['hash_string']
+    assert channel.metadata['topic_type_hash'] == expected
+    assert 'offered_qos_profiles' in channel.metadata

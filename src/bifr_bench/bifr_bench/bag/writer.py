@@ -16,12 +16,13 @@ import errno
 import sqlite3
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager, suppress
+from io import BytesIO
 from pathlib import Path
 from typing import Any
 
-from rosbags.interfaces import Connection, Qos
-from rosbags.rosbag2 import StoragePlugin, Writer, WriterError
-from rosbags.rosbag2.storage_mcap import McapWriter
+from rosbags.interfaces import Connection, ConnectionExtRosbag2, Qos
+from rosbags.rosbag2 import CompressionMode, StoragePlugin, Writer, WriterError
+from rosbags.rosbag2.storage_mcap import Channel, McapWriter, write_channel, write_string
 from rosbags.rosbag2.storage_sqlite3 import Sqlite3Writer
 from rosbags.typesys.store import Typestore
 
@@ -29,6 +30,59 @@ from bifr_bench.bag.errors import BagError
 from bifr_bench.bag.typestore import ensure_type
 
 STORAGES = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}
+
+
+def storage_file_name(bag: Path, suffix: str) -> str:
+    """The name rosbag2 gives a bag's first storage file: ``BAG_0.mcap``, ``BAG_0.db3``
+    (rosbag2_cpp's SequentialWriter: ``<bag name>_<split index>``)."""
+    return f'{bag.name}_0{suffix}'
+
+
+class _McapStorage(McapWriter):
+    """rosbags' mcap storage as rosbag2_storage_mcap (Jazzy) writes it: the file is
+    ``BAG_0.mcap``, and each channel's metadata holds ``topic_type_hash`` (the RIHS01 hash)
+    beside ``offered_qos_profiles``."""
+
+    def __init__(self, path: Path, compression: Any) -> None:
+        super().__init__(path, compression)
+        # rosbags opened BAG.mcap and wrote only the header: give it rosbag2's name (the
+        # open file follows the rename).
+        renamed = path / storage_file_name(path, '.mcap')
+        self.path.rename(renamed)
+        self.path = renamed
+
+    def add_connection(self, connection: Connection, offered_qos_profiles: str) -> None:
+        metadata = BytesIO()
+        for key, value in (('offered_qos_profiles', offered_qos_profiles),
+                           ('topic_type_hash', connection.digest)):
+            write_string(metadata, key)
+            write_string(metadata, value)
+        ext = connection.ext
+        assert isinstance(ext, ConnectionExtRosbag2)
+        self.channels.append(Channel(connection.id, connection.msgtype, connection.topic,
+                                     ext.serialization_format, metadata.getvalue()))
+        self.channel_stats[connection.id] = 0
+        write_channel(self.chunk.bio, self.channels[-1], self.schemas)
+
+
+class _Sqlite3Storage(Sqlite3Writer):
+    """rosbags' sqlite3 storage with rosbag2's file name, ``BAG_0.db3``."""
+
+    def __init__(self, path: Path, compression: Any) -> None:
+        # As Sqlite3Writer.__init__ (rosbags 0.11), with the file named before it is opened:
+        # a database renamed while open would leave its journal under the old name.
+        if compression == CompressionMode.STORAGE:
+            raise WriterError('SQLITE3 writer does not support storage-side compression.')
+        self.path = path / storage_file_name(path, '.db3')
+        self.conn = sqlite3.connect(f'file:{self.path}', uri=True)
+        self.conn.executescript(self.SQLITE_SCHEMA)
+        self.cursor = self.conn.cursor()
+
+
+class _Rosbag2Writer(Writer):
+    """rosbags' writer with the two storages above."""
+
+    STORAGE_PLUGINS = {StoragePlugin.SQLITE3: _Sqlite3Storage, StoragePlugin.MCAP: _McapStorage}
 
 
 def os_error_message(error: OSError, path: Path) -> str:
@@ -77,7 +131,7 @@ class BagWriter:
         self.typestore = typestore
         if self.path.exists() or self.path.is_symlink():
             raise BagError(f'{self.path} exists already; bifr never overwrites a bag')
-        self._writer = Writer(self.path, version=9, storage_plugin=STORAGES[storage])
+        self._writer = _Rosbag2Writer(self.path, version=9, storage_plugin=STORAGES[storage])
         try:
             self._writer.open()
         except WriterError as error:
