@@ -10,7 +10,7 @@ from __future__ import annotations
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Protocol
 
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
@@ -19,13 +19,26 @@ from rclpy.topic_or_service_is_hidden import topic_or_service_is_hidden
 
 from bifr_bench.bag.errors import BagError, UnknownTypeError
 from bifr_bench.bag.qos import subscription_qos, to_bag_qos
-from bifr_bench.bag.writer import BagWriter
 from bifr_bench.ros.messages import MessageTypeError, get_message_class
 
 
 # Messages a subscription callback takes beyond the one it was called with, at most: a bound
 # that keeps the other topics and the timers served during a burst.
 _MAX_TAKES_PER_CALLBACK = 200
+
+
+class RawSink(Protocol):
+    """Where a Recorder puts raw messages: a bag (BagWriter), or a live view (FoxgloveSink)."""
+
+    def add_topic(self, topic: str, type_name: str, offered: Sequence[Any]) -> Any:
+        """Declare a topic; return the handle ``write`` takes. Raises UnknownTypeError,
+        BagError."""
+
+    def write(self, connection: Any, timestamp: int, data: bytes | memoryview) -> None:
+        """Take one serialized message received at ``timestamp`` (ns since the epoch)."""
+
+    def flush(self) -> None:
+        """Put what was taken so far in safety."""
 
 
 @dataclass(frozen=True)
@@ -50,17 +63,18 @@ class TopicSelection:
 
 
 class Recorder:
-    """Records the selected topics of the graph a node sees into a ``BagWriter``.
+    """Records the selected topics of the graph a node sees into a ``BagWriter`` (or any
+    ``RawSink``: the live view reuses the recorder's discovery and raw subscriptions).
 
     Args:
         node: the node to subscribe with; the caller spins it.
-        writer: the open bag.
+        writer: the open bag, or another sink.
         selection: the topics.
         discovery_period: s between two looks at the graph for new topics.
         flush_period: s between two flushes to disk (what a kill can lose at most).
     """
 
-    def __init__(self, node: Node, writer: BagWriter, selection: TopicSelection,
+    def __init__(self, node: Node, writer: RawSink, selection: TopicSelection,
                  discovery_period: float = 0.5, flush_period: float = 1.0):
         self.node = node
         self.writer = writer

@@ -4,6 +4,7 @@
     bifr echo TOPIC [TYPE]                     print a topic's messages
     bifr topic list|info|hz|echo|pub           look at the graph's topics, publish
     bifr bag record|play|info|recover          rosbag2 bags (mcap, sqlite3)
+    bifr view [TOPIC ...]                      live plots in Foxglove (WebSocket server)
     bifr experiments [--models A B]            the paper's test series, with its table
     bifr fit BAG                               fit the model to a fixed test's load cell
     bifr sweep -f F ...                        the tests over a list of frequencies
@@ -16,7 +17,7 @@ import argparse
 import os
 import sys
 
-from bifr_bench.cli import bag, echo, experiments, fit, launch, report, sweep, topic
+from bifr_bench.cli import bag, echo, experiments, fit, launch, report, sweep, topic, view
 from bifr_bench.cli.errors import CliError, OneLineParser
 
 
@@ -35,6 +36,10 @@ def build_parser() -> argparse.ArgumentParser:
     bag.add_arguments(commands.add_parser(
         'bag', help='record, play, summarize and recover bags',
         description='Record, play, summarize and recover rosbag2 bags.'))
+    view.add_arguments(commands.add_parser(
+        'view', help='serve the topics to Foxglove for live plots',
+        description="Serve the graph's topics over the Foxglove WebSocket protocol (ros2msg "
+        'schemas, raw CDR), for live plots in the Foxglove app; see docs/foxglove_layout.json.'))
     experiments.add_arguments(commands.add_parser(
         'experiments', help="run the paper's experiment series",
         description='Run the fixed and oscillatory tests of each robot on the bench, record '
