@@ -85,7 +85,12 @@ PLOTTED_TYPES = {'/estimator/mean_thrust': 'bifr_msgs/msg/MeanThrust',
 
 def test_the_layout_plots_existing_fields_of_the_bench_topics() -> None:
     """docs/foxglove_layout.json plots C_T, T̄, Δv, φ and the load cell, each path a field
-    of a message the bench publishes (Foxglove message paths: /topic.a.b, [:] for arrays)."""
+    of a message the bench publishes (Foxglove message paths: /topic.a.b, [:] for arrays).
+
+    The layout is Foxglove Studio's (studio-base: ``PanelsState`` with ``configById`` and a
+    react-mosaic ``layout`` tree; the Plot panel's ``PlotConfig``: ``paths`` of ``{value,
+    enabled, timestampMethod, label}``, ``xAxisVal`` timestamp|index|custom|currentCustom,
+    ``xAxisPath``)."""
     layout = json.loads((Path(__file__).resolve().parents[3] / 'docs' /
                          'foxglove_layout.json').read_text())
     paths = [p['value'] for panel in layout['configById'].values()
