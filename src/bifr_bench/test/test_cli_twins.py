@@ -229,3 +229,12 @@ def test_storage_files_are_named_and_described_as_rosbag2_writes_them(
                            'WrenchStamped.json').read_text())['type_hashes'][0]['hash_string']
     assert channel.metadata['topic_type_hash'] == expected
     assert 'offered_qos_profiles' in channel.metadata
+
+
+@pytest.mark.parametrize('name', ['fixed_test.launch.xml', 'oscillatory_test.launch.xml'])
+def test_view_true_starts_the_live_view_with_a_test(name: str) -> None:
+    without = [p.name for p in load(LAUNCH / name).processes]
+    plan = load(LAUNCH / name, {'view': 'true', 'view_port': '9000'})
+    (view,) = [p for p in plan.processes if p.name == 'view']
+    assert 'view' not in without and view.argv[-3:] == ('view', '--port', '9000')
+    assert Path(view.argv[0]).name == 'bifr'
