@@ -4,18 +4,7 @@ own declarations — so the README says what the code declares.
     source tools/env.sh && python tools/parameter_tables.py
 """
 
-from bifr_bench.nodes import bench_sim, estimator, load_cell, mocap, model, pendulum, stroboscope
-from bifr_bench.ros.sensor_node import COMMON_PARAMETERS
-
-NODES = [
-    ('bench_sim', bench_sim.PARAMETERS),
-    ('load_cell', COMMON_PARAMETERS + load_cell.PARAMETERS),
-    ('pendulum', COMMON_PARAMETERS + pendulum.PARAMETERS),
-    ('mocap', COMMON_PARAMETERS + mocap.PARAMETERS),
-    ('stroboscope', COMMON_PARAMETERS + stroboscope.PARAMETERS),
-    ('estimator', estimator.PARAMETERS + estimator.METHOD_PARAMETERS),
-    ('model', model.PARAMETERS),
-]
+from bifr_bench.nodes.catalog import NODES
 
 
 def cells(parameter) -> str:

@@ -22,7 +22,7 @@
   <arg name="mocap_file" default="" description="motion-capture export time,marker_id,x,y,z (source:=csv)"/>
   <arg name="stroboscope_file" default="" description="stroboscope readings time,frequency (source:=csv)"/>
 
-  <node pkg="bifr_bench" exec="bench_sim" name="bench_sim" if="$(var virtual_bench)">
+  <node pkg="bifr_bench" exec="bench_sim" name="bench_sim" on_exit="shutdown" if="$(var virtual_bench)">
     <param name="setup" value="$(var setup)"/>
     <param name="robot_model" value="$(var robot_model)"/>
     <param name="config_file" value="$(var config_file)"/>
@@ -32,7 +32,7 @@
     <param name="autostart" value="$(var autostart)"/>
   </node>
 
-  <node pkg="bifr_bench" exec="load_cell" name="load_cell" if="$(var load_cell)">
+  <node pkg="bifr_bench" exec="load_cell" name="load_cell" on_exit="shutdown" if="$(var load_cell)">
     <param name="source" value="$(var source)"/>
     <param name="robot_model" value="$(var robot_model)"/>
     <param name="config_file" value="$(var config_file)"/>
@@ -40,14 +40,14 @@
     <param name="seed" value="$(var seed)"/>
   </node>
 
-  <node pkg="bifr_bench" exec="pendulum" name="pendulum" if="$(var pendulum)">
+  <node pkg="bifr_bench" exec="pendulum" name="pendulum" on_exit="shutdown" if="$(var pendulum)">
     <param name="source" value="$(var source)"/>
     <param name="robot_model" value="$(var robot_model)"/>
     <param name="config_file" value="$(var config_file)"/>
     <param name="csv_file" value="$(var encoder_file)"/>
   </node>
 
-  <node pkg="bifr_bench" exec="mocap" name="mocap">
+  <node pkg="bifr_bench" exec="mocap" name="mocap" on_exit="shutdown">
     <param name="source" value="$(var source)"/>
     <param name="robot_model" value="$(var robot_model)"/>
     <param name="config_file" value="$(var config_file)"/>
@@ -55,20 +55,20 @@
     <param name="seed" value="$(var seed)"/>
   </node>
 
-  <node pkg="bifr_bench" exec="stroboscope" name="stroboscope">
+  <node pkg="bifr_bench" exec="stroboscope" name="stroboscope" on_exit="shutdown">
     <param name="source" value="$(var source)"/>
     <param name="robot_model" value="$(var robot_model)"/>
     <param name="config_file" value="$(var config_file)"/>
     <param name="csv_file" value="$(var stroboscope_file)"/>
   </node>
 
-  <node pkg="bifr_bench" exec="estimator" name="estimator">
+  <node pkg="bifr_bench" exec="estimator" name="estimator" on_exit="shutdown">
     <param name="setup" value="$(var setup)"/>
     <param name="robot_model" value="$(var robot_model)"/>
     <param name="config_file" value="$(var config_file)"/>
   </node>
 
-  <node pkg="bifr_bench" exec="model" name="model">
+  <node pkg="bifr_bench" exec="model" name="model" on_exit="shutdown">
     <param name="robot_model" value="$(var robot_model)"/>
     <param name="config_file" value="$(var config_file)"/>
     <param name="model_parameters" value="$(var model_parameters)"/>

@@ -18,7 +18,7 @@
 
   <group>
     <push-ros-namespace namespace="replay"/>
-    <node pkg="bifr_bench" exec="estimator" name="estimator">
+    <node pkg="bifr_bench" exec="estimator" name="estimator" on_exit="shutdown">
       <param name="setup" value="$(var setup)"/>
       <param name="robot_model" value="$(var robot_model)"/>
       <param name="config_file" value="$(var config_file)"/>
@@ -27,7 +27,7 @@
       <remap from="mocap/markers" to="/mocap/markers"/>
       <remap from="stroboscope/frequency" to="/stroboscope/frequency"/>
     </node>
-    <node pkg="bifr_bench" exec="model" name="model">
+    <node pkg="bifr_bench" exec="model" name="model" on_exit="shutdown">
       <param name="robot_model" value="$(var robot_model)"/>
       <param name="config_file" value="$(var config_file)"/>
       <param name="model_parameters" value="$(var model_parameters)"/>

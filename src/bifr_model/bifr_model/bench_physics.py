@@ -45,6 +45,8 @@ from .kinematics import FourierProfile, SpinUp, flapping_profile, flapping_state
 
 Array = NDArray[np.float64]
 SETUPS = ('fixed', 'oscillatory')
+# Fewest integration steps per flapping cycle the step size dt may give (dt <= 1/(10 f)).
+MIN_STEPS_PER_CYCLE = 10
 
 
 @dataclass(frozen=True)
@@ -110,9 +112,10 @@ class Bench:
         spin = config.bench.spin_up_time if spin_up_time is None else float(spin_up_time)
         if not np.isfinite(f) or not 0.0 < f <= 200.0:
             raise InputError(f'frequency = {frequency!r} is outside the allowed range (0, 200] Hz')
-        if not np.isfinite(dt) or not 0.0 < dt <= 0.1 / f:
-            raise InputError(f'dt = {dt!r} is outside the allowed range (0, {0.1 / f:g}] s '
-                             f'(at least 10 steps per flapping cycle)')
+        if not np.isfinite(dt) or not 0.0 < dt <= 1.0 / (MIN_STEPS_PER_CYCLE * f):
+            raise InputError(f'dt = {dt!r} is outside the allowed range '
+                             f'(0, {1.0 / (MIN_STEPS_PER_CYCLE * f):g}] s (at least '
+                             f'{MIN_STEPS_PER_CYCLE} steps per flapping cycle)')
         if not np.isfinite(spin) or spin < 0.0:
             raise InputError(f'spin_up_time = {spin_up_time!r} must be >= 0 s')
         if not isinstance(block_steps, int) or block_steps < 1:

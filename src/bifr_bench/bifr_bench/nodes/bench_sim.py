@@ -17,7 +17,7 @@ from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from std_srvs.srv import Trigger
 
-from bifr_model.bench_physics import Bench
+from bifr_model.bench_physics import MIN_STEPS_PER_CYCLE, Bench
 from bifr_model.errors import BifrModelError
 from bifr_model.kinematics import flapping_profile, flapping_state
 
@@ -39,10 +39,10 @@ PARAMETERS = [
     Parameter('config_file', '', 'per-robot configuration file (empty: the installed one of '
               'robot_model)'),
     Parameter('frequency', 6.0, 'flapping frequency f after spin-up, Hz (default: the config '
-              'file\'s bench.flapping_frequency)', minimum=0.0,
-              maximum=100.0, exclusive_minimum=True),
-    Parameter('state_rate', 1000.0, 'rate of the ground-truth samples, Hz', minimum=0.0,
-              maximum=20000.0, exclusive_minimum=True),
+              'file\'s bench.flapping_frequency)', minimum=0.1, maximum=100.0),
+    Parameter('state_rate', 1000.0, 'rate of the ground-truth samples, Hz; times '
+              f'steps_per_sample at least {MIN_STEPS_PER_CYCLE} × frequency',
+              minimum=1.0, maximum=20000.0),
     Parameter('batch_size', 10, 'ground-truth samples per BenchState message', minimum=1,
               maximum=10000),
     Parameter('steps_per_sample', 1, 'physics steps per ground-truth sample', minimum=1,
@@ -55,7 +55,7 @@ PARAMETERS = [
               'the config file\'s bench.spin_up_time)',
               minimum=0.0, maximum=600.0),
     Parameter('time_scale', 1.0, 'bench seconds per wall second (1: real time; above 1 also '
-              'publishes /clock)', minimum=0.0, maximum=1000.0, exclusive_minimum=True),
+              'publishes /clock)', minimum=0.01, maximum=1000.0),
     Parameter('duration', 0.0, 'bench time after which the node stops publishing and exits, s '
               '(0: run until stopped)', minimum=0.0, maximum=1e6),
 ]
@@ -71,11 +71,19 @@ class BenchSimNode(Node):
         config = load_model_config(path)
         # The configuration file gives the defaults; -p name:=value overrides them.
         defaults = {'frequency': config.bench.flapping_frequency,
-                    'spin_up_time': config.bench.spin_up_time,
-                    **node_section(path, 'simulation')}
+                    'spin_up_time': config.bench.spin_up_time}
+        section = (f'config_file {str(path)!r}: simulation', node_section(path, 'simulation'))
         others = [p for p in PARAMETERS if p.name not in first]
-        self.settings = {**first, **declare_parameters(self, others, defaults=defaults)}
+        self.settings = {**first, **declare_parameters(self, others, defaults=defaults,
+                                                       section=section)}
         s = self.settings
+        steps_rate = s['state_rate'] * s['steps_per_sample']
+        if steps_rate < MIN_STEPS_PER_CYCLE * s['frequency']:
+            raise StartupError(
+                f'parameter \'state_rate\' = {s["state_rate"]:g} Hz is too low: state_rate × '
+                f'steps_per_sample ({s["steps_per_sample"]}) must be at least '
+                f'{MIN_STEPS_PER_CYCLE} × frequency = '
+                f'{MIN_STEPS_PER_CYCLE * s["frequency"]:g} Hz (physics steps per cycle)')
         # An explicit config_file decides the robot; robot_model only picks the default file.
         self.robot_model = config.robot.model
         self.sample_period = 1.0 / s['state_rate']
@@ -95,6 +103,9 @@ class BenchSimNode(Node):
         self.epoch_ns = self.get_clock().now().nanoseconds
         self.start_wall = time.monotonic()
         self.samples_done = 0
+        # Samples of a run of given duration (the last batch may be shorter); None: no end.
+        self.total_samples = (int(np.ceil(s['duration'] * s['state_rate'] - 1e-9))
+                              if s['duration'] > 0 else None)
         self.done = False
         self.step_seconds = 0.0
         batch_time = s['batch_size'] * self.sample_period
@@ -115,13 +126,21 @@ class BenchSimNode(Node):
         target = (time.monotonic() - self.start_wall) * s['time_scale']
         if s['duration'] > 0:
             target = min(target, s['duration'])
-        batch = s['batch_size']
+        ended = s['duration'] > 0 and target >= s['duration']
         # Catch up after a late timer, but never more than a few batches at once.
         for _ in range(5):
-            if self._bench_time() + batch * self.sample_period > target + 1e-12:
+            count = s['batch_size']
+            if self.total_samples is not None:
+                count = min(count, self.total_samples - self.samples_done)
+            # A batch is due when its last sample's time has come; the last one (maybe
+            # shorter, when the duration is no multiple of the batch time) at the end.
+            last = self.total_samples is not None \
+                and self.samples_done + count >= self.total_samples
+            due = (self.samples_done + count) * self.sample_period <= target + 1e-12
+            if count <= 0 or not (due or (last and ended)):
                 break
-            self._publish_batch(batch)
-        if s['duration'] > 0 and self._bench_time() >= s['duration'] - 1e-12:
+            self._publish_batch(count)
+        if self.total_samples is not None and self.samples_done >= self.total_samples:
             self.get_logger().info(f'ran {s["duration"]:g} s of bench time; stopping')
             self.timer.cancel()
             self.publisher.wait_for_all_acked(Duration(seconds=5))

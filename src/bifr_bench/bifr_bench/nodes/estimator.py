@@ -50,13 +50,13 @@ METHOD_PARAMETERS = [
               'cycles the steady-state rule looks at', minimum=2, maximum=1000),
     Parameter('steady_angle_tolerance', _CORE_DEFAULTS['steady_angle_tolerance'],
               'largest spread of the per-cycle mean pendulum angle over steady_cycles, rad',
-              minimum=0.0, maximum=1.0, exclusive_minimum=True),
+              minimum=1e-6, maximum=1.0),
     Parameter('steady_frequency_tolerance', _CORE_DEFAULTS['steady_frequency_tolerance'],
               'largest relative spread of the per-cycle frequency over steady_cycles',
-              minimum=0.0, maximum=1.0, exclusive_minimum=True),
+              minimum=1e-6, maximum=1.0),
     Parameter('staleness_timeout', 2.0, 'how far a sensor stream may lag the newest one '
               'before it counts as stale and cycles close without it, s',
-              minimum=0.0, maximum=60.0, exclusive_minimum=True),
+              minimum=0.01, maximum=60.0),
 ]
 
 

@@ -23,26 +23,30 @@ from bifr_bench.sources.lab_files import read_mocap
 
 _DEFAULTS = MocapSettings()
 PARAMETERS = [
-    Parameter('rate', _DEFAULTS.rate, 'frame rate, Hz', minimum=0.0, maximum=2000.0,
-              exclusive_minimum=True),
+    Parameter('rate', _DEFAULTS.rate, 'frame rate, Hz', minimum=1.0, maximum=2000.0),
     Parameter('noise', _DEFAULTS.noise, 'standard deviation of each coordinate, m',
               minimum=0.0, maximum=0.01),
     Parameter('dropout_rate', _DEFAULTS.dropout_rate, 'occlusions per second per marker',
               minimum=0.0, maximum=100.0),
     Parameter('dropout_duration', _DEFAULTS.dropout_duration, 'length of an occlusion, s',
-              minimum=0.0, maximum=10.0, exclusive_minimum=True),
+              minimum=1e-3, maximum=10.0),
     Parameter('rod_marker_distances', list(_DEFAULTS.rod_marker_distances),
-              'distances of markers 1 and 2 from the hinge along the rod, m'),
+              'distances of markers 1 and 2 from the hinge along the rod, m (s1 < s2)',
+              minimum=0.0, maximum=10.0, length=2),
     Parameter('wing_root_offset', _DEFAULTS.wing_root_offset,
               'lateral offset of the wing root from the rod end, m', minimum=-1.0, maximum=1.0),
     Parameter('wing_marker_distances', list(_DEFAULTS.wing_marker_distances),
-              'distances of markers 3 and 4 from the wing root along the leading edge, m'),
+              'distances of markers 3 and 4 from the wing root along the leading edge, m '
+              '(r3 < r4)', minimum=0.0, maximum=2.0, length=2),
     Parameter('horizon_markers', [c for p in _DEFAULTS.horizon_markers for c in p],
-              'bench-frame positions of markers 5 and 6, x5 y5 z5 x6 y6 z6, m'),
+              'bench-frame positions of markers 5 and 6, x5 y5 z5 x6 y6 z6, m',
+              minimum=-10.0, maximum=10.0, length=6),
     Parameter('tracker_rpy_deg', [float(np.rad2deg(a)) for a in _DEFAULTS.tracker_rpy],
-              'roll, pitch, yaw of the bench frame in the tracker frame, degrees'),
+              'roll, pitch, yaw of the bench frame in the tracker frame, degrees',
+              minimum=-360.0, maximum=360.0, length=3),
     Parameter('tracker_offset', list(_DEFAULTS.tracker_offset),
-              'position of the hinge in the tracker frame, m'),
+              'position of the hinge in the tracker frame, m', minimum=-100.0, maximum=100.0,
+              length=3),
     Parameter('frame_id', 'mocap', 'the tracker\'s frame'),
 ]
 

@@ -21,8 +21,7 @@ from bifr_bench.sensors.sampling import TruthSampler
 from bifr_bench.sources.lab_files import read_encoder
 
 PARAMETERS = [
-    Parameter('rate', 1000.0, 'encoder sampling rate, Hz', minimum=0.0, maximum=20000.0,
-              exclusive_minimum=True),
+    Parameter('rate', 1000.0, 'encoder sampling rate, Hz', minimum=1.0, maximum=20000.0),
     Parameter('counts_per_revolution', 65536, 'encoder resolution, counts per turn',
               minimum=1, maximum=2**31 - 1),
     Parameter('joint_name', 'pendulum_hinge', 'name of the joint in the JointState'),

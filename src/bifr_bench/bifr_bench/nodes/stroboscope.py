@@ -17,10 +17,8 @@ from bifr_bench.sensors.stroboscope import read_frequency
 from bifr_bench.sources.lab_files import read_stroboscope
 
 PARAMETERS = [
-    Parameter('rate', 2.0, 'reading rate, Hz', minimum=0.0, maximum=100.0,
-              exclusive_minimum=True),
-    Parameter('resolution', 0.01, 'resolution of the display, Hz', minimum=0.0, maximum=10.0,
-              exclusive_minimum=True),
+    Parameter('rate', 2.0, 'reading rate, Hz', minimum=0.01, maximum=100.0),
+    Parameter('resolution', 0.01, 'resolution of the display, Hz', minimum=1e-6, maximum=10.0),
 ]
 
 

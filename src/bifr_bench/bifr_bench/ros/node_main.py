@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import sys
 from collections.abc import Callable
+from typing import Any
 
 import rclpy
+from rclpy._rclpy_pybind11 import RCLError
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
@@ -19,6 +21,71 @@ STOP_POLL_PERIOD = 0.1
 
 class StartupError(RuntimeError):
     """A node cannot start: a bad configuration file, a missing input file, ..."""
+
+
+# Parameters every rclpy node declares by itself.
+ROS_PARAMETERS = frozenset({'use_sim_time', 'start_type_description_service'})
+
+
+def _catalog(node: str) -> dict[str, Any]:
+    """The parameters of node ``node`` by name (empty if it is not a bench node)."""
+    from bifr_bench.nodes.catalog import NODES
+
+    return {p.name: p for p in dict(NODES).get(node, [])}
+
+
+def _allowed(node: str, name: str) -> str:
+    """What parameter ``name`` of node ``node`` allows (empty if unknown)."""
+    parameter = _catalog(node).get(name)
+    return f': allowed {parameter.allowed()}' if parameter is not None else ''
+
+
+def check_parameter_rules(args: list[str], node: str = '') -> None:
+    """Refuse ``-p name:=`` (no value) before rcl does, with a message naming the parameter,
+    and ``-p`` of a parameter the node does not have (rclpy would ignore a mistyped name).
+
+    rcl's own answer is an RCLError "Couldn't parse parameter override rule" and a traceback.
+
+    Args:
+        args: the command line.
+        node: the node's module name in bifr_bench.nodes (for what the parameter allows).
+
+    Raises:
+        ParameterError: a ``-p``/``--param`` rule without ``:=`` or without a value.
+    """
+    ros = False
+    for k, arg in enumerate(args):
+        if arg == '--ros-args':
+            ros = True
+        elif arg == '--':
+            ros = False
+        elif ros and arg in ('-p', '--param'):
+            rule = args[k + 1] if k + 1 < len(args) else ''
+            name, sep, value = rule.partition(':=')
+            name = name.rpartition(':')[2]  # node:name applies to that node only
+            if not sep or not name:
+                raise ParameterError(f'{arg} {rule!r}: expected NAME:=VALUE')
+            if value == '':
+                raise ParameterError(f'parameter {name!r} has no value after ":="'
+                                     f'{_allowed(node, name)}')
+            known = _catalog(node)
+            if known and name not in known and name not in ROS_PARAMETERS:
+                raise ParameterError(f'parameter {name!r} is not a parameter of {node} '
+                                     f'(allowed: {", ".join(known)})')
+
+
+def check_unknown_overrides(node: Node) -> None:
+    """Refuse an override of a parameter the node does not have (a mistyped name).
+
+    Raises:
+        ParameterError: naming the unknown parameter and the node's parameters.
+    """
+    declared = getattr(node, 'declared_parameters', {})
+    unknown = sorted(set(getattr(node, '_parameter_overrides', {})) - set(declared)
+                     - ROS_PARAMETERS)
+    if unknown:
+        raise ParameterError(f'parameter {unknown[0]!r} is not a parameter of '
+                             f'{node.get_name()} (allowed: {", ".join(declared)})')
 
 
 def run_node(make_node: Callable[[], Node], args: list[str] | None = None) -> int:
@@ -36,10 +103,17 @@ def run_node(make_node: Callable[[], Node], args: list[str] | None = None) -> in
     """
     try:
         with StopRequest() as stop:
-            rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
             node = None
             try:
+                check_parameter_rules(sys.argv if args is None else args,
+                                      getattr(make_node, '__module__', '').rpartition('.')[2])
+                try:
+                    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+                except RCLError as error:
+                    raise StartupError('cannot parse the command line: '
+                                       + str(error).splitlines()[0]) from error
                 node = make_node()
+                check_unknown_overrides(node)
                 executor = SingleThreadedExecutor()
                 executor.add_node(node)
                 while not stop.requested and not getattr(node, 'done', False):

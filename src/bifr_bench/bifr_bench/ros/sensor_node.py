@@ -22,6 +22,8 @@ from bifr_bench.ros.time import to_nanoseconds, to_stamp
 from bifr_bench.sources.errors import LabFileError
 
 SOURCES = ('sim', 'csv')
+# The sensor nodes: the keys the config file's sensors section may have.
+SENSOR_NAMES = ('load_cell', 'pendulum', 'mocap', 'stroboscope')
 
 COMMON_PARAMETERS = [
     Parameter('source', 'sim', 'where samples come from: "sim" (the virtual bench on '
@@ -53,9 +55,15 @@ class SensorNode(Node):
         super().__init__(name)
         common = declare_parameters(self, COMMON_PARAMETERS)
         self.config_path = resolve_config_path(common['robot_model'], common['config_file'])
-        defaults = node_section(self.config_path, 'sensors', name)
+        where = f'config_file {str(self.config_path)!r}: sensors'
+        unknown = sorted(str(k) for k in node_section(self.config_path, 'sensors')
+                         if k not in SENSOR_NAMES)
+        if unknown:
+            raise StartupError(f'{where}.{unknown[0]} is not a sensor node (allowed keys: '
+                               f'{", ".join(SENSOR_NAMES)})')
+        section = (f'{where}.{name}', node_section(self.config_path, 'sensors', name))
         self.settings: dict[str, Any] = {
-            **common, **declare_parameters(self, parameters, defaults=defaults)}
+            **common, **declare_parameters(self, parameters, section=section)}
         self.published = RateCounter()
         self.invalid_samples = 0
         # Samples are handled in float seconds since this integer-nanosecond origin.
