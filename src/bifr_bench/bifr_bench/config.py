@@ -6,7 +6,7 @@ from pathlib import Path
 from typing import Any
 
 import yaml
-from bifr_model.config import MODELS
+from bifr_model.config import MODELS, yaml_problem
 
 from bifr_bench.ros.node_main import StartupError
 
@@ -38,7 +38,8 @@ def node_section(path: Path, *keys: str) -> dict[str, Any]:
         raise StartupError(f'config_file {str(path)!r}: cannot read ({error.strerror})') \
             from error
     except yaml.YAMLError as error:
-        raise StartupError(f'config_file {str(path)!r}: not valid YAML ({error})') from error
+        raise StartupError(f'config_file {str(path)!r}: not valid YAML '
+                           f'({yaml_problem(error)})') from error
     if not isinstance(content, dict):
         raise StartupError(f'config_file {str(path)!r}: expected a mapping of sections')
     section: Any = content
@@ -61,4 +62,8 @@ def load_model_config(path: Path) -> Any:
     try:
         return load_config(path)
     except (ConfigError, OSError) as error:
-        raise StartupError(f'config_file {str(path)!r}: {error}') from error
+        # bifr_model's messages start with the file's name already.
+        message = str(error)
+        for prefix in (f'{path}: ', f'{str(path)!r}: '):
+            message = message.removeprefix(prefix)
+        raise StartupError(f'config_file {str(path)!r}: {message}') from error

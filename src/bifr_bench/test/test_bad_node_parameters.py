@@ -160,13 +160,15 @@ def start_in_process(name: str, rules: tuple[str, ...]) -> tuple[int, dict[str, 
     return status, seen
 
 
-def assert_one_line_error(output: str, *names: str) -> None:
+def assert_one_line_error(output: str, *names: str, says_allowed: bool = True) -> None:
+    """One line, ``error: ...``, naming ``names`` and (``says_allowed``) what is allowed."""
     lines = [line for line in output.splitlines() if line.strip()]
     assert len(lines) == 1, output
     assert lines[0].startswith('error: ') and 'Traceback' not in output, output
     for name in names:
         assert repr(name) in lines[0] or f'{name} ' in lines[0], (name, output)
-    assert 'allowed' in lines[0] or 'must' in lines[0] or 'expected' in lines[0], output
+    if says_allowed:
+        assert any(word in lines[0] for word in ('allowed', 'must', 'expected')), output
 
 
 @pytest.mark.parametrize('case', CASES, ids=[c.id for c in CASES])

@@ -370,7 +370,8 @@ def _aerodynamics(data: Any, model: str) -> AerodynamicsConfig:
             'peel_chord_fraction', 'fling_transition_deg', 'blade_elements')
     data = _mapping('aerodynamics', data, keys)
     if 'pitch' not in data:
-        raise ConfigError('aerodynamics.pitch is missing (keys: ' + ', '.join(PITCH_KEYS) + ')')
+        raise ConfigError('aerodynamics.pitch is missing (required keys: '
+                          + ', '.join(PITCH_KEYS) + ')')
     pitch_data = _mapping('aerodynamics.pitch', data['pitch'], PITCH_KEYS)
     finite = _Range(-1e12, 1e12, unit='rad/m^j')
     pitch = {k: _float('aerodynamics.pitch', pitch_data, k, finite) for k in PITCH_KEYS}
@@ -435,15 +436,24 @@ def config_to_dict(config: BenchModelConfig) -> dict[str, Any]:
     return {'robot': robot, 'bench': dataclasses.asdict(config.bench), 'aerodynamics': aero}
 
 
+def yaml_problem(error: yaml.YAMLError) -> str:
+    """A YAML error in one line: what is wrong and where (line, column)."""
+    problem = getattr(error, 'problem', None) or str(error).splitlines()[0]
+    mark = getattr(error, 'problem_mark', None)
+    where = f' at line {mark.line + 1}, column {mark.column + 1}' if mark is not None else ''
+    return f'{problem}{where}'
+
+
 def _read_yaml(path: str | Path) -> Any:
     try:
         text = Path(path).read_text(encoding='utf-8')
     except OSError as exc:
-        raise ConfigError(f'cannot read configuration {str(path)!r}: {exc.strerror}') from None
+        raise ConfigError(f'{str(path)!r}: cannot read the configuration '
+                          f'({exc.strerror})') from None
     try:
         return yaml.safe_load(text)
     except yaml.YAMLError as exc:
-        raise ConfigError(f'{str(path)!r} is not valid YAML: {exc}') from None
+        raise ConfigError(f'{str(path)!r} is not valid YAML: {yaml_problem(exc)}') from None
 
 
 def load_config(path: str | Path) -> BenchModelConfig:
