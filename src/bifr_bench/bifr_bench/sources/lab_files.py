@@ -27,84 +27,102 @@ from bifr_bench.sources.errors import LabFileError
 
 def _open_text(path: Path) -> str:
     try:
-        return Path(path).read_text(encoding='utf-8', errors='replace')
+        # utf-8-sig: a byte-order mark (as spreadsheet programs write) is not part of the header.
+        return Path(path).read_text(encoding='utf-8-sig', errors='replace')
     except OSError as error:
         raise LabFileError(f'{path}: cannot read ({error.strerror})') from error
 
 
-def _table(path: Path, text: str, first_line: int = 1) -> tuple[list[str], list[list[str]]]:
-    lines = [line for line in text.splitlines() if line.strip()]
-    if not lines:
-        raise LabFileError(f'{path}: no table found')
-    delimiter = '\t' if '\t' in lines[0] else ','
-    rows = list(csv.reader(io.StringIO('\n'.join(lines)), delimiter=delimiter))
-    header = [name.strip() for name in rows[0]]
-    return header, rows[1:]
+class _Table:
+    """The header and rows of a table, each row with its line number in the file."""
+
+    def __init__(self, path: Path, lines: list[str], first_line: int = 1):
+        numbered = [(first_line + k, line) for k, line in enumerate(lines) if line.strip()]
+        if not numbered:
+            raise LabFileError(f'{path}: no table found')
+        delimiter = '\t' if '\t' in numbered[0][1] else ','
+        rows = list(csv.reader([line for _, line in numbered], delimiter=delimiter))
+        self.path = path
+        self.header = [name.strip() for name in rows[0]]
+        self.rows = rows[1:]
+        self.line_numbers = [number for number, _ in numbered[1:]]
+
+    def column(self, names: tuple[str, ...]) -> int:
+        lowered = [name.lower() for name in self.header]
+        for name in names:
+            if name in lowered:
+                return lowered.index(name)
+        raise LabFileError(f'{self.path}: no column named {" or ".join(names)} '
+                           f'(columns: {", ".join(self.header)})')
+
+    def numbers(self, column: int, decimal: str = '.', required: bool = False) -> np.ndarray:
+        """The column as floats (empty or missing cells: NaN, unless ``required``)."""
+        values = np.empty(len(self.rows))
+        for k, row in enumerate(self.rows):
+            text = row[column].strip() if column < len(row) else ''
+            if not text and required:
+                raise LabFileError(f'{self.path}:{self.line_numbers[k]}: no value in column '
+                                   f'{self.header[column]!r}')
+            try:
+                values[k] = float(text.replace(decimal, '.')) if text else np.nan
+            except ValueError as error:
+                raise LabFileError(f'{self.path}:{self.line_numbers[k]}: {text!r} is not a '
+                                   f'number') from error
+        return values
+
+    def times(self, column: int, decimal: str = '.', sorted_: bool = True) -> np.ndarray:
+        """The time column (s): every row has a finite one, not decreasing."""
+        times = self.numbers(column, decimal, required=True)
+        if len(times) == 0:
+            raise LabFileError(f'{self.path}: no samples')
+        bad = ~np.isfinite(times)
+        if np.any(bad):
+            raise LabFileError(f'{self.path}:{self.line_numbers[int(np.argmax(bad))]}: the time '
+                               f'is not a finite number')
+        back = np.diff(times) < 0
+        if sorted_ and np.any(back):
+            raise LabFileError(f'{self.path}:{self.line_numbers[int(np.argmax(back)) + 1]}: '
+                               f'time stamps go backwards (the replay needs them sorted)')
+        return times
 
 
-def _column(path: Path, header: list[str], names: tuple[str, ...]) -> int:
-    lowered = [name.lower() for name in header]
-    for name in names:
-        if name in lowered:
-            return lowered.index(name)
-    raise LabFileError(f'{path}: no column named {" or ".join(names)} '
-                       f'(columns: {", ".join(header)})')
-
-
-def _numbers(path: Path, rows: list[list[str]], column: int, offset: int,
-             decimal: str = '.') -> np.ndarray:
-    values = np.empty(len(rows))
-    for k, row in enumerate(rows):
-        text = row[column].strip() if column < len(row) else ''
-        try:
-            values[k] = float(text.replace(decimal, '.')) if text else np.nan
-        except ValueError as error:
-            raise LabFileError(f'{path}:{k + offset}: {text!r} is not a number') from error
-    return values
-
-
-def _check_times(path: Path, times: np.ndarray) -> None:
-    if len(times) == 0:
-        raise LabFileError(f'{path}: no samples')
-    if not np.all(np.isfinite(times)):
-        raise LabFileError(f'{path}: a time stamp is missing or not a number')
-    if np.any(np.diff(times) < 0):
-        raise LabFileError(f'{path}: time stamps go backwards (the replay needs them sorted)')
+DECIMAL_SEPARATORS = ('.', ',')
 
 
 def read_load_cell(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
     """Read a load-cell export: returns (time (n,) s, force (n,) N)."""
     path = Path(path)
-    text = _open_text(path)
+    lines = _open_text(path).splitlines()
     decimal = '.'
-    lines = text.splitlines()
     start = 0
     for k, line in enumerate(lines):
         if line.startswith('Decimal_Separator'):
-            decimal = line.split('\t', 1)[1].strip() or '.'
+            # LabVIEW writes a tab after the key; a file edited by hand may have spaces.
+            decimal = line[len('Decimal_Separator'):].strip() or '.'
+            if decimal not in DECIMAL_SEPARATORS:
+                raise LabFileError(f'{path}:{k + 1}: Decimal_Separator {decimal!r} is not '
+                                   f'allowed (allowed: {", ".join(DECIMAL_SEPARATORS)})')
         if line.strip() == '***End_of_Header***':
             start = k + 1
-    header, rows = _table(path, '\n'.join(lines[start:]))
-    time_column = _column(path, header, ('x_value', 'time'))
-    force_column = next((k for k, name in enumerate(header)
+    table = _Table(path, lines[start:], first_line=start + 1)
+    time_column = table.column(('x_value', 'time'))
+    force_column = next((k for k, name in enumerate(table.header)
                          if k != time_column and name.lower() not in ('comment', '')), None)
     if force_column is None:
         raise LabFileError(f'{path}: no force column beside the time column')
-    times = _numbers(path, rows, time_column, start + 2, decimal)
-    _check_times(path, times)
-    return times, _numbers(path, rows, force_column, start + 2, decimal)
+    times = table.times(time_column, decimal)
+    return times, table.numbers(force_column, decimal)
 
 
 def read_encoder(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
     """Read an encoder export: returns (time (n,) s, pendulum angle γ (n,) rad)."""
     path = Path(path)
-    header, rows = _table(path, _open_text(path))
-    times = _numbers(path, rows, _column(path, header, ('time',)), 2)
-    _check_times(path, times)
-    lowered = [name.lower() for name in header]
+    table = _Table(path, _open_text(path).splitlines())
+    times = table.times(table.column(('time',)))
+    lowered = [name.lower() for name in table.header]
     if 'angle_deg' in lowered:
-        return times, np.deg2rad(_numbers(path, rows, lowered.index('angle_deg'), 2))
-    return times, _numbers(path, rows, _column(path, header, ('angle',)), 2)
+        return times, np.deg2rad(table.numbers(lowered.index('angle_deg')))
+    return times, table.numbers(table.column(('angle',)))
 
 
 def read_mocap(path: str | Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -115,20 +133,28 @@ def read_mocap(path: str | Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         visible (n, 6) bool), markers ordered by id 1..6.
     """
     path = Path(path)
-    header, rows = _table(path, _open_text(path))
-    lowered = [name.lower() for name in header]
+    table = _Table(path, _open_text(path).splitlines())
+    lowered = [name.lower() for name in table.header]
     scale = 1e-3 if 'x_mm' in lowered else 1.0
     axes = ('x_mm', 'y_mm', 'z_mm') if scale != 1.0 else ('x', 'y', 'z')
-    times = _numbers(path, rows, _column(path, header, ('time',)), 2)
-    _check_times(path, times)
-    ids = _numbers(path, rows, _column(path, header, ('marker_id', 'id')), 2)
-    coordinates = np.column_stack([_numbers(path, rows, _column(path, header, (axis,)), 2)
+    times = table.times(table.column(('time',)))
+    ids = table.numbers(table.column(('marker_id', 'id')), required=True)
+    coordinates = np.column_stack([table.numbers(table.column((axis,)))
                                    for axis in axes]) * scale
     bad = ~np.isin(ids, MARKER_IDS)
     if np.any(bad):
-        line = int(np.argmax(bad)) + 2
+        line = table.line_numbers[int(np.argmax(bad))]
         raise LabFileError(f'{path}:{line}: marker id {ids[bad][0]:g} is not one of 1..6')
     frame_times, frame_index = np.unique(times, return_inverse=True)
+    # A marker seen twice in one frame: which row is right cannot be known.
+    slots = frame_index * len(MARKER_IDS) + ids.astype(int) - 1
+    _, first, counts = np.unique(slots, return_index=True, return_counts=True)
+    if np.any(counts > 1):
+        rows = np.flatnonzero(slots == slots[first[np.argmax(counts > 1)]])
+        raise LabFileError(
+            f'{path}:{table.line_numbers[rows[1]]}: marker {ids[rows[1]]:g} at time '
+            f'{times[rows[1]]:g} s appears again (first on line {table.line_numbers[rows[0]]}; '
+            f'allowed: one row per marker and frame)')
     positions = np.full((len(frame_times), 6, 3), np.nan)
     positions[frame_index, ids.astype(int) - 1] = coordinates
     visible = np.all(np.isfinite(positions), axis=2)
@@ -138,7 +164,6 @@ def read_mocap(path: str | Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 def read_stroboscope(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
     """Read stroboscope readings ``time,frequency`` (s, Hz): returns (time (n,), f (n,))."""
     path = Path(path)
-    header, rows = _table(path, _open_text(path))
-    times = _numbers(path, rows, _column(path, header, ('time',)), 2)
-    _check_times(path, times)
-    return times, _numbers(path, rows, _column(path, header, ('frequency',)), 2)
+    table = _Table(path, _open_text(path).splitlines())
+    times = table.times(table.column(('time',)))
+    return times, table.numbers(table.column(('frequency',)))
