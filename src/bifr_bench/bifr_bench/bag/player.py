@@ -22,7 +22,7 @@ from rosgraph_msgs.msg import Clock
 
 from bifr_bench.bag.errors import BagError
 from bifr_bench.bag.qos import playback_qos
-from bifr_bench.bag.reader import open_bag
+from bifr_bench.bag.reader import checked_messages, open_bag
 from bifr_bench.ros.messages import MessageTypeError, get_message_class
 
 
@@ -166,7 +166,7 @@ class Player:
         with open_bag(self.path) as reader:
             wanted = [c for c in reader.connections if c.topic in self.publishers]
             if wanted:  # (rosbags reads every topic when given none)
-                yield from reader.messages(connections=wanted)
+                yield from checked_messages(self.path, reader, wanted)
 
     def _publish_clock(self, timestamp: int) -> None:
         assert self.clock is not None

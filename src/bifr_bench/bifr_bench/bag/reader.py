@@ -6,12 +6,16 @@ objects a node's subscription receives, so one conversion function serves live a
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Iterator
+import struct
+from collections import Counter
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, NamedTuple
 
+from rclpy._rclpy_pybind11 import RMWError
 from rclpy.serialization import deserialize_message
+from rosbags.interfaces import Connection
 from rosbags.rosbag2 import Reader, ReaderError
 
 from bifr_bench.bag.errors import BagError
@@ -32,6 +36,54 @@ class BagMessage(NamedTuple):
     message: Any
 
 
+# What a damaged storage file raises in rosbags' reader or in a deserializer.
+DAMAGE = (ReaderError, OverflowError, struct.error, EOFError, IndexError, KeyError, ValueError,
+          RMWError)
+
+
+def _hint(path: Path) -> str:
+    if path.is_dir() and any(path.glob('*.mcap')):
+        return (f' (the storage file is truncated or damaged; `bifr bag recover {path}` '
+                f'saves what is intact)')
+    return ''
+
+
+def checked_messages(path: Path | str, reader: Reader, connections: Sequence[Connection],
+                     decode: Callable[[Connection, bytes], Any] | None = None
+                     ) -> Iterator[tuple[Connection, int, Any]]:
+    """``reader.messages(connections)``, decoded by ``decode`` if given, with damage reported.
+
+    A damaged storage file fails in many ways deep in the reader or the deserializer
+    (OverflowError, checksum mismatch, CDR errors) or loses messages silently; here each
+    becomes one BagError naming the bag, and the count of every topic is checked against
+    the bag's own.
+
+    Raises:
+        BagError: the file is damaged, or holds fewer messages than its index says.
+    """
+    path = Path(path)
+    counts: Counter[int] = Counter()
+    stream = reader.messages(connections=connections)
+    while True:
+        try:
+            item = next(stream, None)
+            if item is None:
+                break
+            connection, timestamp, data = item
+            value = decode(connection, data) if decode is not None else data
+        except DAMAGE as error:
+            detail = (str(error).splitlines() or [''])[0]
+            raise BagError(f'{path} is damaged after {sum(counts.values())} messages '
+                           f'({type(error).__name__}: {detail}){_hint(path)}') from error
+        counts[connection.id] += 1
+        yield connection, timestamp, value
+    for connection in connections:
+        if counts[connection.id] < connection.msgcount:
+            raise BagError(f'{path} is damaged: {connection.topic} has '
+                           f'{counts[connection.id]} readable messages of '
+                           f'{connection.msgcount}{_hint(path)}')
+
+
 @contextmanager
 def open_bag(path: Path | str) -> Iterator[Reader]:
     """Open a rosbag2 bag (mcap or sqlite3) with rosbags' reader.
@@ -43,13 +95,15 @@ def open_bag(path: Path | str) -> Iterator[Reader]:
     if not path.exists():
         raise BagError(f'{path} does not exist')
     if path.is_dir() and not (path / 'metadata.yaml').exists():
+        if not any(path.glob('*.mcap')) and not any(path.glob('*.db3')):
+            raise BagError(f'{path} is not a bag: no metadata.yaml and no .mcap or .db3 file')
         raise BagError(f'{path} has no metadata.yaml: the recording did not finish; '
                        f'`bifr bag recover {path}` rebuilds a complete bag from it')
     try:
         reader = Reader(path)
         reader.open()
-    except ReaderError as error:
-        raise BagError(f'cannot read {path}: {error}') from error
+    except (ReaderError, *DAMAGE) as error:
+        raise BagError(f'cannot read {path}: {error}{_hint(path)}') from error
     try:
         yield reader
     finally:
@@ -85,6 +139,9 @@ def read_messages(bag_path: Path | str, topics: Iterable[str] | None = None,
                 classes[connection.msgtype] = get_message_class(connection.msgtype)
             except MessageTypeError as error:
                 raise BagError(f'cannot read {connection.topic}: {error}') from error
-        for connection, timestamp, data in reader.messages(connections=connections):
-            yield BagMessage(connection.topic, timestamp,
-                             deserialize_message(data, classes[connection.msgtype]))
+        def decode(connection: Connection, data: bytes) -> Any:
+            return deserialize_message(data, classes[connection.msgtype])
+
+        for connection, timestamp, message in checked_messages(bag_path, reader, connections,
+                                                               decode):
+            yield BagMessage(connection.topic, timestamp, message)

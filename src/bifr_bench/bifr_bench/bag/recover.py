@@ -5,7 +5,9 @@ A recorder killed with SIGKILL (or by a power cut) leaves a bag directory withou
 footer, ending in a partial chunk; an sqlite3 database with a rolled-back last transaction.
 Everything the recorder flushed (see ``BagWriter.flush``) is there: every complete mcap chunk,
 every committed sqlite3 transaction. ``recover`` reads it and writes a new, complete bag; the
-broken one is left as it is.
+broken one is left as it is. A bag that has its metadata.yaml but a truncated or bit-rotted
+storage file is recovered the same way: every chunk whose checksum holds is saved, the
+damaged ones are counted and skipped.
 """
 
 from __future__ import annotations
@@ -21,12 +23,15 @@ from io import BytesIO
 from pathlib import Path
 from typing import BinaryIO
 
+from rclpy.serialization import deserialize_message
 from rosbags.interfaces import Connection
 from rosbags.rosbag2 import ReaderError
 from rosbags.rosbag2.metadata import parse_qos
 from rosbags.rosbag2.storage_mcap import decompress, get_qos
 
 from bifr_bench.bag.errors import BagError
+from bifr_bench.bag.reader import DAMAGE, checked_messages, open_bag
+from bifr_bench.ros.messages import MessageTypeError, get_message_class
 from bifr_bench.bag.typestore import bench_typestore
 from bifr_bench.bag.writer import BagWriter
 
@@ -43,12 +48,17 @@ class Recovery:
         output: the complete bag written.
         counts: messages saved per topic.
         lost_bytes: bytes at the end of the storage file that held no complete record.
+        damaged_chunks: mcap chunks skipped because their checksum or compression failed.
+        damaged_messages: messages skipped because they do not deserialize as their type
+            (bit rot inside a chunk without checksum).
     """
 
     source: Path
     output: Path
     counts: dict[str, int] = field(default_factory=dict)
     lost_bytes: int = 0
+    damaged_chunks: int = 0
+    damaged_messages: int = 0
 
 
 @dataclass(frozen=True)
@@ -76,8 +86,9 @@ def recover(source: Path | str, output: Path | str | None = None,
     output = Path(output) if output is not None else source.with_name(source.name + '_recovered')
     if not source.is_dir():
         raise BagError(f'{source} is not a bag directory')
-    if (source / 'metadata.yaml').exists():
-        raise BagError(f'{source} is complete (it has its metadata.yaml); nothing to recover')
+    if (source / 'metadata.yaml').exists() and _intact(source):
+        raise BagError(f'{source} is complete (it has its metadata.yaml and every message '
+                       f'reads); nothing to recover')
     mcaps, databases = sorted(source.glob('*.mcap')), sorted(source.glob('*.db3'))
     if len(mcaps) + len(databases) != 1:
         raise BagError(f'{source} holds {len(mcaps)} .mcap and {len(databases)} .db3 files; '
@@ -106,11 +117,35 @@ def recover(source: Path | str, output: Path | str | None = None,
 _Record = tuple[int, _Topic | None, int, bytes]
 
 
+def _intact(bag: Path) -> bool:
+    """Whether every message of a complete-looking bag reads back."""
+    try:
+        with open_bag(bag) as reader:
+            connections = list(reader.connections)
+            for _ in checked_messages(bag, reader, connections) if connections else ():
+                pass
+    except BagError:
+        return False
+    return True
+
+
 def _copy(records: Iterator[_Record], writer: BagWriter | None, recovery: Recovery) -> None:
     """Write the records into ``writer`` (or only count them without one)."""
     connections: dict[int, Connection] = {}
     topics: dict[int, str] = {}
+    classes: dict[int, type | None] = {}
     for key, topic, timestamp, data in records:
+        if topic is not None:
+            try:
+                classes[key] = get_message_class(topic.type)
+            except MessageTypeError:
+                classes[key] = None  # not installed here: copied unchecked
+        elif classes.get(key) is not None:
+            try:
+                deserialize_message(data, classes[key])
+            except DAMAGE:
+                recovery.damaged_messages += 1
+                continue
         if writer is None:
             if topic is not None:
                 topics[key] = topic.name
@@ -152,8 +187,10 @@ def _mcap_records(stream: BinaryIO, recovery: Recovery) -> Iterator[_Record]:
         if op == _CHUNK:
             try:
                 records = _chunk_records(body)
-            except (ReaderError, struct.error, ValueError) as error:
-                raise BagError(f'{stream.name}: damaged chunk at byte {start}: {error}') from error
+            except (ReaderError, struct.error, ValueError, OverflowError):
+                # Bit rot: the chunk's checksum or compression fails; the next one may hold.
+                recovery.damaged_chunks += 1
+                continue
             messages: list[_Record] = []
             for inner_op, inner in records:
                 if inner_op == _MESSAGE:

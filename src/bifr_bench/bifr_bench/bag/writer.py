@@ -43,6 +43,9 @@ def os_error_message(error: OSError, path: Path) -> str:
     }
     reason = reasons.get(error.errno or 0, error.strerror or str(error))
     where = error.filename or path
+    if error.errno == errno.ENOENT and Path(where).parent.is_dir():
+        # The parent is there (e.g. /proc): the file system refuses to create the path.
+        reason = f'{Path(where).parent} does not allow creating it ({error.strerror})'
     return f'cannot write {where}: {reason}'
 
 

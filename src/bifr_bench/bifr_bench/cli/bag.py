@@ -192,6 +192,12 @@ def run_recover(args: argparse.Namespace) -> int:
           f'Recovered {total} messages into {recovery.output}')
     for topic, count in sorted(recovery.counts.items()):
         print(f'  {topic}: {count}')
+    if recovery.damaged_messages:
+        print(f'  ({recovery.damaged_messages} damaged messages did not deserialize and were '
+              'skipped)')
+    if recovery.damaged_chunks:
+        print(f'  ({recovery.damaged_chunks} damaged chunks of the storage file failed their '
+              'checksum and were skipped)')
     if recovery.lost_bytes:
         print(f'  (the last {recovery.lost_bytes} bytes of the storage file held an unfinished '
               'chunk and were dropped)')

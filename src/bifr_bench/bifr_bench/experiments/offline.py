@@ -17,7 +17,7 @@ from bifr_model.config import BenchModelConfig
 from bifr_model.errors import BifrModelError
 
 from bifr_msgs.msg import CycleKinematics, CyclePrediction, MeanThrust
-from bifr_bench.bag.reader import open_bag, read_messages
+from bifr_bench.bag.reader import checked_messages, open_bag, read_messages
 from bifr_bench.bag.typestore import bench_typestore, ensure_type
 from bifr_bench.estimation import Estimator
 from bifr_bench.nodes.model import prediction_message
@@ -79,8 +79,11 @@ def _sensor_messages(bag: Path | str, topics: list[str]) -> Iterator[tuple[str, 
             return   # (rosbags reads every topic when given none)
         for connection in connections:
             ensure_type(store, connection.msgtype)
-        for connection, _, data in reader.messages(connections=connections):
-            yield connection.topic, store.deserialize_cdr(data, connection.msgtype)
+        def decode(connection: Any, data: bytes) -> Any:
+            return store.deserialize_cdr(data, connection.msgtype)
+
+        for connection, _, message in checked_messages(bag, reader, connections, decode):
+            yield connection.topic, message
 
 
 def _collect(io: EstimatorIO, output: Any, run: OfflineRun, config: BenchModelConfig,
