@@ -148,3 +148,18 @@ def test_unusable_config_file_is_refused_in_one_line(node: str, why: str, tmp_pa
     output = capfd.readouterr().err
     assert status == 2, output
     assert_one_line_error(output, 'config_file', says_allowed=False)
+
+
+@pytest.mark.parametrize('why', sorted(FILE_CASES))
+def test_unusable_model_parameters_file_is_refused_in_one_line(
+        why: str, tmp_path: Path, capfd: pytest.CaptureFixture[str]) -> None:
+    path = tmp_path / 'fitted.yaml'
+    content = FILE_CASES[why]
+    if content == 'DIR':
+        path.mkdir()
+    elif content is not None:
+        path.write_text(content)
+    status, _ = start_in_process('model', ('-p', f'model_parameters:={path}'))
+    output = capfd.readouterr().err
+    assert status == 2, output
+    assert_one_line_error(output, str(path), says_allowed=False)

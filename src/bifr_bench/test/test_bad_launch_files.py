@@ -89,3 +89,24 @@ def test_a_refused_parameter_ends_the_whole_launch(log_dir: Path) -> None:
     assert "[bench_sim-1] error: parameter 'frequency' = 0 is out of range" in output, output
     assert 'a process with on_exit="shutdown" ended; shutting down' in output, output
     assert 'Traceback' not in output, output
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize('delay', [0.0, 0.2, 0.7, 1.4])
+def test_ctrl_c_while_the_launch_starts_prints_no_traceback(delay: float,
+                                                            log_dir: Path) -> None:
+    # In its first second and a half a node is still importing rclpy and numpy, before its
+    # main installs the SIGINT handler (bifr_bench.entry).
+    import signal
+    import time
+
+    graph = [executable('bifr_bench', 'bifr'), 'launch', 'bifr_bench',
+             'oscillatory_test.launch.xml']
+    with ManagedProcess(graph, log_dir / f'launch_{delay}.log') as launch:
+        launch.wait_for_output(r'\[model-1\]: process started', timeout=30)
+        time.sleep(delay)  # the moment of the Ctrl-C is the case itself
+        launch.signal(signal.SIGINT)
+        status = launch.wait(timeout=60)
+    output = launch.output()
+    assert status == 0, output
+    assert 'Traceback' not in output and 'KeyboardInterrupt' not in output, output

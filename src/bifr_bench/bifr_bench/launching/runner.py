@@ -44,6 +44,30 @@ def die_with_parent() -> None:
             pass
 
 
+def _ignore_sigint_until_ready() -> None:
+    """In a child (as preexec_fn): die with the parent, and start with SIGINT ignored.
+
+    Python installs its KeyboardInterrupt handler at start-up only when SIGINT is not
+    ignored; the bench's processes install their own handler as soon as they can
+    (bifr_bench.entry, then bifr_bench.stopping), so a Ctrl-C while the interpreter still
+    starts is dropped instead of printing a traceback from some import. The launcher repeats
+    a SIGINT that a young process may have dropped (``LaunchRunner._shutdown``).
+    """
+    die_with_parent()
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _handles_sigint_itself(spec: ProcessSpec) -> bool:
+    """A ROS node (its argv holds --ros-args) or one of this package's own programs."""
+    return '--ros-args' in spec.argv or Path(spec.argv[0]).parent.name == 'bifr_bench'
+
+
+# A process younger than this when the shutdown begins may still be starting: its SIGINT is
+# repeated every REPEAT_PERIOD until it ends (s).
+START_GRACE = 3.0
+REPEAT_PERIOD = 1.0
+
+
 @dataclass
 class _Running:
     spec: ProcessSpec
@@ -51,6 +75,7 @@ class _Running:
     process: subprocess.Popen[bytes]
     readers: list[threading.Thread] = field(default_factory=list)
     reported: bool = False
+    started: float = field(default_factory=time.monotonic)
 
 
 class LaunchRunner:
@@ -108,7 +133,8 @@ class LaunchRunner:
             process = subprocess.Popen(
                 list(spec.argv), stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
                 stderr=subprocess.PIPE, env=env, cwd=spec.cwd, start_new_session=True,
-                preexec_fn=die_with_parent)
+                preexec_fn=_ignore_sigint_until_ready if _handles_sigint_itself(spec)
+                else die_with_parent)
         except OSError as error:
             self.say('ERROR', label, f"failed to start '{shlex.join(spec.argv)}': "
                                      f'{error.strerror} ({spec.source})')
@@ -211,11 +237,22 @@ class LaunchRunner:
                              f"seconds after receiving '{previous}', escalating to "
                              f"'{signal.Signals(signum).name}'")
                 self._signal(running, signum)
-            deadline = time.monotonic() + timeout
+            now = time.monotonic()
+            deadline = now + timeout
+            young = [r for r in alive if signum == signal.SIGINT
+                     and _handles_sigint_itself(r.spec) and now - r.started < START_GRACE]
+            repeat = now + REPEAT_PERIOD
             try:
                 while self._alive() and time.monotonic() < deadline:
                     self._collect(stopping=True)
                     time.sleep(0.05)
+                    if young and time.monotonic() >= repeat:
+                        # It may have dropped the first while its interpreter started.
+                        for running in young:
+                            if running.process.poll() is None and \
+                                    time.monotonic() - running.started < START_GRACE + timeout:
+                                self._signal(running, signal.SIGINT)
+                        repeat += REPEAT_PERIOD
             except KeyboardInterrupt:
                 self.say('WARNING', 'launch', 'interrupted again; escalating now')
             previous, timeout_before = signal.Signals(signum).name, timeout
