@@ -222,3 +222,21 @@ def test_real_processes_exit_2_with_one_line() -> None:
         _, err = process.communicate(timeout=60)
         assert process.returncode == 2, err
         assert_one_line_error(err, parameter)
+
+
+@pytest.mark.parametrize('duration, samples', [(0.255, 255), (0.0125, 13), (0.3, 300)])
+def test_bench_sim_ends_after_a_duration_that_is_no_multiple_of_its_batch(
+        duration: float, samples: int) -> None:
+    # 10 samples per batch at 1 kHz: 0.255 s used to wait forever for a 26th full batch.
+    from bifr_bench.nodes.bench_sim import BenchSimNode
+
+    seen: dict[str, Any] = {}
+
+    def make() -> Node:
+        seen['node'] = BenchSimNode()
+        return seen['node']
+
+    status = run_node(make, ['--ros-args', '-p', f'duration:={duration}', '-p',
+                             'time_scale:=20.0', '-p', 'start_delay:=0.0'])
+    assert status == 0
+    assert seen['node'].samples_done == samples
