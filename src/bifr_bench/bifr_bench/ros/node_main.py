@@ -45,6 +45,8 @@ def check_parameter_rules(args: list[str], node: str = '') -> None:
     and ``-p`` of a parameter the node does not have (rclpy would ignore a mistyped name).
 
     rcl's own answer is an RCLError "Couldn't parse parameter override rule" and a traceback.
+    Parameter files (--params-file) are not checked for unknown names: their ``/**`` sections
+    address every node at once, each taking what it has.
 
     Args:
         args: the command line.
@@ -74,20 +76,6 @@ def check_parameter_rules(args: list[str], node: str = '') -> None:
                                      f'(allowed: {", ".join(known)})')
 
 
-def check_unknown_overrides(node: Node) -> None:
-    """Refuse an override of a parameter the node does not have (a mistyped name).
-
-    Raises:
-        ParameterError: naming the unknown parameter and the node's parameters.
-    """
-    declared = getattr(node, 'declared_parameters', {})
-    unknown = sorted(set(getattr(node, '_parameter_overrides', {})) - set(declared)
-                     - ROS_PARAMETERS)
-    if unknown:
-        raise ParameterError(f'parameter {unknown[0]!r} is not a parameter of '
-                             f'{node.get_name()} (allowed: {", ".join(declared)})')
-
-
 def run_node(make_node: Callable[[], Node], args: list[str] | None = None) -> int:
     """Create the node, spin it until Ctrl-C, SIGTERM or shutdown, and clean up.
 
@@ -113,7 +101,6 @@ def run_node(make_node: Callable[[], Node], args: list[str] | None = None) -> in
                     raise StartupError('cannot parse the command line: '
                                        + str(error).splitlines()[0]) from error
                 node = make_node()
-                check_unknown_overrides(node)
                 executor = SingleThreadedExecutor()
                 executor.add_node(node)
                 while not stop.requested and not getattr(node, 'done', False):

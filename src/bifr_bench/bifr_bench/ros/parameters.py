@@ -208,6 +208,4 @@ def declare_parameters(node: Node, parameters: list[Parameter],
                 f'{given.value if given is not None else default!r} has the wrong type: '
                 f'allowed {parameter.allowed()}') from error
         values_out[parameter.name] = parameter.coerce(value)
-    # What the node declared through here (run_node refuses overrides of anything else).
-    node.__dict__.setdefault('declared_parameters', {}).update(by_name)
     return values_out
