@@ -130,7 +130,17 @@ def _cases() -> Iterator[Case]:
                 yield Case(node, p.name, ('-p', f'{p.name}:={_yaml(value)}'), why)
 
 
-CASES = list(_cases())
+# Values each inside its range that the node refuses together with the others.
+RELATIONS = [
+    Case('bench_sim', 'state_rate', ('-p', 'state_rate:=50.0'), 'fewer-than-10-steps-per-cycle'),
+    Case('bench_sim', 'state_rate', ('-p', 'state_rate:=20.0', '-p', 'steps_per_sample:=2'),
+         'fewer-than-10-steps-per-cycle-with-substeps'),
+    Case('mocap', 'rod_marker_distances', ('-p', 'rod_marker_distances:=[0.3,0.1]'),
+         'markers-out-of-order'),
+    Case('mocap', 'wing_marker_distances', ('-p', 'wing_marker_distances:=[0.05,0.05]'),
+         'markers-at-one-place'),
+]
+CASES = list(_cases()) + RELATIONS
 
 
 def node_class(name: str) -> type[Node]:
