@@ -190,6 +190,12 @@ def test_record_never_overwrites_and_reports_unwritable_paths(tmp_path: Path,
 def test_reader_errors_are_clear(tmp_path: Path) -> None:
     with pytest.raises(BagError, match='does not exist'):
         list(read_messages(tmp_path / 'nothing'))
+    # A killed recording: its storage file without metadata.yaml.
     (tmp_path / 'unfinished').mkdir()
+    (tmp_path / 'unfinished' / 'unfinished_0.mcap').write_bytes(b'\x89MCAP0\r\n')
     with pytest.raises(BagError, match='bifr bag recover'):
         list(read_messages(tmp_path / 'unfinished'))
+    # A directory that never was a bag gets no such hint.
+    (tmp_path / 'photos').mkdir()
+    with pytest.raises(BagError, match='is not a bag: no metadata.yaml and no .mcap or .db3'):
+        list(read_messages(tmp_path / 'photos'))
