@@ -197,5 +197,5 @@ def test_reader_errors_are_clear(tmp_path: Path) -> None:
         list(read_messages(tmp_path / 'unfinished'))
     # A directory that never was a bag gets no such hint.
     (tmp_path / 'photos').mkdir()
-    with pytest.raises(BagError, match='is not a bag: no metadata.yaml and no .mcap or .db3'):
+    with pytest.raises(BagError, match='is not a bag: it has no metadata.yaml and no .mcap'):
         list(read_messages(tmp_path / 'photos'))

@@ -96,7 +96,8 @@ def open_bag(path: Path | str) -> Iterator[Reader]:
         raise BagError(f'{path} does not exist')
     if path.is_dir() and not (path / 'metadata.yaml').exists():
         if not any(path.glob('*.mcap')) and not any(path.glob('*.db3')):
-            raise BagError(f'{path} is not a bag: no metadata.yaml and no .mcap or .db3 file')
+            raise BagError(f'{path} is not a bag: it has no metadata.yaml and no .mcap or .db3 '
+                           f'file')
         raise BagError(f'{path} has no metadata.yaml: the recording did not finish; '
                        f'`bifr bag recover {path}` rebuilds a complete bag from it')
     try:
