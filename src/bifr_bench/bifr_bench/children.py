@@ -39,17 +39,25 @@ def _check_executable(program: str, cwd: str | os.PathLike[str] | None,
 
 
 def dying_with_parent(argv: Sequence[str], cwd: str | os.PathLike[str] | None = None,
-                      env: Mapping[str, str] | None = None) -> list[str]:
+                      env: Mapping[str, str] | None = None,
+                      ignore_sigint: bool = False) -> list[str]:
     """The command line that runs ``argv`` so that it gets SIGTERM when its parent dies.
 
     Where ``setpriv`` is missing (not Linux), ``argv`` unchanged.
+
+    Args:
+        argv: the command.
+        cwd: the child's working directory (where a relative ``argv[0]`` is looked up).
+        env: the child's environment (its PATH finds ``argv[0]``).
+        ignore_sigint: the command starts with SIGINT ignored (a disposition ``exec``
+            keeps), set by ``/bin/sh``'s ``trap`` just before it execs the command.
 
     Raises:
         OSError: ``argv[0]`` cannot be executed (as ``subprocess.Popen`` would raise it).
     """
     argv = [os.fspath(a) for a in argv]
-    setpriv = _setpriv()
-    if setpriv is None:
-        return argv
     _check_executable(argv[0], cwd, env)
-    return [setpriv, '--pdeathsig', 'TERM', '--', *argv]
+    if ignore_sigint:
+        argv = ['/bin/sh', '-c', 'trap "" INT; exec "$@"', 'sh', *argv]
+    setpriv = _setpriv()
+    return argv if setpriv is None else [setpriv, '--pdeathsig', 'TERM', '--', *argv]

@@ -54,3 +54,11 @@ def test_an_unrunnable_command_raises_as_popen_would(tmp_path: Path) -> None:
     # A relative path is looked up in the child's working directory.
     script.chmod(0o755)
     assert dying_with_parent(['./not_executable'], cwd=tmp_path)[-1] == './not_executable'
+
+
+def test_a_child_can_start_with_sigint_ignored() -> None:
+    probe = 'import signal; print(signal.getsignal(signal.SIGINT) is signal.SIG_IGN)'
+    for ignore, expected in ((True, 'True'), (False, 'False')):
+        argv = dying_with_parent([sys.executable, '-c', probe], ignore_sigint=ignore)
+        assert subprocess.run(argv, capture_output=True, text=True,
+                              check=True).stdout.strip() == expected
