@@ -30,6 +30,7 @@ result is bitwise the same however :meth:`Bench.advance` is called.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -37,11 +38,13 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .aerodynamics import ThrustTerms, thrust_terms
-from .config import BenchModelConfig
+from .config import MOUNT_KINDS, BenchModelConfig
 from .cycles import fourier_shift
 from .errors import InputError
 from .geometry import BladeElements, blade_elements
 from .kinematics import FourierProfile, SpinUp, flapping_profile, flapping_state
+from .mount import mount_mechanics, mount_modes
+from .wing_inertia import wing_kinematics, wing_reaction
 
 Array = NDArray[np.float64]
 SETUPS = ('fixed', 'oscillatory')
@@ -55,11 +58,17 @@ class BenchSamples:
         time: t (s).
         flapping_angle: φ (rad).
         flapping_rate: φ̇ (rad/s).
-        pendulum_angle: γ (rad), 0 on the fixed mount.
+        pendulum_angle: γ (rad), the hinge angle (what the encoder reads); 0 on the fixed mount.
         pendulum_rate: γ̇ (rad/s).
-        delta_v: Δv = l·γ̇ (m/s).
+        delta_v: Δv (m/s), the robot's velocity along its thrust axis,
+            (l·γ̇ + q̇)·cos β (l·γ̇ on the rigid pendulum with β = 0).
         thrust: T (N), aerodynamic thrust including the added-mass part.
         mount_force: force along the thrust axis read by a load cell at the mount (N).
+        mount_deflection: q (m), the robot's deflection along the swing's tangent from the
+            rod's line through the hinge (0 on a rigid mount).
+        mount_deflection_rate: q̇ (m/s).
+        wing_force: the wings' inertial reaction along the swing's tangent, F·t̂ (N).
+        wing_moment: the wings' reaction moment about the swing axis, raising γ (N·m).
     """
 
     time: Array
@@ -70,6 +79,10 @@ class BenchSamples:
     delta_v: Array
     thrust: Array
     mount_force: Array
+    mount_deflection: Array
+    mount_deflection_rate: Array
+    wing_force: Array
+    wing_moment: Array
 
 
 @dataclass(frozen=True)
@@ -85,6 +98,9 @@ class _Block:
     slope: list[float]          # B
     added_mass: list[float]     # M_a
     rigid_thrust: list[float]   # T at Δv = Δv̇ = 0
+    wing_force: list[float]     # F·t̂ of the wings (N)
+    wing_moment: list[float]    # −M_y of the wings about the swing axis (N·m)
+    wing_thrust: list[float]    # F·e_T of the wings (N)
 
 
 class Bench:
@@ -98,14 +114,21 @@ class Bench:
         spin_up_time: frequency ramp duration (s); default from the config.
         elements: number of blade elements; default from the config.
         block_steps: steps precomputed at once (memory ∝ block_steps × blade_elements).
+        mount: ``'rigid'``, ``'spring'`` or ``'rod'`` overrides ``bench.mount`` (the
+            preset's other parameters are kept); None keeps the configuration's.
     """
 
     def __init__(self, config: BenchModelConfig, setup: str = 'fixed',
                  frequency: float | None = None, dt: float = 1e-3,
                  spin_up_time: float | None = None, elements: int | None = None,
-                 block_steps: int = 256) -> None:
+                 block_steps: int = 256, mount: str | None = None) -> None:
         if setup not in SETUPS:
             raise InputError(f'setup = {setup!r} is not allowed (allowed: fixed, oscillatory)')
+        if mount is not None:
+            if mount not in MOUNT_KINDS:
+                raise InputError(f'mount = {mount!r} is not allowed (allowed: '
+                                 f'{", ".join(MOUNT_KINDS)})')
+            config = config.replace(bench=dataclasses.replace(config.bench, mount=mount))
         f = config.bench.flapping_frequency if frequency is None else float(frequency)
         spin = config.bench.spin_up_time if spin_up_time is None else float(spin_up_time)
         if not np.isfinite(f) or not 0.0 < f <= 200.0:
@@ -123,19 +146,29 @@ class Bench:
         self.frequency = f
         self.dt = float(dt)
         self.clock = SpinUp(f, spin)
+        self.mechanics = mount_mechanics(config)
         self._profile = flapping_profile(config.robot)
         self._elements = blade_elements(config.robot, count)
         self._block_steps = block_steps
         self._block: _Block | None = None
-        robot, bench = config.robot, config.bench
-        self._length = bench.rod_length
-        self._inertia = (robot.mass + bench.rod_mass / 3.0) * bench.rod_length**2
-        self._weight = (robot.mass + 0.5 * bench.rod_mass) * bench.gravity
-        self._damping = bench.hinge_damping
+        mech = self.mechanics
+        if setup == 'oscillatory' and mech.compliant:
+            modes = mount_modes(mech)
+            if modes.frequency[1] * self.dt > 0.25:
+                raise InputError(f'dt = {dt!r} s is too long for the compliant mode at '
+                                 f'{modes.frequency[1]:.4g} Hz (allowed: at most 0.25 of '
+                                 f'its period, {0.25 / modes.frequency[1]:.3g} s)')
+        self._length = mech.length
+        self._lever = mech.length * mech.thrust_cos      # l·cos β: Δv = l·cos β·γ̇ on a rigid mount
+        self._inertia = mech.swing_inertia
+        self._weight = mech.weight
+        self._damping = mech.hinge_damping
         self._step = 0
         self._angle = 0.0
         self._rate = 0.0
-        self._start_accel: float | None = None
+        self._deflection = 0.0
+        self._deflection_rate = 0.0
+        self._start_accel: tuple[float, float] | None = None
 
     @property
     def step(self) -> int:
@@ -157,36 +190,130 @@ class Bench:
         """Current pendulum rate γ̇ (rad/s)."""
         return self._rate
 
+    @property
+    def deflection(self) -> float:
+        """Current mount deflection q (m)."""
+        return self._deflection
+
+    def set_state(self, angle: float = 0.0, rate: float = 0.0, deflection: float = 0.0,
+                  deflection_rate: float = 0.0) -> None:
+        """Place the pendulum at γ (rad), γ̇ (rad/s), q (m), q̇ (m/s) (q only if compliant)."""
+        values = (angle, rate, deflection, deflection_rate)
+        if not all(np.isfinite(v) for v in values):
+            raise InputError(f'state {values!r} must be finite')
+        if not self.mechanics.compliant and (deflection or deflection_rate):
+            raise InputError('a rigid mount has no deflection (bench.mount = rigid)')
+        self._angle, self._rate = float(angle), float(rate)
+        self._deflection, self._deflection_rate = float(deflection), float(deflection_rate)
+        self._start_accel = None
+
     def _precompute(self, block: int) -> _Block:
         first = block * self._block_steps
         half = np.arange(2 * first, 2 * (first + self._block_steps) + 1)
+        time = half * (0.5 * self.dt)
         phi, phi_rate, terms = _terms_at(self.config, self._profile, self._elements,
-                                         self.clock, half * (0.5 * self.dt))
+                                         self.clock, time)
+        mech = self.mechanics
+        if self.config.robot.wing_areal_density > 0.0:
+            theta, omega, omega_rate = self.clock.evaluate(time)
+            wings = wing_reaction(self.config, self._elements, wing_kinematics(
+                self.config, self._elements, theta, omega, omega_rate))
+            thrust_part, _, radial = wings.force
+            tangent = thrust_part * mech.thrust_cos - radial * mech.thrust_sin
+            moment = -wings.moment[1]
+            along_thrust = thrust_part
+        else:
+            tangent = moment = along_thrust = np.zeros(time.size)
         return _Block(first, phi.tolist(), phi_rate.tolist(),
                       np.ascontiguousarray((terms.speed * terms.speed).T),
                       np.ascontiguousarray(np.stack([terms.p, terms.q]).transpose(2, 0, 1)),
                       terms.offset.tolist(), terms.slope.tolist(), terms.added_mass.tolist(),
-                      terms.rest().tolist())
+                      terms.rest().tolist(), tangent.tolist(),
+                      (mech.length * tangent + moment).tolist(), along_thrust.tolist())
 
-    def _accel(self, block: _Block, j: int, angle: float, rate: float) -> tuple[float, float]:
-        """γ̈ and T_rest at half-step j of the block for the state (γ, γ̇)."""
-        length = self._length
-        delta_v = length * rate
+    def _rest(self, block: _Block, j: int, delta_v: float) -> float:
+        """T_rest (N) at half-step j of the block for the velocity Δv (m/s)."""
         # Σ|v|(PΔv + Q) as one product of the (2, n_r) rows P, Q with |v| = √(Δv² + w²)
         along, rest0 = (block.pq[j] @ np.sqrt(block.speed_sq[j] + delta_v * delta_v)).tolist()
-        rest = along * delta_v + rest0 + block.offset[j] + block.slope[j] * delta_v
-        inertia = self._inertia - length * length * block.added_mass[j]
-        moment = length * rest - self._weight * length * math.sin(angle) - self._damping * rate
+        return along * delta_v + rest0 + block.offset[j] + block.slope[j] * delta_v
+
+    def _accel(self, block: _Block, j: int, angle: float, rate: float) -> tuple[float, float]:
+        """Rigid mount: γ̈ and T_rest at half-step j of the block for the state (γ, γ̇)."""
+        lever = self._lever
+        rest = self._rest(block, j, lever * rate)
+        inertia = self._inertia - lever * lever * block.added_mass[j]
+        moment = (lever * rest - self._weight * self._length * math.sin(angle)
+                  - self._damping * rate + block.wing_moment[j])
         return moment / inertia, rest
+
+    def _accel2(self, block: _Block, j: int, angle: float, deflection: float, rate: float,
+                deflection_rate: float) -> tuple[float, float, float]:
+        """Compliant mount: γ̈, q̈ and T_rest, the added mass on the coupled inertia."""
+        m = self.mechanics
+        cos = m.thrust_cos
+        rest = self._rest(block, j, cos * (m.length * rate + deflection_rate))
+        added = block.added_mass[j] * cos * cos
+        a11 = m.swing_inertia - added * m.length * m.length
+        a12 = m.coupling - added * m.length
+        a22 = m.modal_mass - added
+        force = cos * rest + block.wing_force[j]
+        g_mu = m.gravity * m.gravity_mass
+        sin_g, cos_g = math.sin(angle), math.cos(angle)
+        r1 = (m.length * cos * rest + block.wing_moment[j] - m.weight * m.length * sin_g
+              - g_mu * deflection * cos_g - m.hinge_damping * rate)
+        r2 = force - g_mu * sin_g - m.stiffness * deflection - m.mount_damping * deflection_rate
+        det = a11 * a22 - a12 * a12
+        return (a22 * r1 - a12 * r2) / det, (a11 * r2 - a12 * r1) / det, rest
+
+    def _step_rigid(self, block: _Block, j: int, h: float) -> tuple[float, float]:
+        y0, v0 = self._angle, self._rate
+        if self._start_accel is None:
+            self._start_accel = (self._accel(block, j, y0, v0)[0], 0.0)
+        a1 = self._start_accel[0]
+        v2 = v0 + 0.5 * h * a1
+        a2, _ = self._accel(block, j + 1, y0 + 0.5 * h * v0, v2)
+        v3 = v0 + 0.5 * h * a2
+        a3, _ = self._accel(block, j + 1, y0 + 0.5 * h * v2, v3)
+        v4 = v0 + h * a3
+        a4, _ = self._accel(block, j + 2, y0 + h * v3, v4)
+        self._angle = y0 + h / 6.0 * (v0 + 2.0 * v2 + 2.0 * v3 + v4)
+        self._rate = v0 + h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+        # γ̈ at the new state: the sample's Δv̇, and the first stage of the next step
+        accel, rest = self._accel(block, j + 2, self._angle, self._rate)
+        self._start_accel = (accel, 0.0)
+        return self._lever * accel, rest
+
+    def _step_compliant(self, block: _Block, j: int, h: float) -> tuple[float, float]:
+        y0, v0, q0, w0 = self._angle, self._rate, self._deflection, self._deflection_rate
+        if self._start_accel is None:
+            self._start_accel = self._accel2(block, j, y0, q0, v0, w0)[:2]
+        a1, b1 = self._start_accel
+        v2, w2 = v0 + 0.5 * h * a1, w0 + 0.5 * h * b1
+        a2, b2, _ = self._accel2(block, j + 1, y0 + 0.5 * h * v0, q0 + 0.5 * h * w0, v2, w2)
+        v3, w3 = v0 + 0.5 * h * a2, w0 + 0.5 * h * b2
+        a3, b3, _ = self._accel2(block, j + 1, y0 + 0.5 * h * v2, q0 + 0.5 * h * w2, v3, w3)
+        v4, w4 = v0 + h * a3, w0 + h * b3
+        a4, b4, _ = self._accel2(block, j + 2, y0 + h * v3, q0 + h * w3, v4, w4)
+        self._angle = y0 + h / 6.0 * (v0 + 2.0 * v2 + 2.0 * v3 + v4)
+        self._deflection = q0 + h / 6.0 * (w0 + 2.0 * w2 + 2.0 * w3 + w4)
+        self._rate = v0 + h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+        self._deflection_rate = w0 + h / 6.0 * (b1 + 2.0 * b2 + 2.0 * b3 + b4)
+        accel, deflection_accel, rest = self._accel2(block, j + 2, self._angle,
+                                                     self._deflection, self._rate,
+                                                     self._deflection_rate)
+        self._start_accel = (accel, deflection_accel)
+        return self.mechanics.thrust_cos * (self._length * accel + deflection_accel), rest
 
     def advance(self, n_steps: int) -> BenchSamples:
         """Integrate ``n_steps`` steps and return the samples at the end of each step."""
         if isinstance(n_steps, bool) or not isinstance(n_steps, (int, np.integer)) or n_steps < 0:
             raise InputError(f'n_steps = {n_steps!r} must be a non-negative integer')
-        out = np.empty((int(n_steps), 8))
+        out = np.zeros((int(n_steps), 12))
         h = self.dt
         oscillatory = self.setup == 'oscillatory'
-        length, mass, gravity = self._length, self.config.robot.mass, self.config.bench.gravity
+        step = self._step_compliant if self.mechanics.compliant else self._step_rigid
+        mass, gravity = self.config.robot.mass, self.config.bench.gravity
+        beta, cos = self.config.bench.stroke_plane_angle, self.mechanics.thrust_cos
         for k in range(int(n_steps)):
             block_index = self._step // self._block_steps
             if self._block is None or self._block.first_step != block_index * self._block_steps:
@@ -194,28 +321,21 @@ class Bench:
             block = self._block
             j = 2 * (self._step - block.first_step)
             if oscillatory:
-                y0, v0 = self._angle, self._rate
-                if self._start_accel is None:
-                    self._start_accel = self._accel(block, j, y0, v0)[0]
-                a1 = self._start_accel
-                v2 = v0 + 0.5 * h * a1
-                a2, _ = self._accel(block, j + 1, y0 + 0.5 * h * v0, v2)
-                v3 = v0 + 0.5 * h * a2
-                a3, _ = self._accel(block, j + 1, y0 + 0.5 * h * v2, v3)
-                v4 = v0 + h * a3
-                a4, _ = self._accel(block, j + 2, y0 + h * v3, v4)
-                self._angle = y0 + h / 6.0 * (v0 + 2.0 * v2 + 2.0 * v3 + v4)
-                self._rate = v0 + h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
-                # γ̈ at the new state: the sample's Δv̇, and the first stage of the next step
-                accel, rest = self._accel(block, j + 2, self._angle, self._rate)
-                self._start_accel = accel
-                thrust = rest + block.added_mass[j + 2] * length * accel
-                mount = thrust - mass * (length * accel + gravity * math.sin(self._angle))
+                # Δv̇ (along the thrust axis) at the new state and T_rest there
+                delta_v_rate, rest = step(block, j, h)
+                thrust = rest + block.added_mass[j + 2] * delta_v_rate
+                mount = (thrust + block.wing_thrust[j + 2]
+                         - mass * (delta_v_rate + gravity * math.sin(self._angle + beta)))
+                delta_v = cos * (self._length * self._rate + self._deflection_rate)
+                wing_force, wing_moment = block.wing_force[j + 2], (
+                    block.wing_moment[j + 2] - self._length * block.wing_force[j + 2])
             else:
                 thrust = mount = block.rigid_thrust[j + 2]
+                delta_v = wing_force = wing_moment = 0.0
             self._step += 1
             out[k] = (self._step * h, block.phi[j + 2], block.phi_rate[j + 2], self._angle,
-                      self._rate, length * self._rate, thrust, mount)
+                      self._rate, delta_v, thrust, mount, self._deflection,
+                      self._deflection_rate, wing_force, wing_moment)
         return BenchSamples(*out.T.copy())
 
 
@@ -277,8 +397,8 @@ class PendulumCycle:
 
 
 def pendulum_cycle(config: BenchModelConfig, samples: int = 256, cycles: int = 10,
-                   settle_time: float | None = None, frequency: float | None = None
-                   ) -> PendulumCycle:
+                   settle_time: float | None = None, frequency: float | None = None,
+                   mount: str | None = None) -> PendulumCycle:
     """Simulate the oscillatory test to steady state and phase-average the last cycles.
 
     The step is dt = τ/samples, so that every sample of a cycle lands on the same phase.
@@ -289,6 +409,7 @@ def pendulum_cycle(config: BenchModelConfig, samples: int = 256, cycles: int = 1
         cycles: number of cycles averaged after settling.
         settle_time: simulated time before averaging (s); default the spin-up time + 12 s.
         frequency: f (Hz); default from the config.
+        mount: overrides ``bench.mount`` (see :class:`Bench`).
     """
     f = config.bench.flapping_frequency if frequency is None else float(frequency)
     if isinstance(samples, bool) or not isinstance(samples, int) or samples < 16:
@@ -296,7 +417,7 @@ def pendulum_cycle(config: BenchModelConfig, samples: int = 256, cycles: int = 1
     if isinstance(cycles, bool) or not isinstance(cycles, int) or cycles < 1:
         raise InputError(f'cycles = {cycles!r} must be a positive integer')
     settle = config.bench.spin_up_time + 12.0 if settle_time is None else float(settle_time)
-    bench = Bench(config, 'oscillatory', frequency=f, dt=1.0 / (f * samples))
+    bench = Bench(config, 'oscillatory', frequency=f, dt=1.0 / (f * samples), mount=mount)
     settle_steps = samples * int(np.ceil(settle * f))
     bench.advance(settle_steps)
     run = bench.advance(samples * cycles)

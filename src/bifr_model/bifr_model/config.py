@@ -38,6 +38,7 @@ MODELS = ('A', 'B')
 WING_COUNT = {'A': 2, 'B': 4}
 CHORD_SHAPES = ('rectangular', 'elliptic', 'tabulated')
 PROFILE_KINDS = ('sinusoid', 'crank_rocker')
+MOUNT_KINDS = ('rigid', 'spring', 'rod')
 PITCH_KEYS = ('A01', 'A02', 'A03', 'A11', 'A12', 'A13', 'A21', 'A22', 'A23',
               'B11', 'B12', 'B13', 'B21', 'B22', 'B23')
 SECTIONS = ('robot', 'bench', 'aerodynamics')
@@ -92,6 +93,8 @@ class RobotConfig:
         flapping_profile: sinusoid or crank-rocker shape of φ(t).
         mass: robot mass m (kg).
         section_thickness: thickness a of the wing section (m), in m11 = ¼πρa².
+        wing_areal_density: σ (kg/m²), mass per unit area of the flat-plate wing model
+            (:mod:`bifr_model.wing_inertia`); 0 means massless wings (no inertial reaction).
     """
 
     model: str
@@ -103,6 +106,7 @@ class RobotConfig:
     flapping_profile: ProfileConfig
     mass: float
     section_thickness: float
+    wing_areal_density: float = 0.0
 
     @property
     def flapping_amplitude(self) -> float:
@@ -132,6 +136,19 @@ class BenchConfig:
         air_density: ρ (kg/m³).
         flapping_frequency: f (Hz) the motor runs at after spin-up.
         spin_up_time: time (s) over which the frequency ramps from 0 to f.
+        mount: how the robot sits at the rod's end (:mod:`bifr_model.mount`): ``rigid``
+            (today's rigid pendulum), ``spring`` (a spring–damper of stiffness
+            ``mount_stiffness`` between rod end and robot) or ``rod`` (the rod's first
+            bending mode from ``rod_youngs_modulus`` and ``rod_diameter``).
+        mount_stiffness: k (N/m) of the ``spring`` mount.
+        mount_damping_ratio: ζ_m, damping ratio the mount's damper alone gives the
+            compliant mode (``spring`` and ``rod``).
+        rod_youngs_modulus: E (Pa) of the rod (``rod`` mount).
+        rod_diameter: d (m) of the round rod (``rod`` mount); its density is
+            m_r/(πd²l/4), so that the rod mass has one source.
+        stroke_plane_angle_deg: β (deg), angle of the thrust axis (the stroke plane's
+            normal) from the swing's tangent, positive towards the hinge; 0: thrust along
+            the tangent (the paper's photos).
     """
 
     rod_length: float
@@ -141,6 +158,17 @@ class BenchConfig:
     air_density: float
     flapping_frequency: float
     spin_up_time: float
+    mount: str = 'rigid'
+    mount_stiffness: float = 0.0
+    mount_damping_ratio: float = 0.0
+    rod_youngs_modulus: float = 0.0
+    rod_diameter: float = 0.0
+    stroke_plane_angle_deg: float = 0.0
+
+    @property
+    def stroke_plane_angle(self) -> float:
+        """β in rad."""
+        return math.radians(self.stroke_plane_angle_deg)
 
 
 @dataclass(frozen=True)
@@ -321,7 +349,8 @@ def _profile(data: Any, section: str) -> ProfileConfig:
 
 def _robot(data: Any) -> RobotConfig:
     keys = ('model', 'wing_count', 'wing_length', 'wing_area', 'chord',
-            'flapping_amplitude_deg', 'flapping_profile', 'mass', 'section_thickness')
+            'flapping_amplitude_deg', 'flapping_profile', 'mass', 'section_thickness',
+            'wing_areal_density')
     data = _mapping('robot', data, keys)
     model = _choice('robot', data, 'model', MODELS)
     count = data.get('wing_count')
@@ -344,13 +373,37 @@ def _robot(data: Any) -> RobotConfig:
     mass = _float('robot', data, 'mass', _Range(0.0, 10.0, low_open=True, unit='kg'))
     thickness = _float('robot', data, 'section_thickness',
                        _Range(0.0, area / length, unit='m (at most the mean chord)'))
-    return RobotConfig(model, count, length, area, chord, amplitude, profile, mass, thickness)
+    density = _float('robot', data, 'wing_areal_density', _Range(0.0, 10.0, unit='kg/m²'),
+                     default=0.0)
+    if density * area * count >= mass:
+        raise ConfigError(f'robot.wing_areal_density = {density!r} gives wings of '
+                          f'{density * area * count:g} kg, not less than robot.mass = {mass!r} '
+                          f'(allowed: wings lighter than the robot)')
+    return RobotConfig(model, count, length, area, chord, amplitude, profile, mass, thickness,
+                       density)
 
 
 def _bench(data: Any) -> BenchConfig:
     keys = ('rod_length', 'rod_mass', 'hinge_damping', 'gravity', 'air_density',
-            'flapping_frequency', 'spin_up_time')
+            'flapping_frequency', 'spin_up_time', 'mount', 'mount_stiffness',
+            'mount_damping_ratio', 'rod_youngs_modulus', 'rod_diameter', 'stroke_plane_angle_deg')
     data = _mapping('bench', data, keys)
+    mount = _choice('bench', data, 'mount', MOUNT_KINDS, default='rigid')
+    stiffness = _float('bench', data, 'mount_stiffness', _Range(0.0, 1e9, unit='N/m'),
+                       default=0.0)
+    modulus = _float('bench', data, 'rod_youngs_modulus', _Range(0.0, 1e12, unit='Pa'),
+                     default=0.0)
+    diameter = _float('bench', data, 'rod_diameter', _Range(0.0, 0.1, unit='m'), default=0.0)
+    if mount == 'spring' and stiffness <= 0.0:
+        raise ConfigError(f'bench.mount_stiffness = {stiffness!r} must be > 0 N/m for '
+                          f'bench.mount = spring (allowed range (0, 1e+09] N/m)')
+    if mount == 'rod' and (modulus <= 0.0 or diameter <= 0.0):
+        raise ConfigError(f'bench.rod_youngs_modulus = {modulus!r} and bench.rod_diameter = '
+                          f'{diameter!r} must both be > 0 for bench.mount = rod')
+    if mount == 'rod' and not _Range(0.0, 10.0, low_open=True).contains(
+            float(data.get('rod_mass', 0.0))):
+        raise ConfigError('bench.rod_mass must be > 0 kg for bench.mount = rod (its bending '
+                          'mode needs the rod\'s mass)')
     return BenchConfig(
         rod_length=_float('bench', data, 'rod_length', _Range(0.0, 10.0, low_open=True, unit='m')),
         rod_mass=_float('bench', data, 'rod_mass', _Range(0.0, 10.0, unit='kg')),
@@ -361,7 +414,16 @@ def _bench(data: Any) -> BenchConfig:
                            _Range(0.0, 10.0, low_open=True, unit='kg/m³')),
         flapping_frequency=_float('bench', data, 'flapping_frequency',
                                   _Range(0.0, 200.0, low_open=True, unit='Hz')),
-        spin_up_time=_float('bench', data, 'spin_up_time', _Range(0.0, 600.0, unit='s')))
+        spin_up_time=_float('bench', data, 'spin_up_time', _Range(0.0, 600.0, unit='s')),
+        mount=mount,
+        mount_stiffness=stiffness,
+        mount_damping_ratio=_float('bench', data, 'mount_damping_ratio',
+                                   _Range(0.0, 1.0, high_open=True), default=0.0),
+        rod_youngs_modulus=modulus,
+        rod_diameter=diameter,
+        stroke_plane_angle_deg=_float('bench', data, 'stroke_plane_angle_deg',
+                                      _Range(-90.0, 90.0, low_open=True, high_open=True,
+                                             unit='deg'), default=0.0))
 
 
 def _aerodynamics(data: Any, model: str) -> AerodynamicsConfig:
@@ -521,5 +583,5 @@ def default_config_path(model: str) -> Path:
 __all__ = ['AerodynamicsConfig', 'BenchConfig', 'BenchModelConfig', 'ChordConfig',
            'PITCH_KEYS', 'ProfileConfig', 'RobotConfig', 'config_from_dict', 'config_to_dict',
            'default_config', 'default_config_path', 'extra_sections', 'load_config',
-           'read_section',
+           'read_section', 'MOUNT_KINDS',
            'save_config']
