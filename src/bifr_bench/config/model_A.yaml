@@ -22,14 +22,32 @@ robot:
     ground: 4.0
   mass: 0.005                   # m [kg], tethered on the bench  ASSUMPTION
   section_thickness: 0.0005     # a in m11 = ¼πρa² [m] (leading-edge spar)  ASSUMPTION
+  wing_areal_density: 0.030     # σ [kg/m²] of the flat-plate wing  ASSUMPTION: 15 µm polyester
+                                # film (1390 kg/m³: 0.021 kg/m²) plus carbon spars and ribs
+                                # spread over the area (≈ 0.009 kg/m²); one wing σS = 0.27 g
 bench:
   rod_length: 0.40              # l [m]            ASSUMPTION
-  rod_mass: 0.003               # m_r [kg], carbon rod  ASSUMPTION
+  rod_mass: 0.022               # m_r [kg]  ASSUMPTION: beech dowel Ø10 mm × 0.40 m, 700 kg/m³:
+                                # 700·π·0.005²·0.40 = 0.0220 kg
   hinge_damping: 0.002          # c [N·m·s/rad]    ASSUMPTION
   gravity: 9.81                 # g [m/s²]
   air_density: 1.2              # ρ [kg/m³] (sea level, 20 °C)
   flapping_frequency: 6.0       # f [Hz] (the paper's operating point)
   spin_up_time: 2.0             # motor ramp 0 → f [s]  ASSUMPTION
+  # How the robot sits on the rod's end (bifr_model.mount, docs/bench.md). The compliant
+  # preset: a spring-steel flexure strip continuing the rod, bending along the thrust axis.
+  # bench.mount: rigid (or Bench(..., mount='rigid'), bench_sim -p mount:=rigid) is the rigid
+  # pendulum of the first version.
+  mount: spring
+  mount_stiffness: 4.25          # k [N/m]  ASSUMPTION: strip E = 200 GPa, b = 4 mm, h = 0.10 mm,
+                                # free length L = 36.1 mm: k = Ebh³/(4L³) = 4.25 N/m. L is chosen to
+                                # put the compliant mode at f_n = 5.99 Hz ≈ f (a bench built to
+                                # study the effect; the design chart shows other choices)
+  mount_damping_ratio: 0.005    # ζ_m of the flexure and its clamps  ASSUMPTION (steel loss
+                                # factor ~0.001–0.01, ζ ≈ loss factor/2)
+  rod_youngs_modulus: 1.4e10    # E [Pa] of beech along the grain  ASSUMPTION (bench.mount: rod)
+  rod_diameter: 0.010           # d [m] of the dowel  ASSUMPTION (bench.mount: rod)
+  stroke_plane_angle_deg: 0.0   # β: thrust along the swing's tangent (the paper's photos)
 aerodynamics:
   # Pitch η(r,t) = a0 + a1 cos 2πft + b1 sin 2πft + a2 cos 4πft + b2 sin 4πft,
   # a_i = A_i1 r + A_i2 r² + A_i3 r³ [A_ij in rad/m^j, r in m]. ASSUMPTION: a passive pitch

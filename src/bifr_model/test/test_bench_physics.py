@@ -23,9 +23,13 @@ SETTLE_CYCLES = 24       # 4 s: spin-up (1 s) and ~15 decay times of the damped 
 def _config(model: str) -> BenchModelConfig:
     # A well-damped hinge (ζ ≈ 0.8) and a short spin-up reach the steady vibration in a few
     # seconds of simulated time, which keeps the tests short; the physics is the same.
+    # These tests are about the rigid pendulum with massless wings (test_bench_mount.py covers
+    # the compliant mount and the wings' inertia), on the first version's 3 g carbon rod.
     config = default_config(model)
-    return config.replace(bench=dataclasses.replace(config.bench, hinge_damping=0.008,
-                                                    spin_up_time=1.0))
+    return config.replace(
+        robot=dataclasses.replace(config.robot, wing_areal_density=0.0),
+        bench=dataclasses.replace(config.bench, hinge_damping=0.008, spin_up_time=1.0,
+                                  mount='rigid', rod_mass=0.003))
 
 
 @functools.lru_cache(maxsize=None)
