@@ -35,14 +35,16 @@ bench:
   flapping_frequency: 6.0       # f [Hz] (the paper's operating point)
   spin_up_time: 2.0             # motor ramp 0 → f [s]  ASSUMPTION
   # How the robot sits on the rod's end (bifr_model.mount, docs/bench.md). The compliant
-  # preset: a spring-steel flexure strip continuing the rod, bending along the thrust axis.
+  # preset: a straight spring-steel wire continuing the rod, bending along the thrust axis.
   # bench.mount: rigid (or Bench(..., mount='rigid'), bench_sim -p mount:=rigid) is the rigid
   # pendulum of the first version.
   mount: spring
-  mount_stiffness: 4.25          # k [N/m]  ASSUMPTION: strip E = 200 GPa, b = 4 mm, h = 0.10 mm,
-                                # free length L = 36.1 mm: k = Ebh³/(4L³) = 4.25 N/m. L is chosen to
-                                # put the compliant mode at f_n = 5.99 Hz ≈ f (a bench built to
-                                # study the effect; the design chart shows other choices)
+  mount_stiffness: 4.25         # k [N/m]  ASSUMPTION: music wire Ø0.80 mm, E = 200 GPa, free
+                                # length L = 141.6 mm: k = 3EI/L³, I = πd⁴/64, = 4.25 N/m. L is
+                                # chosen to put the compliant mode at f_n = 5.99 Hz ≈ f (a bench
+                                # built to study the effect; the design chart shows other
+                                # choices). The wire's 0.56 g are neglected (33/140 of it moves
+                                # with the robot: 0.13 g)
   mount_damping_ratio: 0.005    # ζ_m of the flexure and its clamps  ASSUMPTION (steel loss
                                 # factor ~0.001–0.01, ζ ≈ loss factor/2)
   rod_youngs_modulus: 1.4e10    # E [Pa] of beech along the grain  ASSUMPTION (bench.mount: rod)
