@@ -107,10 +107,6 @@ def wing_kinematics(config: BenchModelConfig, elements: BladeElements, theta: Ar
     return WingKinematics(phi, phi_rate, phi_accel, eta, eta_rate, eta_accel)
 
 
-def _cross(a: Array, b: Array) -> Array:
-    return np.cross(a, b, axis=0)
-
-
 @dataclass(frozen=True)
 class WingReaction:
     """Force and moment of all wings on the body, body-frame components (T, y, u).
@@ -136,23 +132,30 @@ def wing_reaction(config: BenchModelConfig, elements: BladeElements,
     mass = sigma * c * dr                  # (n_r, 1)
     first = 0.5 * sigma * c * c * dr       # chordwise first moment
     second = sigma * c**3 / 3.0 * dr       # chordwise second moment
-    zero = np.zeros(n_t)
-    cp, sp = np.cos(k.phi), np.sin(k.phi)
-    e_T = np.array([1.0, 0.0, 0.0])[:, None, None]
-    span = np.stack([zero, cp, sp])[:, None, :]           # ê (3, 1, n_t)
-    sweep = np.stack([zero, -sp, cp])[:, None, :]         # ŝ
-    span_accel = k.phi_accel * sweep - k.phi_rate**2 * span
+    # Components in the wing's own right-handed basis (e_T, ê, ŝ) (e_T × ê = ŝ), where
+    # ê = (0, 1, 0), ŝ = (0, 0, 1), ë = (0, −φ̇², φ̈) per unit radius, x̂ = (cos η, 0, −sin η)
+    # and x̂̈ = (a_T, a_e, a_s); the cross products are written out.
+    rate_sq = k.phi_rate * k.phi_rate
     ce, se = np.cos(k.eta), np.sin(k.eta)
-    chord_axis = ce * e_T - se * sweep                    # x̂ (3, n_r, n_t)
     eta_rate_sq = k.eta_rate * k.eta_rate
-    chord_accel = (-(ce * eta_rate_sq + se * k.eta_accel) * e_T
-                   + (se * eta_rate_sq - ce * k.eta_accel + se * k.phi_rate**2) * sweep
-                   + (2.0 * ce * k.eta_rate * k.phi_rate + se * k.phi_accel) * span)
-    # p = r ê − ξ x̂ over the plate: ∫ä dm and ∫p × ä dm per element, summed over the span
-    accel = (mass * r * span_accel - first * chord_accel).sum(axis=1)
-    spin = (mass * r * r * _cross(span, span_accel)
-            - first * r * (_cross(span, chord_accel) + _cross(chord_axis, span_accel))
-            + second * _cross(chord_axis, chord_accel)).sum(axis=1)
+    a_t = -(ce * eta_rate_sq + se * k.eta_accel)
+    a_s = se * eta_rate_sq - ce * k.eta_accel + se * rate_sq
+    a_e = 2.0 * ce * k.eta_rate * k.phi_rate + se * k.phi_accel
+    mass_r, first_r = (mass * r)[:, 0], (first * r)[:, 0]
+    first_, second_ = first[:, 0], second[:, 0]
+    # ∫ä dm: p = r ê − ξ x̂
+    accel_t = -(first_ @ a_t)
+    accel_e = -mass_r.sum() * rate_sq - first_ @ a_e
+    accel_s = mass_r.sum() * k.phi_accel - first_ @ a_s
+    # ∫p × ä dm = Σ m r² ê×ë − s₁ r (ê×x̂̈ + x̂×ë) + s₂ x̂×x̂̈
+    spin_t = ((mass_r * r[:, 0]).sum() * k.phi_accel
+              - first_r @ (a_s - se * rate_sq) + second_ @ (se * a_e))
+    spin_e = first_r @ (ce * k.phi_accel) - second_ @ (se * a_t + ce * a_s)
+    spin_s = -first_r @ (-a_t - ce * rate_sq) + second_ @ (ce * a_e)
+    cp, sp = np.cos(k.phi), np.sin(k.phi)
+    # back to the body frame (T, y, u): y = e·cos φ − s·sin φ, u = e·sin φ + s·cos φ
+    accel = np.stack([accel_t, accel_e * cp - accel_s * sp, accel_e * sp + accel_s * cp])
+    spin = np.stack([spin_t, spin_e * cp - spin_s * sp, spin_e * sp + spin_s * cp])
     force = np.zeros((3, n_t))
     moment = np.zeros((3, n_t))
     for diagonal in _MIRRORS[config.robot.model]:
