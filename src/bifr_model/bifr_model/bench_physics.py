@@ -116,12 +116,16 @@ class Bench:
         block_steps: steps precomputed at once (memory ∝ block_steps × blade_elements).
         mount: ``'rigid'``, ``'spring'`` or ``'rod'`` overrides ``bench.mount`` (the
             preset's other parameters are kept); None keeps the configuration's.
+        block_cache: a dict shared by benches that differ only in the mount's stiffness
+            and damping (or in nothing): the state-independent blocks are computed once
+            (keyed by everything they depend on, so sharing is always safe).
     """
 
     def __init__(self, config: BenchModelConfig, setup: str = 'fixed',
                  frequency: float | None = None, dt: float = 1e-3,
                  spin_up_time: float | None = None, elements: int | None = None,
-                 block_steps: int = 256, mount: str | None = None) -> None:
+                 block_steps: int = 256, mount: str | None = None,
+                 block_cache: dict[tuple[str, int], _Block] | None = None) -> None:
         if setup not in SETUPS:
             raise InputError(f'setup = {setup!r} is not allowed (allowed: fixed, oscillatory)')
         if mount is not None:
@@ -151,7 +155,12 @@ class Bench:
         self._elements = blade_elements(config.robot, count)
         self._block_steps = block_steps
         self._block: _Block | None = None
+        self._cache = block_cache
         mech = self.mechanics
+        # everything the blocks depend on (not the mount's stiffness, damping or masses)
+        self._cache_key = repr((config.robot, config.aerodynamics, config.bench.air_density,
+                                mech.length, mech.thrust_cos, mech.thrust_sin, f, spin,
+                                self.dt, count, block_steps))
         if setup == 'oscillatory' and mech.compliant:
             modes = mount_modes(mech)
             if modes.frequency[1] * self.dt > 0.25:
@@ -230,6 +239,14 @@ class Bench:
                       terms.offset.tolist(), terms.slope.tolist(), terms.added_mass.tolist(),
                       terms.rest().tolist(), tangent.tolist(),
                       (mech.length * tangent + moment).tolist(), along_thrust.tolist())
+
+    def _cached_block(self, index: int) -> _Block:
+        if self._cache is None:
+            return self._precompute(index)
+        key = (self._cache_key, index)
+        if key not in self._cache:
+            self._cache[key] = self._precompute(index)
+        return self._cache[key]
 
     def _rest(self, block: _Block, j: int, delta_v: float) -> float:
         """T_rest (N) at half-step j of the block for the velocity Δv (m/s)."""
@@ -317,7 +334,7 @@ class Bench:
         for k in range(int(n_steps)):
             block_index = self._step // self._block_steps
             if self._block is None or self._block.first_step != block_index * self._block_steps:
-                self._block = self._precompute(block_index)
+                self._block = self._cached_block(block_index)
             block = self._block
             j = 2 * (self._step - block.first_step)
             if oscillatory:
@@ -384,6 +401,7 @@ class PendulumCycle:
         mean_angle: γ₀ (rad).
         vibration_amplitude: half the peak-to-peak γ̃ (rad).
         mean_thrust: T̄ over whole cycles (N).
+        deflection_amplitude: half the peak-to-peak mount deflection q (m), 0 if rigid.
     """
 
     phase: Array
@@ -394,11 +412,13 @@ class PendulumCycle:
     mean_angle: float
     vibration_amplitude: float
     mean_thrust: float
+    deflection_amplitude: float = 0.0
 
 
 def pendulum_cycle(config: BenchModelConfig, samples: int = 256, cycles: int = 10,
                    settle_time: float | None = None, frequency: float | None = None,
-                   mount: str | None = None) -> PendulumCycle:
+                   mount: str | None = None,
+                   block_cache: dict[tuple[str, int], _Block] | None = None) -> PendulumCycle:
     """Simulate the oscillatory test to steady state and phase-average the last cycles.
 
     The step is dt = τ/samples, so that every sample of a cycle lands on the same phase.
@@ -410,6 +430,7 @@ def pendulum_cycle(config: BenchModelConfig, samples: int = 256, cycles: int = 1
         settle_time: simulated time before averaging (s); default the spin-up time + 12 s.
         frequency: f (Hz); default from the config.
         mount: overrides ``bench.mount`` (see :class:`Bench`).
+        block_cache: shared precomputed blocks (see :class:`Bench`).
     """
     f = config.bench.flapping_frequency if frequency is None else float(frequency)
     if isinstance(samples, bool) or not isinstance(samples, int) or samples < 16:
@@ -417,7 +438,8 @@ def pendulum_cycle(config: BenchModelConfig, samples: int = 256, cycles: int = 1
     if isinstance(cycles, bool) or not isinstance(cycles, int) or cycles < 1:
         raise InputError(f'cycles = {cycles!r} must be a positive integer')
     settle = config.bench.spin_up_time + 12.0 if settle_time is None else float(settle_time)
-    bench = Bench(config, 'oscillatory', frequency=f, dt=1.0 / (f * samples), mount=mount)
+    bench = Bench(config, 'oscillatory', frequency=f, dt=1.0 / (f * samples), mount=mount,
+                  block_cache=block_cache)
     settle_steps = samples * int(np.ceil(settle * f))
     bench.advance(settle_steps)
     run = bench.advance(samples * cycles)
@@ -431,8 +453,10 @@ def pendulum_cycle(config: BenchModelConfig, samples: int = 256, cycles: int = 1
     # The samples are the states at the end of each step: one step later than k/n.
     offset = float(np.mod(offset - 1.0 / samples, 1.0))
     shifted = {name: fourier_shift(average(getattr(run, name)), offset)
-               for name in ('flapping_angle', 'pendulum_angle', 'delta_v', 'thrust')}
-    angle = shifted['pendulum_angle']
+               for name in ('flapping_angle', 'pendulum_angle', 'delta_v', 'thrust',
+                            'mount_deflection')}
+    angle, deflection = shifted['pendulum_angle'], shifted['mount_deflection']
     return PendulumCycle(np.arange(samples) / samples, shifted['flapping_angle'], angle,
                          shifted['delta_v'], shifted['thrust'], float(np.mean(run.pendulum_angle)),
-                         0.5 * float(angle.max() - angle.min()), float(np.mean(run.thrust)))
+                         0.5 * float(angle.max() - angle.min()), float(np.mean(run.thrust)),
+                         0.5 * float(deflection.max() - deflection.min()))

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.ticker import FuncFormatter
 from numpy.typing import NDArray
 
 Array = NDArray[np.float64]
@@ -136,22 +137,19 @@ def vibration_figure(robot_model: str, phase: Array, delta_v: Array, flapping_ra
     figure = _figure(7.0, 2.2 + 2.3 * len(stations))
     panels = figure.subplots(len(stations), 1, sharex=True, squeeze=False)[:, 0]
     for axes, station in zip(panels, stations):
+        # one shared axis, as the paper compares them: a Δv twenty times smaller than r·φ̇
+        # must look twenty times smaller
         axes.axhline(0.0, color='grey', linewidth=0.8)
         axes.plot(phase, station * wing_length * flapping_rate / reference_speed,
                   color='tab:blue', linewidth=2, label=f'r·φ̇/V_ref at r = {station:.0%} R')
-        twin = axes.twinx()
-        twin.plot(phase, delta_v / reference_speed, color='tab:red', linewidth=2,
+        axes.plot(phase, delta_v / reference_speed, color='tab:red', linewidth=2,
                   label='Δv/V_ref')
-        twin.axhline(0.0, color='tab:red', linewidth=0.5, linestyle=':')
-        axes.set_ylabel('r·φ̇/V_ref (1)', color='tab:blue')
-        twin.set_ylabel('Δv/V_ref (1)', color='tab:red')
-        _align_zero(axes, twin)
+        axes.set_ylabel('velocity / V_ref (1)')
+        _align_zero(axes)
         axes.set_title(f'{station:.0%} of the span (r = {1e3 * station * wing_length:.1f} mm)',
                        fontsize='medium')
         axes.grid(True, alpha=0.3)
-        lines = axes.get_lines()[1:] + twin.get_lines()[:1]
-        axes.legend(lines, [line.get_label() for line in lines], loc='upper right',
-                    fontsize='small')
+        axes.legend(loc='upper right', fontsize='small')
     panels[-1].set_xlabel('t/τ (1)')
     panels[-1].set_xlim(0.0, 1.0)
     figure.suptitle(f'Model {robot_model}, oscillatory test, f = {frequency:.2f} Hz, '
@@ -159,9 +157,9 @@ def vibration_figure(robot_model: str, phase: Array, delta_v: Array, flapping_ra
     return figure
 
 
-def _align_zero(left: object, right: object) -> None:
-    """Scale two y axes symmetric about 0 so that their zeros line up."""
-    for axes in (left, right):
+def _align_zero(*axes_list: object) -> None:
+    """Scale y axes symmetric about 0 (so that the zeros of twin axes line up)."""
+    for axes in axes_list:
         low, high = axes.get_ylim()  # type: ignore[attr-defined]
         bound = max(abs(low), abs(high)) * 1.05
         axes.set_ylim(-bound, bound)  # type: ignore[attr-defined]
@@ -186,4 +184,55 @@ def coefficient_profile_figure(robot_model: str, phase: Array, ct0: Array, ctv: 
                    f'f = {frequency:.2f} Hz, {cycles} cycles averaged', fontsize='medium')
     axes.grid(True, alpha=0.3)
     axes.legend(loc='best', fontsize='small')
+    return figure
+
+
+@dataclass(frozen=True)
+class MountChartSeries:
+    """One robot's design chart.
+
+    Attributes:
+        robot_model: ``A`` or ``B``. frequency_ratio: f_n/f, 1. delta_v: Δv/V_ref (half
+        peak-to-peak), 1. relative_change: (C̄_Tv − C̄_T0)/C̄_T0, 1.
+        preset_ratio: f_n/f of the configuration's own mount (None: not marked).
+    """
+
+    robot_model: str
+    frequency_ratio: Array
+    delta_v: Array
+    relative_change: Array
+    preset_ratio: float | None = None
+
+
+def mount_chart_figure(series: Sequence[MountChartSeries], frequency: float) -> Figure:
+    """Δv/V_ref and the thrust change against the mount's natural frequency f_n/f."""
+    figure = _figure(7.0, 6.4)
+    top, bottom = figure.subplots(2, 1, sharex=True)
+    colors = {'A': 'tab:blue', 'B': 'tab:orange'}
+    for item in series:
+        style = dict(color=colors.get(item.robot_model, 'tab:grey'), marker='o',
+                     markersize=4, linewidth=1.5)
+        top.plot(item.frequency_ratio, item.delta_v, label=f'Model {item.robot_model}',
+                 **style)
+        bottom.plot(item.frequency_ratio, 100.0 * item.relative_change,
+                    label=f'Model {item.robot_model}', **style)
+        if item.preset_ratio is not None:
+            for axes in (top, bottom):
+                axes.axvline(item.preset_ratio, color=style['color'], linestyle=':',
+                             linewidth=1.2)
+    top.axhline(0.1, color='grey', linestyle='--', linewidth=0.8, label='Δv = 0.1 V_ref')
+    bottom.axhline(0.0, color='grey', linewidth=0.8)
+    top.set_yscale('log')
+    top.set_ylabel('Δv/V_ref (half peak-to-peak, 1)')
+    bottom.set_ylabel('(C̄_Tv − C̄_T0)/C̄_T0 (%)')
+    bottom.set_xscale('log')
+    plain = FuncFormatter(lambda value, _: f'{value:g}')
+    bottom.xaxis.set_major_formatter(plain)
+    bottom.xaxis.set_minor_formatter(plain)
+    bottom.set_xlabel('mount natural frequency / flapping frequency, f_n/f (1)')
+    for axes in (top, bottom):
+        axes.grid(True, which='both', alpha=0.3)
+        axes.legend(loc='best', fontsize='small')
+    figure.suptitle(f'Design chart of the compliant mount, f = {frequency:g} Hz '
+                    f'(dotted: the shipped presets)', fontsize='medium')
     return figure

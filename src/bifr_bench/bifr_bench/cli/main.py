@@ -8,6 +8,7 @@
     bifr fit BAG                               fit the model to a fixed test's load cell
     bifr sweep -f F ...                        the tests over a list of frequencies
     bifr report BAG ...                        figures, change table, HTML page of bags
+    bifr chart [--models A B]                  design chart of the compliant mount (offline)
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from bifr_bench.cli import bag, echo, experiments, fit, launch, report, sweep, topic
+from bifr_bench.cli import bag, chart, echo, experiments, fit, launch, report, sweep, topic
 from bifr_bench.cli.errors import CliError
 
 
@@ -52,6 +53,11 @@ def build_parser() -> argparse.ArgumentParser:
         description="Build the report of a set of bags: C_T vs f, Δv and r·φ̇ over the "
         'cycle, C_T0 and C_Tv over the cycle, the change table (Markdown, CSV) and one '
         'self-contained HTML page.'))
+    chart.add_arguments(commands.add_parser(
+        'chart', help='design chart of the compliant mount (offline, physics core)',
+        description='Sweep the natural frequency of the compliant mount (f_n/f, '
+        'log-spaced) for each robot with the physics core, faster than real time, and '
+        'draw Δv/V_ref and the thrust change (C̄_Tv − C̄_T0)/C̄_T0 against f_n/f (PNG, CSV).'))
     return parser
 
 
