@@ -223,7 +223,8 @@ class Bench:
         phi, phi_rate, terms = _terms_at(self.config, self._profile, self._elements,
                                          self.clock, time)
         mech = self.mechanics
-        if self.config.robot.wing_areal_density > 0.0:
+        # the wings' reaction moves the pendulum only (the load cell's history stays T)
+        if self.config.robot.wing_areal_density > 0.0 and self.setup == 'oscillatory':
             theta, omega, omega_rate = self.clock.evaluate(time)
             wings = wing_reaction(self.config, self._elements, wing_kinematics(
                 self.config, self._elements, theta, omega, omega_rate))
