@@ -158,7 +158,7 @@ class Bench:
         self._cache = block_cache
         mech = self.mechanics
         # everything the blocks depend on (not the mount's stiffness, damping or masses)
-        self._cache_key = repr((config.robot, config.aerodynamics, config.bench.air_density,
+        self._cache_key = repr((config.robot, config.aerodynamics, config.bench.air_density, setup,
                                 mech.length, mech.thrust_cos, mech.thrust_sin, f, spin,
                                 self.dt, count, block_steps))
         if setup == 'oscillatory' and mech.compliant:
