@@ -9,6 +9,7 @@
   <arg name="source" default="sim" description="sensor source: sim (virtual bench) or csv (lab files)"/>
   <arg name="config_file" default="$(find-pkg-share bifr_bench)/config/model_$(var robot_model).yaml"
        description="per-robot configuration: robot, bench, aerodynamics and sensor settings"/>
+  <arg name="mount" default="" description="rigid, spring or rod: overrides the config's bench.mount (empty: the config's)"/>
   <arg name="model_parameters" default="" description="fitted model YAML for the model node (empty: config_file)"/>
   <arg name="seed" default="0" description="seed of the virtual bench and the sensor noise"/>
   <arg name="duration" default="0.0" description="bench time after which bench_sim stops, s (0: run until stopped)"/>
@@ -30,6 +31,7 @@
     <param name="duration" value="$(var duration)"/>
     <param name="time_scale" value="$(var time_scale)"/>
     <param name="autostart" value="$(var autostart)"/>
+    <param name="mount" value="$(var mount)"/>
   </node>
 
   <node pkg="bifr_bench" exec="load_cell" name="load_cell" if="$(var load_cell)">

@@ -2,6 +2,7 @@
   The oscillatory test: the robot at the end of the free pendulum. Mean thrust from the
   mean pendulum angle, T = (m + m_r/2) g sin(gamma_0); vibration from the encoder and mocap.
     bifr launch bifr_bench oscillatory_test.launch.xml robot_model:=B frequency:=8.0
+  mount:=rigid runs the rigid pendulum instead of the config's compliant mount.
   record:=true also records every topic to the bag at bag:=PATH.
 -->
 <launch>
@@ -10,6 +11,7 @@
   <arg name="source" default="sim" description="sensor source: sim (virtual bench) or csv (lab files)"/>
   <arg name="config_file" default="$(find-pkg-share bifr_bench)/config/model_$(var robot_model).yaml"
        description="per-robot configuration"/>
+  <arg name="mount" default="" description="rigid: the rigid pendulum; spring or rod: compliant (empty: the config's, a compliant preset)"/>
   <arg name="seed" default="0" description="seed of the virtual bench and the sensor noise"/>
   <arg name="duration" default="0.0" description="bench time after which bench_sim stops, s (0: until stopped)"/>
   <arg name="autostart" default="true" description="start the motor after the rest (false: call /bench_sim/start_motor)"/>
@@ -26,6 +28,7 @@
     <arg name="duration" value="$(var duration)"/>
     <arg name="autostart" value="$(var autostart)"/>
     <arg name="load_cell" value="false"/>
+    <arg name="mount" value="$(var mount)"/>
   </include>
   <executable cmd="$(find-pkg-prefix bifr_bench)/lib/bifr_bench/bifr bag record -a -o $(var bag)" name="recorder" if="$(var record)"/>
 </launch>

@@ -18,6 +18,7 @@ from rosgraph_msgs.msg import Clock
 from std_srvs.srv import Trigger
 
 from bifr_model.bench_physics import Bench
+from bifr_model.config import MOUNT_KINDS
 from bifr_model.errors import BifrModelError
 from bifr_model.kinematics import flapping_profile, flapping_state
 
@@ -38,6 +39,9 @@ PARAMETERS = [
               choices=ROBOT_MODELS),
     Parameter('config_file', '', 'per-robot configuration file (empty: the installed one of '
               'robot_model)'),
+    Parameter('mount', '', 'how the robot sits on the rod\'s end: "rigid" (the rigid pendulum), '
+              '"spring" or "rod" (compliant; docs/bench.md); empty: the config file\'s '
+              'bench.mount', choices=('', *MOUNT_KINDS)),
     Parameter('frequency', 6.0, 'flapping frequency f after spin-up, Hz (default: the config '
               'file\'s bench.flapping_frequency)', minimum=0.0,
               maximum=100.0, exclusive_minimum=True),
@@ -82,7 +86,7 @@ class BenchSimNode(Node):
         try:
             self.bench = Bench(config, setup=s['setup'], frequency=s['frequency'],
                                dt=self.sample_period / s['steps_per_sample'],
-                               spin_up_time=s['spin_up_time'])
+                               spin_up_time=s['spin_up_time'], mount=s['mount'] or None)
         except BifrModelError as error:
             raise StartupError(str(error)) from error
         # At rest the wings stand at the start of a cycle (the crank at θ = 0).
@@ -103,8 +107,9 @@ class BenchSimNode(Node):
         self.motor_start: float | None = s['start_delay'] if s['autostart'] else None
         self.create_service(Trigger, 'bench_sim/start_motor', self._on_start_motor)
         DiagnosticsPublisher(self, self._status)
+        mount = (f', {self.bench.mechanics.kind} mount' if s['setup'] == 'oscillatory' else '')
         self.get_logger().info(
-            f'{s["setup"]} test of Model {self.robot_model} at {s["frequency"]:g} Hz '
+            f'{s["setup"]} test of Model {self.robot_model} at {s["frequency"]:g} Hz{mount} '
             f'({path})')
 
     def _bench_time(self) -> float:
