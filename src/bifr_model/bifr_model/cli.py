@@ -17,6 +17,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from .bench_physics import pendulum_cycle
+from .mount import compliant_frequency
 from .config import (MODELS, BenchModelConfig, default_config, default_config_path,
                      extra_sections, load_config, save_config)
 from .csvio import read_columns, write_columns
@@ -49,9 +50,16 @@ def _evaluate(args: argparse.Namespace) -> int:
     else:
         cycle = pendulum_cycle(config, samples=args.samples, frequency=frequency)
         delta_v = cycle.delta_v
-        source = (f'Δv from the simulated pendulum: γ₀ = {np.degrees(cycle.mean_angle):.3f}°, '
-                  f'vibration ±{np.degrees(cycle.vibration_amplitude):.4f}°, '
-                  f'Δv ∈ [{delta_v.min():+.4f}, {delta_v.max():+.4f}] m/s')
+        mount = config.bench.mount
+        if mount != 'rigid':
+            mount += (f' mount, f_n = {compliant_frequency(config):.3f} Hz, deflection '
+                      f'±{1e3 * cycle.deflection_amplitude:.1f} mm')
+        else:
+            mount += ' mount'
+        source = (f'Δv from the simulated pendulum ({mount}): '
+                  f'γ₀ = {np.degrees(cycle.mean_angle):.3f}°, '
+                  f'hinge vibration ±{np.degrees(cycle.vibration_amplitude):.4f}°, '
+                  f'Δv ∈ [{delta_v.min():+.4f}, {delta_v.max():+.4f}] m/s at the robot')
     prediction = model_cycle(config, args.samples, frequency, delta_v)
     print(f'model {config.robot.model}, f = {frequency:g} Hz, {args.samples} phase samples, '
           f'{config.aerodynamics.blade_elements} blade elements')
