@@ -9,6 +9,7 @@
   <arg name="source" default="sim" description="sensor source: sim (virtual bench) or csv (lab files)"/>
   <arg name="config_file" default="$(find-pkg-share bifr_bench)/config/model_$(var robot_model).yaml"
        description="per-robot configuration"/>
+  <arg name="mount" default="" description="the pendulum's mount (no effect on the fixed test; accepted so that one argument list serves both tests)"/>
   <arg name="seed" default="0" description="seed of the virtual bench and the sensor noise"/>
   <arg name="duration" default="0.0" description="bench time after which bench_sim stops, s (0: until stopped)"/>
   <arg name="autostart" default="true" description="start the motor after the rest (false: call /bench_sim/start_motor)"/>
@@ -22,6 +23,7 @@
     <arg name="source" value="$(var source)"/>
     <arg name="config_file" value="$(var config_file)"/>
     <arg name="seed" value="$(var seed)"/>
+    <arg name="mount" value="$(var mount)"/>
     <arg name="duration" value="$(var duration)"/>
     <arg name="autostart" value="$(var autostart)"/>
     <arg name="pendulum" value="false"/>

@@ -11,13 +11,14 @@ import numpy as np
 import pytest
 from scipy.optimize import curve_fit
 
-from bifr_model.bench_physics import Bench, bench_thrust_terms
+from bifr_model.bench_physics import Bench, bench_thrust_terms, pendulum_cycle
 from bifr_model.config import BenchModelConfig, default_config
 from bifr_model.errors import ConfigError, InputError
 from bifr_model.geometry import blade_elements
 from bifr_model.kinematics import flapping_profile, pitch_angle
 from bifr_model.mount import (compliant_frequency, mount_mechanics, mount_modes,
                               stiffness_for_frequency, with_natural_frequency)
+from bifr_model.normalization import reference_speed
 from bifr_model.wing_inertia import bench_wing_reaction, wing_mass_properties
 
 F = 6.0
@@ -270,3 +271,17 @@ def test_bad_mount_arguments_are_named() -> None:
     bench = Bench(default_config('A'), 'oscillatory', mount='rigid')
     with pytest.raises(InputError, match='rigid mount has no deflection'):
         bench.set_state(deflection=0.01)
+
+
+@pytest.mark.parametrize('model', ['A', 'B'])
+def test_the_compliant_presets_vibrate_like_the_paper_and_the_rigid_one_does_not(
+        model: str) -> None:
+    # the criterion for the presets: Δv at the robot ≥ 0.1 V_ref at 6 Hz (the paper:
+    # 0.09–0.2); the rigid pendulum on the same rod responds as a free mass, ≈ 1 %
+    config = default_config(model)
+    v_ref = reference_speed(config.robot, F)
+    compliant = pendulum_cycle(config, samples=128, cycles=4)
+    rigid = pendulum_cycle(config, samples=128, cycles=4, mount='rigid')
+    assert 0.5 * np.ptp(compliant.delta_v) >= 0.1 * v_ref
+    assert 0.5 * np.ptp(rigid.delta_v) < 0.02 * v_ref
+    assert compliant_frequency(config) == pytest.approx(F, rel=0.01)
