@@ -27,7 +27,7 @@ def _run(log_dir: Path, setup: str, model: str, steady_cycles: int) -> dict[str,
     """Run the whole graph until the estimator has ``steady_cycles`` steady cycles."""
     sensor = 'load_cell' if setup == 'fixed' else 'pendulum'
     nodes = {sensor: {}, 'mocap': {}, 'stroboscope': {}, 'estimator': {'setup': setup},
-             'model': {}, 'bench_sim': {'setup': setup, 'autostart': False}}
+             'model': {}, 'bench_sim': {'setup': setup, 'autostart': False, 'mount': 'rigid'}}
     with GraphProbe() as probe, contextlib.ExitStack() as stack:
         state = probe.subscribe('/bench/state', BenchState, raw=True)
         cycles = probe.subscribe('/estimator/cycles', CycleKinematics)

@@ -39,7 +39,7 @@ STOPPED = (11.0, 13.0)   # no sensor publishes, for 2 s of data and of wall time
 
 def _recording(model: str) -> dict[str, np.ndarray]:
     config = load_config(default_config_path(model))
-    samples = Bench(config, 'oscillatory', dt=1e-3).advance(int(DURATION * 1000))
+    samples = Bench(config, 'oscillatory', dt=1e-3, mount='rigid').advance(int(DURATION * 1000))
     mocap = MocapModel(MocapSettings(rod_marker_distances=(0.05, 0.30),
                                      wing_marker_distances=(0.01, 0.08),
                                      horizon_markers=((-0.1, 0.05, -0.55), (0.1, 0.05, -0.55))),

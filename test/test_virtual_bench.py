@@ -143,7 +143,8 @@ def test_oscillatory_moment_balance_and_periodic_vibration(log_dir: Path, model:
     config = _bench_config(model)
     frequency = config.bench.flapping_frequency
     settle = 8.0    # s after the motor starts: 2 s spin-up, then the transient decays (≈1 s)
-    with GraphProbe() as probe, _graph(log_dir, 'oscillatory', model, {'start_delay': 0.0},
+    with GraphProbe() as probe, _graph(log_dir, 'oscillatory', model, {'start_delay': 0.0,
+                                                                       'mount': 'rigid'},
                                        sensors=('pendulum', 'mocap')):
         encoder = probe.subscribe('/pendulum/joint_states', JointState, raw=True)
         markers = probe.subscribe('/mocap/markers', MarkerFrame, raw=True)
