@@ -35,16 +35,17 @@ bench:
   flapping_frequency: 6.0       # f [Hz] (the paper's operating point)
   spin_up_time: 2.0             # motor ramp 0 → f [s]  ASSUMPTION
   # How the robot sits on the rod's end (bifr_model.mount, docs/bench.md). The compliant
-  # preset: a straight spring-steel wire continuing the rod, bending along the thrust axis.
+  # preset: a parallelogram flexure of two parallel spring-steel wires continuing the rod: the
+  # robot translates along the thrust axis without turning (as the model assumes).
   # bench.mount: rigid (or Bench(..., mount='rigid'), bench_sim -p mount:=rigid) is the rigid
   # pendulum of the first version.
   mount: spring
-  mount_stiffness: 4.75         # k [N/m]  ASSUMPTION: music wire Ø0.80 mm, E = 200 GPa, free
-                                # length L = 136.4 mm: k = 3EI/L³, I = πd⁴/64, = 4.75 N/m. L is
-                                # chosen to put the compliant mode at f_n = 6.01 Hz ≈ f (a bench
-                                # built to study the effect; the design chart shows other
-                                # choices). The wire's 0.54 g are neglected (33/140 of it moves
-                                # with the robot: 0.13 g)
+  mount_stiffness: 4.75         # k [N/m]  ASSUMPTION: two music wires Ø0.50 mm, E = 200 GPa,
+                                # free length L = 145.8 mm, in guided bending: k = 2·12EI/L³,
+                                # I = πd⁴/64, = 4.75 N/m. L is chosen to put the compliant mode at
+                                # f_n = 6.01 Hz ≈ f (a bench built to study the effect; the design
+                                # chart shows other choices). The wires' 0.45 g are neglected
+                                # (13/35 of it moves with the robot: 0.17 g)
   mount_damping_ratio: 0.005    # ζ_m of the flexure and its clamps  ASSUMPTION (steel loss
                                 # factor ~0.001–0.01, ζ ≈ loss factor/2)
   rod_youngs_modulus: 1.4e10    # E [Pa] of beech along the grain  ASSUMPTION (bench.mount: rod)
