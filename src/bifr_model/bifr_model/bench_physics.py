@@ -6,7 +6,14 @@ its equilibrium γ₀ and then vibrates about it.
 
 Fixed mount (``setup='fixed'``): Δv ≡ 0, γ ≡ 0; the mount force is the thrust.
 
-Pendulum (``setup='oscillatory'``): with I = (m + m_r/3)l² and W = (m + m_r/2)g,
+Pendulum (``setup='oscillatory'``) on a compliant mount (``bench.mount`` ``spring`` or
+``rod``, :mod:`bifr_model.mount`, docs/bench.md): the swing γ and the mount deflection q are
+integrated together, M·ẍ = Q with the constant 2×2 mass matrix of the mount kind, the
+thrust T(t, Δv, Δv̇) with the robot's Δv = (l·γ̇ + q̇)·cos β, and the inertial reaction of the
+wings (:mod:`bifr_model.wing_inertia`); the added mass M_a·Δv̇ is moved to the left side
+with the coupled inertia, a 2×2 solve per stage. On the rigid mount (``bench.mount:
+rigid``, below; with massless wings and β = 0 exactly the first version's pendulum):
+with I = (m + m_r/3)l² and W = (m + m_r/2)g,
 
     I·γ̈ = l·T(t, Δv, Δv̇) − W·l·sin γ − c·γ̇,     Δv = l·γ̇,
     T = T_rest(t, Δv) + M_a(t)·Δv̇               (M_a ≤ 0: added mass of the wings),
@@ -21,10 +28,11 @@ less smooth in time (c_eff has kinks at the zone edge) (docs/model.md,
 bench/bench_physics.py, test_bench_physics.py).
 
 The mount force is what a uni-axial load cell between the robot and its mount reads along
-the thrust axis: T − m·(l·γ̈ + g·sin γ); on the fixed mount it equals T.
+the thrust axis: T + F_T − m·(Δv̇ + g·sin(γ + β)) with the wings' reaction F_T along it
+(T − m·(l·γ̈ + g·sin γ) on the first version's pendulum); on the fixed mount it equals T.
 
 Everything that does not depend on the state (kinematics, pitch, the thrust terms of every
-blade element) is precomputed in blocks of steps aligned to absolute step numbers, so the
+blade element, the wings' reaction) is precomputed in blocks of steps aligned to absolute step numbers, so the
 result is bitwise the same however :meth:`Bench.advance` is called.
 """
 
