@@ -17,6 +17,8 @@ float64[] flapping_angle      # phi, rad: flapping angle of the wing carrying ma
 float64[] flapping_rate       # d(phi)/dt, rad/s
 float64[] pendulum_angle      # gamma, rad: rod angle from the vertical (0 in the fixed test)
 float64[] pendulum_rate       # d(gamma)/dt, rad/s
-float64[] delta_v             # Delta v = l * d(gamma)/dt, m/s: vibration velocity of the robot
+float64[] delta_v             # Delta v, m/s: vibration velocity of the robot along its thrust axis
+                              # (l * d(gamma)/dt on the rigid pendulum; with the compliant mount of
+                              # docs/bench.md (l * d(gamma)/dt + dq/dt) * cos(beta), q the mount's deflection)
 float64[] thrust              # T, N: instantaneous aerodynamic thrust of all wings
 float64[] mount_force         # N: force the rigid mount transmits to the load cell (fixed test; 0 otherwise)
