@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import os
 import signal
 import subprocess
 import sys
 import textwrap
+import time
 from pathlib import Path
 
 import psutil
@@ -31,8 +33,12 @@ def test_a_child_gets_sigterm_when_its_parent_is_killed(tmp_path: Path) -> None:
     try:
         assert parent.stdout is not None
         child = psutil.Process(int(parent.stdout.readline()))
-        # setpriv has exec'd the command: the same pid runs Python itself.
-        assert 'python' in Path(child.exe()).name
+        # setpriv sets the signal and then execs the command: the same pid runs Python.
+        # (psutil caches exe(): read the link afresh.)
+        deadline = time.monotonic() + 30
+        while 'python' not in Path(os.readlink(f'/proc/{child.pid}/exe')).name:
+            assert time.monotonic() < deadline, 'setpriv did not exec the command'
+            time.sleep(0.01)
         parent.send_signal(signal.SIGKILL)
         parent.wait(timeout=30)
         # (Its exit code goes to whoever adopted it, not to this test.)
