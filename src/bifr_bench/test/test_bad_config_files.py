@@ -32,7 +32,14 @@ BASE: dict[str, Any] = yaml.safe_load(default_config_path('A').read_text())
 
 
 def _wrong_type(value: Any) -> Any:
-    return 12345 if isinstance(value, str) else 'abc'
+    # PyYAML reads 1.4e10 (no dot or sign in the exponent) as a string; the loader accepts
+    # such a number, so its wrong type is a word as for any number.
+    if isinstance(value, str):
+        try:
+            float(value)
+        except ValueError:
+            return 12345
+    return 'abc'
 
 
 def model_cases() -> Iterator[tuple[str, str, dict[str, Any]]]:
