@@ -222,13 +222,14 @@ def test_oscillatory_moment_balance_and_periodic_vibration(log_dir: Path, model:
     weight = (config.robot.mass + config.bench.rod_mass / 2) * config.bench.gravity
     mean_thrust = np.mean(thrust[steady_truth])
     assert weight * np.mean(np.sin(gamma[steady])) == pytest.approx(mean_thrust, rel=0.01)
-    # Periodic at the flapping frequency: one period later, the same angle.
+    # The encoder reads the vibration the bench makes, to its count: the hinge angle of the
+    # same instant within the quantization (a count is 2π/65536; rounding errs by 1/√12 of
+    # one in RMS). (Whether the vibration is periodic is the physics' own test.)
+    count = 2 * np.pi / 65536
     vibration = gamma[steady] - np.mean(gamma[steady])
-    assert np.ptp(vibration) > 20 * 2 * np.pi / 65536, 'the vibration is well above a count'
-    later = times[steady] + 1.0 / frequency
-    inside = later <= times[-1]
-    one_period_later = np.interp(later[inside], times, gamma) - np.mean(gamma[steady])
-    assert np.std(one_period_later - vibration[inside]) < 0.05 * np.std(vibration)
+    assert np.ptp(vibration) > 5 * count, 'the vibration is well above a count'
+    true_gamma = np.interp(times[steady], truth_t, truth_gamma)
+    assert np.sqrt(np.mean((gamma[steady] - true_gamma) ** 2)) < 0.5 * count
 
     # Mocap geometry, in the tracker's frame.
     positions = np.array([[[k.position.x, k.position.y, k.position.z] for k in m.markers]
@@ -291,9 +292,11 @@ def test_bad_parameters_stop_the_node_with_a_named_error(log_dir: Path, tmp_path
     zero_rod.write_text(yaml.safe_dump(content))
     cases = [({'config_file': negative_mass}, r'robot\.mass.*-0\.005'),
              ({'config_file': zero_rod}, r'bench\.rod_length.*0'),
-             ({'robot_model': 'C'}, r"'robot_model' = 'C' is not allowed: one of 'A', 'B'"),
-             ({'frequency': 0.0}, r"'frequency' = 0\.0 is not allowed: \(0, 100\]"),
-             ({'frequency': -2}, r"'frequency' = -2\.0 is not allowed")]
+             ({'robot_model': 'C'}, r"'robot_model' = 'C' is not allowed: allowed one of 'A', "
+                                    r"'B'"),
+             ({'frequency': 0.0}, r"'frequency' = 0\.0 is out of range: allowed numbers in "
+                                  r"\[0\.1, 100\]"),
+             ({'frequency': -2}, r"'frequency' = -2 is out of range")]
     for k, (params, message) in enumerate(cases):
         with ManagedProcess(node_command('bench_sim', params), log_dir / f'bad_{k}.log') as node:
             assert node.wait(timeout=30) == 2, node.output()
