@@ -33,6 +33,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/CycleKinematics.msg"
   "msg/MeanThrust.msg"
   "msg/CyclePrediction.msg"
+  "msg/LoadCellZero.msg"
   DEPENDENCIES std_msgs geometry_msgs
 )
 

@@ -59,6 +59,19 @@ aerodynamics:
   peel_chord_fraction: 0.0
   fling_transition_deg: 0.0
   blade_elements: 50
+uncertainty:                    # standard uncertainties u (k = 1) of the measured constants
+                                # (the estimator's budget, docs/estimator.md); replace with the lab's
+  robot_mass: 1.0e-5            # u(m) [kg]: lab balance, 0.01 g  ASSUMPTION
+  rod_mass: 1.0e-5              # u(m_r) [kg]: lab balance, 0.01 g  ASSUMPTION
+  rod_length: 5.0e-4            # u(l) [m]: ruler ±1 mm, rectangular → 0.58 mm ≈ 0.5 mm  ASSUMPTION
+  gravity: 0.005                # u(g) [m/s²]: local g not measured (9.78–9.83 on Earth)  ASSUMPTION
+  pendulum_zero: 5.0e-4         # u of the encoder zero against the horizon (markers 5 & 6) [rad]  ASSUMPTION
+  air_density: 0.012            # u(ρ) [kg/m³]: 1 %, the day's temperature and pressure  ASSUMPTION
+  wing_length: 5.0e-4           # u(R) [m]  ASSUMPTION
+  wing_area: 1.8e-4              # u(S) [m²]: 2 %, area from a photograph  ASSUMPTION
+  flapping_amplitude_deg: 0.5   # u(φ₀) [deg]: from the markers 3 & 4  ASSUMPTION
+  load_cell_drift: 2.0e-6       # u of the drift rate while no zero after the run is read [N/s]  ASSUMPTION
+  delta_v_gain: 0.005           # relative u of Δv's amplitude: differentiator pass band at 2f, 4f [1]  ASSUMPTION
 simulation:                     # bench_sim
   state_rate: 1000.0            # ground-truth samples [Hz]
   batch_size: 10                # samples per BenchState message

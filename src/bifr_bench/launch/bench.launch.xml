@@ -11,6 +11,7 @@
        description="per-robot configuration: robot, bench, aerodynamics and sensor settings"/>
   <arg name="model_parameters" default="" description="fitted model YAML for the model node (empty: config_file)"/>
   <arg name="seed" default="0" description="seed of the virtual bench and the sensor noise"/>
+  <arg name="tare_window" default="1.0" description="window of each load-cell zero, s (bifr experiments derives it from the run's length)"/>
   <arg name="duration" default="0.0" description="bench time after which bench_sim stops, s (0: run until stopped)"/>
   <arg name="time_scale" default="1.0" description="bench seconds per wall second"/>
   <arg name="autostart" default="true" description="start the motor after the config's start_delay (false: call /bench_sim/start_motor)"/>
@@ -38,6 +39,7 @@
     <param name="config_file" value="$(var config_file)"/>
     <param name="csv_file" value="$(var load_cell_file)"/>
     <param name="seed" value="$(var seed)"/>
+    <param name="tare_window" value="$(var tare_window)"/>
   </node>
 
   <node pkg="bifr_bench" exec="pendulum" name="pendulum" if="$(var pendulum)">

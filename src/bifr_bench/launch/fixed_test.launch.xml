@@ -10,6 +10,7 @@
   <arg name="config_file" default="$(find-pkg-share bifr_bench)/config/model_$(var robot_model).yaml"
        description="per-robot configuration"/>
   <arg name="seed" default="0" description="seed of the virtual bench and the sensor noise"/>
+  <arg name="tare_window" default="1.0" description="window of each load-cell zero, s (bifr experiments derives it from the run's length)"/>
   <arg name="duration" default="0.0" description="bench time after which bench_sim stops, s (0: until stopped)"/>
   <arg name="autostart" default="true" description="start the motor after the rest (false: call /bench_sim/start_motor)"/>
   <arg name="record" default="false" description="record every topic to a bag"/>
@@ -22,6 +23,7 @@
     <arg name="source" value="$(var source)"/>
     <arg name="config_file" value="$(var config_file)"/>
     <arg name="seed" value="$(var seed)"/>
+    <arg name="tare_window" value="$(var tare_window)"/>
     <arg name="duration" value="$(var duration)"/>
     <arg name="autostart" value="$(var autostart)"/>
     <arg name="pendulum" value="false"/>

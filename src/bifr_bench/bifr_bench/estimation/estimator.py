@@ -37,6 +37,8 @@ from bifr_bench.estimation.results import Cycle, DeltaVBatch, EstimatorOutput, M
 from bifr_bench.estimation.settings import EstimatorSettings
 from bifr_bench.estimation.signals import SampleBuffer, interval_mean, resample
 from bifr_bench.estimation.steady import SteadyStateDetector
+from bifr_bench.estimation.uncertainty import (LoadCellZero, ZeroCorrection, zero_correction,
+                                               zero_standard_uncertainty)
 
 _MARKER_COUNT = len(MARKER_IDS)
 _STANDARD_IDS = np.array(MARKER_IDS)
@@ -92,9 +94,11 @@ class Estimator:
                                          s.min_hysteresis)
         self._grid = phase_grid(s.phase_grid_size)
         self._tare_start: float | None = None
-        self._tare_sum = 0.0
-        self._tare_count = 0
+        self._tare_readings: list[float] = []
         self._tare: float | None = None
+        # The load cell's zeros read at rest, in the frame of the estimator's forces.
+        self._zeros: list[LoadCellZero] = []
+        self._gap_restarts = 0
         self._pending: deque[tuple[int, Maximum, float]] = deque()
         self._last_maximum: Maximum | None = None
         self._last_maximum_epoch = -1
@@ -170,14 +174,61 @@ class Estimator:
             if self._tare_start is None:
                 self._tare_start = stamp
             if stamp < self._tare_start + self.settings.tare_duration:
-                self._tare_sum += force
-                self._tare_count += 1
+                self._tare_readings.append(force)
             else:
-                self._tare = self._tare_sum / self._tare_count if self._tare_count else 0.0
+                readings = np.array(self._tare_readings)
+                self._tare = float(readings.mean()) if readings.size else 0.0
+                if readings.size:
+                    self._zeros.append(LoadCellZero(
+                        self._tare_start + 0.5 * self.settings.tare_duration, 0.0,
+                        zero_standard_uncertainty(readings)))
+                self._tare_readings = []
         if not self._oscillatory:   # the pendulum's thrust is from γ: the cell is unused
             self._load_cell.append(stamp, force)
             self._advance()
         return True
+
+    def add_load_cell_zero(self, stamp: float, residual: float, uncertainty: float) -> bool:
+        """Feed a zero of the load cell read with the motor off (a tare, or the check after
+        the run; bifr_msgs/LoadCellZero).
+
+        A zero after the cycles of the current mean completes the tare protocol: the mean
+        is corrected linearly for the drift between the zero before and this one, and the
+        corrected estimate is queued at once.
+
+        Args:
+            stamp: s, middle of the window of readings at rest.
+            residual: N, mean of the readings as published after this zero (0 after a
+                tare; the drift since the tare for a check).
+            uncertainty: N, standard uncertainty of that mean.
+
+        Returns:
+            Whether the zero was accepted (finite numbers, u >= 0, stamps in order).
+        """
+        try:
+            stamp, residual, uncertainty = float(stamp), float(residual), float(uncertainty)
+        except (TypeError, ValueError):
+            return False
+        if not (math.isfinite(stamp) and math.isfinite(residual) and math.isfinite(uncertainty)
+                and uncertainty >= 0.0) or (self._zeros and stamp <= self._zeros[-1].time):
+            return False
+        frame = self.settings.load_cell_offset + (self._tare or 0.0)
+        self._zeros.append(LoadCellZero(stamp, residual - frame, uncertainty))
+        accumulator = self._accumulator
+        if not self._oscillatory and accumulator.count and stamp >= accumulator.end_time:
+            self._means_out.append(accumulator.estimate(
+                self._stroboscope_at(accumulator.end_time), self._zero_correction(),
+                self._gap_restarts))
+        return True
+
+    def _zero_correction(self) -> ZeroCorrection:
+        """The zero correction of the current mean's cycles (fixed test)."""
+        accumulator = self._accumulator
+        before = next((z for z in reversed(self._zeros) if z.time <= accumulator.start_time),
+                      None)
+        after = next((z for z in self._zeros if z.time >= accumulator.end_time), None)
+        return zero_correction(before, after, accumulator.mean_time,
+                               self.settings.load_cell_drift_uncertainty)
 
     def add_markers(self, stamp: float, ids: Sequence[int] | np.ndarray | None,
                     positions: np.ndarray, visible: Sequence[bool] | np.ndarray) -> bool:
@@ -540,11 +591,18 @@ class Estimator:
                                          verdict.window_pendulum_angle):
             self._accumulator.reset()
             self._mean_resets += 1
+        elif not self._accumulator.follows(index):
+            # A gap (a sensor stopped, a cycle dropped) is never joined: a new mean starts.
+            self._accumulator.reset()
+            self._mean_resets += 1
+            self._gap_restarts += 1
         cycle_thrust = (float(pendulum_thrust(pendulum_angle, s.robot_mass, s.rod_mass,
                                               s.gravity))
                         if self._oscillatory else mean_thrust)
         self._accumulator.add(index, end, period, pendulum_angle, cycle_thrust)
-        self._means_out.append(self._accumulator.estimate(stroboscope))
+        self._means_out.append(self._accumulator.estimate(
+            stroboscope, None if self._oscillatory else self._zero_correction(),
+            self._gap_restarts))
 
     def _stroboscope_at(self, time: float) -> float:
         """The last reading stamped at or before ``time`` and not older than its timeout."""

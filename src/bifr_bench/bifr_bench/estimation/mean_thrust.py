@@ -6,7 +6,9 @@ Fixed test:
     T̄ = the mean over the steady cycles of their (tare-corrected) mean load-cell force.
 Both: f̄ = N / Σ τ_k (the frequency of the cycle periods), C_T = C(T̄, f̄) with the
 caller's normalization C. The standard errors are across cycles: s/√N of the per-cycle
-thrust T_k (oscillatory: (m + m_r/2)·g·sin γ̄_k) and of the per-cycle C(T_k, f_k).
+thrust T_k (oscillatory: (m + m_r/2)·g·sin γ̄_k) and of the per-cycle C(T_k, f_k). The
+uncertainty budget (bifr_bench.estimation.uncertainty) adds the correlation between
+neighbouring cycles, the constants and, in the fixed test, the load cell's zero.
 """
 
 from __future__ import annotations
@@ -17,6 +19,8 @@ import numpy as np
 
 from bifr_bench.estimation.results import MeanThrustEstimate
 from bifr_bench.estimation.settings import EstimatorSettings
+from bifr_bench.estimation.uncertainty import (ZeroCorrection, budget_total,
+                                               correlated_standard_error, zero_correction)
 
 
 def pendulum_thrust(pendulum_angle: np.ndarray | float, robot_mass: float, rod_mass: float,
@@ -69,7 +73,8 @@ class MeanThrustAccumulator:
     """The steady cycles of the current operating point, and the estimate they give.
 
     Args:
-        settings: the estimator's settings (setup, masses, normalization, tolerances).
+        settings: the estimator's settings (setup, masses, normalization, tolerances,
+            the uncertainties of the constants).
     """
 
     def __init__(self, settings: EstimatorSettings):
@@ -78,7 +83,12 @@ class MeanThrustAccumulator:
         self.pendulum_angle = RunningStatistics()
         self.thrust = RunningStatistics()
         self.thrust_coefficient = RunningStatistics()
+        self._periods: list[float] = []
+        self._thrusts: list[float] = []
+        self._mid_times: list[float] = []
+        self.first_cycle_index = -1
         self.last_cycle_index = -1
+        self.start_time = math.nan
         self.end_time = math.nan
 
     @property
@@ -87,12 +97,21 @@ class MeanThrustAccumulator:
         return self.period.count
 
     def reset(self) -> None:
-        """Start a new mean (the operating point changed)."""
+        """Start a new mean (the operating point changed, or a gap interrupted the cycles)."""
         for statistics in (self.period, self.pendulum_angle, self.thrust,
                            self.thrust_coefficient):
             statistics.reset()
+        self._periods.clear()
+        self._thrusts.clear()
+        self._mid_times.clear()
+        self.first_cycle_index = -1
         self.last_cycle_index = -1
+        self.start_time = math.nan
         self.end_time = math.nan
+
+    def follows(self, cycle_index: int) -> bool:
+        """Whether a cycle continues the mean without a gap (or the mean is empty)."""
+        return self.count == 0 or cycle_index == self.last_cycle_index + 1
 
     def matches(self, frequency: float, pendulum_angle: float) -> bool:
         """Whether a steady window (its mean f and γ̄) belongs to the accumulated point.
@@ -121,44 +140,96 @@ class MeanThrustAccumulator:
             end_time: s, its end.
             period: τ, s.
             pendulum_angle: rad, its mean γ (0 in the fixed test).
-            thrust: N, its T_k.
+            thrust: N, its T_k (fixed test: before the zero's drift correction).
         """
         frequency = 1.0 / period
+        if self.count == 0:
+            self.first_cycle_index = cycle_index
+            self.start_time = end_time - period
         self.period.add(period)
         self.pendulum_angle.add(pendulum_angle)
         self.thrust.add(thrust)
         self.thrust_coefficient.add(float(self.settings.thrust_coefficient(thrust, frequency)))
+        self._periods.append(period)
+        self._thrusts.append(thrust)
+        self._mid_times.append(end_time - 0.5 * period)
         self.last_cycle_index = cycle_index
         self.end_time = end_time
 
-    def estimate(self, stroboscope_frequency: float) -> MeanThrustEstimate:
+    @property
+    def mean_time(self) -> float:
+        """s: mean of the cycles' mid times (where a linear zero correction is taken)."""
+        return sum(self._mid_times) / len(self._mid_times) if self._mid_times else math.nan
+
+    def estimate(self, stroboscope_frequency: float, zero: ZeroCorrection | None = None,
+                 gap_restarts: int = 0) -> MeanThrustEstimate:
         """The running estimate over the cycles added so far (at least one).
 
         Args:
             stroboscope_frequency: Hz, the last reading at the last cycle's end (NaN: none).
+            zero: fixed test: the load-cell zero correction of these cycles.
+            gap_restarts: restarts of the mean after a gap since the estimator started.
         """
         if self.count == 0:
             raise ValueError('no steady cycle yet')
-        settings = self.settings
+        s = self.settings
         frequency = 1.0 / self.period.mean
-        if settings.setup == 'oscillatory':
+        total_time = sum(self._periods)
+        # Στ is the distance between the first and last boundaries: the boundaries' jitter
+        # enters once, not per cycle (the period scatter s_τ bounds it, ≈ √2 σ_boundary).
+        frequency_u = (frequency * math.sqrt(self.period.variance) / total_time
+                       if self.count >= 2 else math.nan)
+        statistical = correlated_standard_error(np.array(self._thrusts))
+        terms: dict[str, float] = {'statistical': statistical}
+        if s.setup == 'oscillatory':
             gamma_0 = self.pendulum_angle.mean
-            thrust = float(pendulum_thrust(gamma_0, settings.robot_mass, settings.rod_mass,
-                                           settings.gravity))
+            thrust = float(pendulum_thrust(gamma_0, s.robot_mass, s.rod_mass, s.gravity))
+            weight = s.effective_mass * s.gravity
+            sin_g, cos_g = math.sin(gamma_0), math.cos(gamma_0)
+            samples = total_time / s.encoder_sample_period
+            terms.update({
+                'robot_mass': s.gravity * sin_g * s.robot_mass_uncertainty,
+                'rod_mass': 0.5 * s.gravity * sin_g * s.rod_mass_uncertainty,
+                'gravity': s.effective_mass * sin_g * s.gravity_uncertainty,
+                'pendulum_zero': weight * cos_g * s.pendulum_zero_uncertainty,
+                'encoder_quantization': weight * cos_g * s.encoder_resolution
+                / math.sqrt(12.0 * samples)})
+            correction = None
         else:
             gamma_0 = 0.0
-            thrust = self.thrust.mean
+            correction = zero if zero is not None else zero_correction(
+                None, None, self.mean_time, s.load_cell_drift_uncertainty)
+            thrust = self.thrust.mean - correction.correction
+            terms.update({'zero': correction.zero_uncertainty,
+                          'drift': correction.drift_uncertainty})
+        total = budget_total(terms)
+        coefficient = float(s.thrust_coefficient(thrust, frequency))
+        relative_f = 2.0 * frequency_u / frequency
+        relative_stat = math.hypot(statistical / thrust, relative_f) if thrust else math.nan
+        relative_total = (math.sqrt((total / thrust) ** 2 + relative_f ** 2
+                                    + s.normalization_uncertainty ** 2)
+                          if thrust else math.nan)
         return MeanThrustEstimate(
             stamp=self.end_time,
-            setup=settings.setup,
-            robot_model=settings.robot_model,
+            setup=s.setup,
+            robot_model=s.robot_model,
             flapping_frequency=frequency,
             stroboscope_frequency=stroboscope_frequency,
             thrust=thrust,
             thrust_standard_error=self.thrust.standard_error,
-            thrust_coefficient=float(settings.thrust_coefficient(thrust, frequency)),
+            thrust_coefficient=coefficient,
             thrust_coefficient_standard_error=self.thrust_coefficient.standard_error,
             cycle_count=self.count,
             last_cycle_index=self.last_cycle_index,
             mean_pendulum_angle=gamma_0,
+            thrust_uncertainty=total,
+            thrust_statistical_uncertainty=statistical,
+            thrust_coefficient_uncertainty=abs(coefficient) * relative_total,
+            thrust_coefficient_statistical_uncertainty=abs(coefficient) * relative_stat,
+            flapping_frequency_uncertainty=frequency_u,
+            budget=tuple(terms.items()),
+            first_cycle_index=self.first_cycle_index,
+            start_time=self.start_time,
+            gap_restarts=gap_restarts,
+            zero=correction,
         )

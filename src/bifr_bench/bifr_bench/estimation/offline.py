@@ -35,10 +35,11 @@ def run_offline(settings: EstimatorSettings, *,
                 load_cell: tuple[np.ndarray, np.ndarray] | None = None,
                 markers: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
                 stroboscope: tuple[np.ndarray, np.ndarray] | None = None,
+                zeros: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
                 poll_period: float = 0.05) -> list[EstimatorOutput]:
     """Run recorded streams through an ``Estimator`` exactly as the node would live.
 
-    The streams are merged by stamp (ties: encoder, load cell, markers, stroboscope),
+    The streams are merged by stamp (ties: encoder, load cell, markers, stroboscope, zeros),
     each keeping its recorded order — a disordered sample in a recording is dropped and
     counted as it would be live — and fed one by one; ``poll`` is called
     whenever the stamps have advanced by ``poll_period``, and ``finish`` at the end.
@@ -50,6 +51,8 @@ def run_offline(settings: EstimatorSettings, *,
         markers: (stamps (n,) s, positions (n, 6, 3) m ordered by id 1..6,
             visible (n, 6) bool).
         stroboscope: (stamps (n,) s, f (n,) Hz).
+        zeros: the load cell's zeros at rest: (stamps (n,) s, residuals (n,) N,
+            standard uncertainties (n,) N); see ``Estimator.add_load_cell_zero``.
         poll_period: s of stamp time between polls (changes no number, only batching
             and the diagnostics' times).
 
@@ -59,7 +62,8 @@ def run_offline(settings: EstimatorSettings, *,
     if not (math.isfinite(poll_period) and poll_period > 0):
         raise ValueError(f'poll_period must be > 0 s, got {poll_period!r}')
     streams = [_series('encoder', encoder, 2), _series('load_cell', load_cell, 2),
-               _series('markers', markers, 3), _series('stroboscope', stroboscope, 2)]
+               _series('markers', markers, 3), _series('stroboscope', stroboscope, 2),
+               _series('zeros', zeros, 3)]
     if streams[2] is not None and streams[2][1].shape[1:] != (6, 3):
         raise ValueError(f'markers positions must have shape (n, 6, 3), got '
                          f'{streams[2][1].shape}')
@@ -72,6 +76,8 @@ def run_offline(settings: EstimatorSettings, *,
         lambda i: estimator.add_markers(streams[2][0][i], None, streams[2][1][i],
                                         streams[2][2][i]),
         lambda i: estimator.add_stroboscope(streams[3][0][i], streams[3][1][i]),
+        lambda i: estimator.add_load_cell_zero(streams[4][0][i], streams[4][1][i],
+                                               streams[4][2][i]),
     )
     stamps = [None if series is None else np.asarray(series[0], dtype=float).tolist()
               for series in streams]

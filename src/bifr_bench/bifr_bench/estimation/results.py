@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from bifr_bench.estimation.diagnostics import DiagnosticsSnapshot
+from bifr_bench.estimation.uncertainty import ZeroCorrection
 
 
 @dataclass(frozen=True)
@@ -94,6 +95,21 @@ class MeanThrustEstimate:
         cycle_count: steady cycles in the mean.
         last_cycle_index: index of the last cycle included.
         mean_pendulum_angle: γ₀, rad (0 in the fixed test).
+        thrust_uncertainty: u_c(T̄), N: combined standard uncertainty (k = 1), the
+            quadrature sum of ``budget``.
+        thrust_statistical_uncertainty: N: its statistical part (cycle to cycle, corrected
+            for the correlation of neighbouring cycles).
+        thrust_coefficient_uncertainty: u_c(C_T), 1: T̄'s budget, the frequency and the
+            normalization's geometry (ρ, R, Φ, S).
+        thrust_coefficient_statistical_uncertainty: 1: from T̄'s and f's statistical parts.
+        flapping_frequency_uncertainty: u(f), Hz, statistical (the cycle boundaries).
+        budget: (term, N) pairs of T̄'s uncertainty budget (docs/estimator.md).
+        first_cycle_index: index of the first cycle included.
+        start_time: s, start of the first cycle included.
+        gap_restarts: how often the mean restarted after a gap in the cycles (a sensor
+            gap, a dropped cycle) since the estimator started: the mean never spans one.
+        zero: fixed test: the load cell's zeros and the drift correction applied (None in
+            the oscillatory test).
     """
 
     stamp: float
@@ -108,6 +124,16 @@ class MeanThrustEstimate:
     cycle_count: int
     last_cycle_index: int
     mean_pendulum_angle: float
+    thrust_uncertainty: float = float('nan')
+    thrust_statistical_uncertainty: float = float('nan')
+    thrust_coefficient_uncertainty: float = float('nan')
+    thrust_coefficient_statistical_uncertainty: float = float('nan')
+    flapping_frequency_uncertainty: float = float('nan')
+    budget: tuple[tuple[str, float], ...] = ()
+    first_cycle_index: int = -1
+    start_time: float = float('nan')
+    gap_restarts: int = 0
+    zero: ZeroCorrection | None = None
 
 
 @dataclass(frozen=True)

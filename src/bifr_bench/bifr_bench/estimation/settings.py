@@ -83,6 +83,19 @@ class EstimatorSettings:
         tare_duration: s: if > 0, the mean force of the first ``tare_duration`` seconds
             of the load cell (robot at rest) is subtracted too.
 
+    Uncertainty (standard uncertainties, k = 1; 0: the term is left out):
+        robot_mass_uncertainty: u(m), kg.
+        rod_mass_uncertainty: u(m_r), kg.
+        gravity_uncertainty: u(g), m/s².
+        pendulum_zero_uncertainty: rad: of the encoder's zero against the local horizon
+            (markers 5 & 6).
+        encoder_resolution: rad: the encoder's count step q (quantization u = q/√12 per
+            sample).
+        normalization_uncertainty: relative u of the normalization ½ρ(2πRΦ)²SN (ρ, R, Φ,
+            S; shared by both tests of a robot), 1.
+        load_cell_drift_uncertainty: N/s: the drift rate assumed (as a standard
+            uncertainty) while no zero after the run is read.
+
     Robustness:
         encoder_max_gap, load_cell_max_gap, marker_max_gap: s: a longer interval between
             accepted samples is a gap: the stream's filters restart and nothing
@@ -119,6 +132,13 @@ class EstimatorSettings:
     steady_frequency_tolerance: float = 0.01
     load_cell_offset: float = 0.0
     tare_duration: float = 0.0
+    robot_mass_uncertainty: float = 0.0
+    rod_mass_uncertainty: float = 0.0
+    gravity_uncertainty: float = 0.0
+    pendulum_zero_uncertainty: float = 0.0
+    encoder_resolution: float = 0.0
+    normalization_uncertainty: float = 0.0
+    load_cell_drift_uncertainty: float = 0.0
     encoder_max_gap: float = 0.005
     load_cell_max_gap: float = 0.005
     marker_max_gap: float = 0.03
@@ -165,6 +185,11 @@ class EstimatorSettings:
         if not _is_real(self.load_cell_offset):
             raise SettingsError('load_cell_offset', self.load_cell_offset, 'a finite number N')
         _non_negative('tare_duration', self.tare_duration, 's')
+        for name, unit in (('robot_mass_uncertainty', 'kg'), ('rod_mass_uncertainty', 'kg'),
+                           ('gravity_uncertainty', 'm/s²'), ('pendulum_zero_uncertainty', 'rad'),
+                           ('encoder_resolution', 'rad'), ('normalization_uncertainty', ''),
+                           ('load_cell_drift_uncertainty', 'N/s')):
+            _non_negative(name, getattr(self, name), unit)
         for name in ('encoder_max_gap', 'load_cell_max_gap', 'marker_max_gap'):
             _positive(name, getattr(self, name), 's')
         if not self.encoder_max_gap >= self.encoder_sample_period:

@@ -21,7 +21,8 @@ from bifr_bench.bag.reader import open_bag, read_messages
 from bifr_bench.bag.typestore import bench_typestore, ensure_type
 from bifr_bench.estimation import Estimator
 from bifr_bench.nodes.model import prediction_message
-from bifr_bench.ros.estimator_io import INPUT_TOPICS, EstimatorIO, estimator_settings
+from bifr_bench.ros.estimator_io import INPUT_TOPICS, EstimatorIO, config_uncertainty
+from bifr_bench.ros.estimator_io import estimator_settings
 from bifr_bench.ros.time import to_nanoseconds
 
 
@@ -37,7 +38,7 @@ class OfflineRun:
 
 def replay_bag(bag: Path | str, config: BenchModelConfig, setup: str,
                namespace: str = '', max_harmonic: int = 10, poll_period: float = 0.02,
-               **method: Any) -> OfflineRun:
+               config_file: Path | str | None = None, **method: Any) -> OfflineRun:
     """Run the estimator and the model on the sensor topics of a bag.
 
     Args:
@@ -47,8 +48,14 @@ def replay_bag(bag: Path | str, config: BenchModelConfig, setup: str,
         namespace: the namespace the sensor topics were recorded under ('' for '/').
         max_harmonic: as the model node's parameter.
         poll_period: s of stamp time between polls, as the node's timer (changes no number).
+        config_file: the configuration file ``config`` was read from, for its
+            uncertainty section, as the node reads it (None: the robot's installed file).
         method: further estimator settings, as the node's parameters.
     """
+    from bifr_bench.config import default_config_path
+
+    path = config_file if config_file is not None else default_config_path(config.robot.model)
+    method = {**config_uncertainty(path, config), **method}
     prefix = '/' + namespace.strip('/') + '/' if namespace.strip('/') else '/'
     io = EstimatorIO(Estimator(estimator_settings(config, setup, **method)))
     run = OfflineRun()

@@ -4,11 +4,21 @@ For every robot model and setup, ``bifr launch bifr_bench <setup>_test.launch.xm
 the graph and records every topic to a bag; this module watches the estimator's running
 mean and ends the test (Ctrl-C to the launcher, which closes the bag) once enough steady
 cycles are in it.
+
+The fixed test follows the lab's tare protocol (docs/estimator.md): the load cell is zeroed
+with the motor off, the motor runs until the steady cycles are in, the motor stops, the
+mount settles, and the zero is read again; the estimator corrects the run linearly for the
+drift between the two zeros. Each zero averages ``tare_window`` s of readings, derived from
+the run's length so that its noise is at most a third of the run's statistical error.
+
+Every run draws a fresh noise seed (passed as ``seed:=``, recorded in the bag's
+diagnostics and in the result) unless a ``seed:=`` is given.
 """
 
 from __future__ import annotations
 
 import os
+import secrets
 import signal
 import subprocess
 import time
@@ -26,6 +36,7 @@ from bifr_msgs.msg import MeanThrust
 from bifr_bench.experiments.results import ExperimentResult, read_result
 from bifr_bench.launching.runner import die_with_parent
 from bifr_bench.ros.qos import SENSOR_QOS
+from bifr_bench.sensors.load_cell import LoadCellSettings, tare_window
 from bifr_bench.stopping import StopRequest
 
 
@@ -67,6 +78,43 @@ def check_run_arguments(cycles: int, launch_arguments: list[str] | tuple[str, ..
         raise ExperimentError(f'launch arguments are name:=value, got {" ".join(bad)}')
 
 
+# The mount settles after the motor stops before the zero is read again, s (the 250 Hz,
+# ζ = 0.05 mount rings down in 1/(ζ·2π·250 Hz) = 13 ms; the 100 Hz low-pass in less).
+SETTLE_TIME = 0.5
+# Readings per second of the load cell (the zero windows are counted in readings).
+_LOAD_CELL_RATE = LoadCellSettings().rate
+
+
+def launch_value(launch_arguments: tuple[str, ...] | list[str], name: str) -> str | None:
+    """The value of ``name:=value`` among the launch arguments (the last one), or None."""
+    values = [word.split(':=', 1)[1] for word in launch_arguments
+              if word.split(':=', 1)[0] == name]
+    return values[-1] if values else None
+
+
+def protocol_tare_window(steady_cycles: int, frequency: float) -> float:
+    """Each zero's window, s: its noise a third of the run's statistical error.
+
+    For white reading noise σ at the DAQ rate, the run's error is σ/√(rate·T_run) with
+    T_run = cycles/f, and :func:`tare_window` gives 4.5·T_run (σ and the rate cancel).
+    """
+    run = steady_cycles / frequency
+    return tare_window(1.0, 1.0, 1.0 / run ** 0.5)
+
+
+def run_arguments(plan: 'ExperimentPlan') -> tuple[tuple[str, ...], int]:
+    """The launch arguments of a run with its seed and tare window filled in, and the seed."""
+    arguments = list(plan.launch_arguments)
+    seed_text = launch_value(arguments, 'seed')
+    seed = int(seed_text) if seed_text is not None else secrets.randbelow(2 ** 31)
+    if seed_text is None:
+        arguments.append(f'seed:={seed}')
+    if plan.setup == 'fixed' and launch_value(arguments, 'tare_window') is None:
+        frequency = float(launch_value(arguments, 'frequency') or 6.0)
+        arguments.append(f'tare_window:={protocol_tare_window(plan.steady_cycles, frequency):.3f}')
+    return tuple(arguments), seed
+
+
 def _bifr_executable() -> str:
     from ament_index_python.packages import get_package_prefix
 
@@ -82,9 +130,11 @@ def run_experiment(plan: ExperimentPlan, progress: Callable[[str], None] = print
             launcher failed.
     """
     plan.log.parent.mkdir(parents=True, exist_ok=True)
+    arguments, seed = run_arguments(plan)
     command = [_bifr_executable(), 'launch', 'bifr_bench', f'{plan.setup}_test.launch.xml',
                f'robot_model:={plan.robot_model}', 'record:=true', f'bag:={plan.bag}',
-               'autostart:=false', *plan.launch_arguments]
+               'autostart:=false', *arguments]
+    window = float(launch_value(arguments, 'tare_window') or 1.0)
     with StopRequest() as stop:
         try:
             with open(plan.log, 'wb') as log:
@@ -94,17 +144,19 @@ def run_experiment(plan: ExperimentPlan, progress: Callable[[str], None] = print
         except OSError as error:
             raise ExperimentError(f'cannot start the launch: {error}') from error
         try:
-            _monitor(plan, launcher, progress, timeout, stop)
+            _monitor(plan, launcher, progress, timeout + 2 * window, stop, window)
         finally:
             _stop(launcher)
     if launcher.returncode not in (0,):
         raise ExperimentError(f'the launch exited with {launcher.returncode}; see {plan.log}')
-    return read_result(plan.bag, plan.steady_cycles)
+    return read_result(plan.bag, plan.steady_cycles, seed=seed)
 
 
 def _monitor(plan: ExperimentPlan, launcher: subprocess.Popen[bytes],
-             progress: Callable[[str], None], timeout: float, stop: StopRequest) -> None:
-    """Start the motor and wait for the steady cycles of the launched test."""
+             progress: Callable[[str], None], timeout: float, stop: StopRequest,
+             window: float = 1.0) -> None:
+    """Start the motor, wait for the steady cycles of the launched test, and (fixed test)
+    stop the motor and read the zero after the run."""
     context = Context()
     rclpy.init(context=context)
     node = Node('bifr_experiment_monitor', context=context)
@@ -139,37 +191,52 @@ def _monitor(plan: ExperimentPlan, launcher: subprocess.Popen[bytes],
         # One cycle more than needed, so that the recorder has the mean of the last one too.
         return count >= plan.steady_cycles + 1
 
+    fixed = plan.setup == 'fixed'
+    readings: list[object] = []
+    if fixed:
+        from geometry_msgs.msg import WrenchStamped
+
+        node.create_subscription(WrenchStamped, '/load_cell/wrench', readings.append,
+                                 SENSOR_QOS, raw=True)
     try:
-        _start_motor(node, spin_until, tare=plan.setup == 'fixed')
-        progress('  motor started' + (' (load cell tared at rest)'
-                                      if plan.setup == 'fixed' else ''))
+        if fixed:
+            # The zero before: a whole window of readings with the motor off.
+            rest = len(readings)
+            spin_until(lambda: len(readings) - rest >= window * _LOAD_CELL_RATE + 100,
+                       f'{window:g} s of load-cell readings at rest')
+            _call(node, spin_until, '/load_cell/tare')
+        _call(node, spin_until, '/bench_sim/start_motor')
+        progress('  motor started' + (f' (load cell tared at rest over {window:g} s)'
+                                      if fixed else ''))
         spin_until(steady_enough, f'{plan.steady_cycles} steady cycles')
+        if fixed:
+            count = latest[-1].cycle_count
+            _call(node, spin_until, '/bench_sim/stop_motor')
+            stopped = len(readings)
+            spin_until(lambda: len(readings) - stopped >= (SETTLE_TIME + window) * _LOAD_CELL_RATE + 100,
+                       f'{SETTLE_TIME + window:g} s of load-cell readings after the stop')
+            _call(node, spin_until, '/load_cell/read_zero')
+            spin_until(lambda: latest[-1].drift_corrected and latest[-1].cycle_count >= count,
+                       'the drift-corrected mean')
+            progress(f'  motor stopped, zero read again: drift {latest[-1].drift_rate:.3g} N/s, '
+                     f'correction {latest[-1].drift_correction:.3g} N')
     finally:
         executor.shutdown()
         node.destroy_node()
         rclpy.shutdown(context=context)
 
 
-def _start_motor(node: Node, spin_until: Callable[[Callable[[], bool], str], None],
-                 tare: bool) -> None:
-    """As on the lab's bench: tare the load cell with the motor off, then start the motor."""
-    from geometry_msgs.msg import WrenchStamped
+def _call(node: Node, spin_until: Callable[[Callable[[], bool], str], None],
+          service: str) -> None:
+    """Call a std_srvs/Trigger service of the graph and insist on its success."""
     from std_srvs.srv import Trigger
 
-    start = node.create_client(Trigger, '/bench_sim/start_motor')
-    calls = [start]
-    if tare:
-        readings: list[object] = []
-        node.create_subscription(WrenchStamped, '/load_cell/wrench', readings.append,
-                                 SENSOR_QOS, raw=True)
-        calls.insert(0, node.create_client(Trigger, '/load_cell/tare'))
-        spin_until(lambda: len(readings) >= 1000, '1 s of load-cell readings at rest')
-    for client in calls:
-        spin_until(client.service_is_ready, f'the service {client.srv_name}')
-        future = client.call_async(Trigger.Request())
-        spin_until(future.done, f'the answer of {client.srv_name}')
-        if not future.result().success:
-            raise ExperimentError(f'{client.srv_name}: {future.result().message}')
+    client = node.create_client(Trigger, service)
+    spin_until(client.service_is_ready, f'the service {service}')
+    future = client.call_async(Trigger.Request())
+    spin_until(future.done, f'the answer of {service}')
+    if not future.result().success:
+        raise ExperimentError(f'{service}: {future.result().message}')
 
 
 def _stop(launcher: subprocess.Popen[bytes]) -> None:

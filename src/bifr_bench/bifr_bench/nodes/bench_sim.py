@@ -4,7 +4,11 @@ Runs bifr_model's bench physics in real time (or ``time_scale`` times faster, pu
 ``/clock`` for nodes with ``use_sim_time``) and publishes the ground truth on
 ``bench/state`` (bifr_msgs/BenchState, batches of ``batch_size`` samples at
 ``state_rate``). The robot rests for ``start_delay`` seconds (so the load cell can be
-tared), then spins up to ``frequency`` over ``spin_up_time``.
+tared), then spins up to ``frequency`` over ``spin_up_time``. The ``bench_sim/stop_motor``
+service stops the motor at once: from then on the bench is at rest again (the wings at their
+rest angle, no thrust, the pendulum hanging), so that the load cell's zero can be read
+after the run (the tare protocol, docs/estimator.md); the mount's ringing after the stop is
+the load-cell model's.
 """
 
 from __future__ import annotations
@@ -102,6 +106,9 @@ class BenchSimNode(Node):
         # Bench time at which the motor starts (None: waiting for the start_motor service).
         self.motor_start: float | None = s['start_delay'] if s['autostart'] else None
         self.create_service(Trigger, 'bench_sim/start_motor', self._on_start_motor)
+        # Bench time at which the motor stopped (None: running or not started).
+        self.motor_stop: float | None = None
+        self.create_service(Trigger, 'bench_sim/stop_motor', self._on_stop_motor)
         DiagnosticsPublisher(self, self._status)
         self.get_logger().info(
             f'{s["setup"]} test of Model {self.robot_model} at {s["frequency"]:g} Hz '
@@ -132,8 +139,9 @@ class BenchSimNode(Node):
         start = time.perf_counter()
         t0 = self._bench_time()
         # Samples k of the batch are at t0 + k·period; the motor starts at motor_start.
-        resting = count if self.motor_start is None else int(np.clip(
-            np.ceil((self.motor_start - t0) / self.sample_period - 1e-9), 0, count))
+        resting = count if self.motor_start is None or self.motor_stop is not None \
+            else int(np.clip(np.ceil((self.motor_start - t0) / self.sample_period - 1e-9),
+                             0, count))
         every = s['steps_per_sample']
         samples = self.bench.advance((count - resting) * every) if count > resting else None
         self.step_seconds += time.perf_counter() - start
@@ -141,7 +149,8 @@ class BenchSimNode(Node):
                              sample_period=self.sample_period)
         message.header.stamp = to_stamp(t0, self.epoch_ns)
         message.header.frame_id = 'bench'
-        message.motor_time = t0 - self.motor_start if self.motor_start is not None else -1.0
+        message.motor_time = t0 - self.motor_start if self.motor_start is not None \
+            and self.motor_stop is None else -1.0
         for name, rest_value in self.rest.items():
             values = np.full(resting, rest_value)
             if samples is not None:
@@ -150,7 +159,8 @@ class BenchSimNode(Node):
             setattr(message, name, values.tolist())
         motor_time = message.motor_time + (count - 1) * self.sample_period
         message.flapping_frequency = float(self.bench.clock.evaluate(motor_time)[1]
-                                           / (2 * np.pi)) if motor_time >= 0 else 0.0
+                                           / (2 * np.pi)) \
+            if message.motor_time >= 0 and motor_time >= 0 else 0.0
         self.publisher.publish(message)
         self.samples_done += count
         if self.clock_publisher is not None:
@@ -166,6 +176,20 @@ class BenchSimNode(Node):
         self.motor_start = self._bench_time()
         response.success = True
         response.message = f'motor started at bench time {self.motor_start:g} s'
+        self.get_logger().info(response.message)
+        return response
+
+    def _on_stop_motor(self, request: Trigger.Request,
+                       response: Trigger.Response) -> Trigger.Response:
+        if self.motor_start is None or self.motor_stop is not None:
+            response.success = False
+            response.message = ('the motor is not running' if self.motor_stop is None
+                                else f'the motor already stopped at bench time '
+                                f'{self.motor_stop:g} s')
+            return response
+        self.motor_stop = self._bench_time()
+        response.success = True
+        response.message = f'motor stopped at bench time {self.motor_stop:g} s'
         self.get_logger().info(response.message)
         return response
 

@@ -1,7 +1,7 @@
 """estimator: Δv, the flapping cycles, the mean thrust and C_T, live.
 
 Reads ``load_cell/wrench``, ``pendulum/joint_states``, ``mocap/markers`` and
-``stroboscope/frequency``; publishes ``estimator/delta_v`` (bifr_msgs/VibrationVelocity),
+``stroboscope/frequency`` and ``load_cell/zero`` (the tare protocol); publishes ``estimator/delta_v`` (bifr_msgs/VibrationVelocity),
 ``estimator/cycles`` (bifr_msgs/CycleKinematics, one per flapping cycle) and
 ``estimator/mean_thrust`` (bifr_msgs/MeanThrust, one per steady cycle). The methods are
 those of the pure core (bifr_bench.estimation, docs/estimator.md).
@@ -20,7 +20,7 @@ from bifr_bench.estimation import Estimator, SettingsError
 from bifr_bench.estimation.settings import SETUPS, EstimatorSettings
 from bifr_bench.ros.diagnostics import OK, WARN, DiagnosticsPublisher, Status
 from bifr_bench.ros.estimator_io import INPUT_TOPICS, OUTPUT_TOPICS, EstimatorIO
-from bifr_bench.ros.estimator_io import estimator_settings
+from bifr_bench.ros.estimator_io import config_uncertainty, estimator_settings
 from bifr_bench.ros.node_main import StartupError, run_node
 from bifr_bench.ros.parameters import Parameter, declare_parameters
 from bifr_bench.ros.qos import SENSOR_QOS
@@ -67,9 +67,11 @@ class EstimatorNode(Node):
         super().__init__('estimator')
         s = declare_parameters(self, PARAMETERS)
         method = declare_parameters(self, METHOD_PARAMETERS)
-        config = load_model_config(resolve_config_path(s['robot_model'], s['config_file']))
+        path = resolve_config_path(s['robot_model'], s['config_file'])
+        config = load_model_config(path)
         try:
-            settings = estimator_settings(config, s['setup'], **method)
+            settings = estimator_settings(config, s['setup'], **config_uncertainty(path, config),
+                                          **method)
         except SettingsError as error:
             raise StartupError(str(error)) from error
         self.io = EstimatorIO(Estimator(settings), s['joint_name'])

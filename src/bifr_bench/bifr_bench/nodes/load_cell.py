@@ -2,7 +2,10 @@
 
 Publishes ``load_cell/wrench`` (thrust along the cell's axis in ``wrench.force.x``, N) and
 offers ``load_cell/tare`` (std_srvs/Trigger): the mean of the last ``tare_window`` seconds
-of readings becomes the zero.
+of readings becomes the zero; ``load_cell/read_zero`` (std_srvs/Trigger) reads the zero the
+same way without applying it (the check after the run: the drift). Every zero read is
+published on ``load_cell/zero`` (bifr_msgs/LoadCellZero), so that it is in the bag and the
+estimator corrects the run for the drift between the zero before and the zero after.
 """
 
 from __future__ import annotations
@@ -14,7 +17,7 @@ import numpy as np
 from geometry_msgs.msg import WrenchStamped
 from std_srvs.srv import Trigger
 
-from bifr_msgs.msg import BenchState
+from bifr_msgs.msg import BenchState, LoadCellZero
 from bifr_bench.ros.node_main import StartupError, run_node
 from bifr_bench.ros.parameters import Parameter
 from bifr_bench.ros.qos import SENSOR_QOS
@@ -69,10 +72,12 @@ class LoadCellNode(SensorNode):
         self.rest_readings = 0
         self.tared = False
         self.publisher = self.create_publisher(WrenchStamped, 'load_cell/wrench', SENSOR_QOS)
+        self.zero_publisher = self.create_publisher(LoadCellZero, 'load_cell/zero', 10)
         self.create_service(Trigger, 'load_cell/tare', self._on_tare)
+        self.create_service(Trigger, 'load_cell/read_zero', self._on_read_zero)
 
     def _publish(self, stamps: np.ndarray, readings: np.ndarray) -> int:
-        self.tare.add(readings)
+        self.tare.add(readings, stamps)
         for stamp, force in zip(stamps, self.tare.apply(readings)):
             message = WrenchStamped()
             message.header.stamp = self.stamp(float(stamp))
@@ -98,7 +103,8 @@ class LoadCellNode(SensorNode):
     def _auto_tare(self, enough: bool) -> None:
         self.tared = True
         if enough:
-            self.get_logger().info(f'auto tare: zero set to {self.tare.tare():.6g} N')
+            self._read_zero(apply=True)
+            self.get_logger().info(f'auto tare: zero set to {self.tare.offset:.6g} N')
         else:
             self.get_logger().warning(
                 'auto tare skipped: the motor was already running when the load cell started; '
@@ -112,15 +118,39 @@ class LoadCellNode(SensorNode):
         return self._publish(*self.valid_samples(
             stamps, self._file_force[indices.start:indices.stop]))
 
+    def _read_zero(self, apply: bool) -> LoadCellZero:
+        """Read the zero from the last readings, apply it if asked, publish it."""
+        zero, uncertainty, middle, count = self.tare.read()
+        if apply:
+            self.tare.offset = zero
+        message = LoadCellZero(zero=zero, zero_standard_uncertainty=uncertainty,
+                               published_zero=self.tare.offset,
+                               residual=zero - self.tare.offset,
+                               window=count / self.settings['rate'],
+                               sample_count=count, applied=apply)
+        message.header.stamp = self.stamp(middle)
+        message.header.frame_id = self.settings['frame_id']
+        self.zero_publisher.publish(message)
+        return message
+
     def _on_tare(self, request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:
+        return self._answer(response, apply=True)
+
+    def _on_read_zero(self, request: Trigger.Request,
+                      response: Trigger.Response) -> Trigger.Response:
+        return self._answer(response, apply=False)
+
+    def _answer(self, response: Trigger.Response, apply: bool) -> Trigger.Response:
         try:
-            offset = self.tare.tare()
+            zero = self._read_zero(apply)
         except RuntimeError as error:
             response.success, response.message = False, str(error)
             return response
-        self.tared = True
+        self.tared = self.tared or apply
         response.success = True
-        response.message = f'zero set to {offset:.6g} N (mean of the last readings)'
+        response.message = (f'{"zero set to" if apply else "zero read:"} {zero.zero:.6g} N ± '
+                            f'{zero.zero_standard_uncertainty:.2g} N (mean of the last '
+                            f'{zero.sample_count} readings; residual {zero.residual:.3g} N)')
         self.get_logger().info(response.message)
         return response
 

@@ -8,6 +8,8 @@ and its recording, replayed, share the origin.
 
 from __future__ import annotations
 
+import math
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
@@ -16,7 +18,8 @@ from bifr_model.normalization import thrust_coefficient
 from geometry_msgs.msg import WrenchStamped
 from sensor_msgs.msg import JointState
 
-from bifr_msgs.msg import CycleKinematics, MarkerFrame, MeanThrust, StroboscopeFrequency
+from bifr_msgs.msg import CycleKinematics, LoadCellZero, MarkerFrame, MeanThrust
+from bifr_msgs.msg import StroboscopeFrequency
 from bifr_msgs.msg import VibrationVelocity
 from bifr_bench.estimation import Cycle, DeltaVBatch, Estimator, EstimatorSettings
 from bifr_bench.estimation import MeanThrustEstimate
@@ -30,12 +33,76 @@ INPUT_TOPICS = {
     'pendulum/joint_states': JointState,
     'mocap/markers': MarkerFrame,
     'stroboscope/frequency': StroboscopeFrequency,
+    'load_cell/zero': LoadCellZero,
 }
 OUTPUT_TOPICS = {
     'estimator/delta_v': VibrationVelocity,
     'estimator/cycles': CycleKinematics,
     'estimator/mean_thrust': MeanThrust,
 }
+
+
+#: The keys of a configuration file's ``uncertainty`` section (standard uncertainties).
+UNCERTAINTY_KEYS = ('robot_mass', 'rod_mass', 'rod_length', 'gravity', 'pendulum_zero',
+                    'air_density', 'wing_length', 'wing_area', 'flapping_amplitude_deg',
+                    'load_cell_drift', 'delta_v_gain')
+
+
+def uncertainty_settings(config: BenchModelConfig, uncertainty: Mapping[str, Any],
+                         counts_per_revolution: int | None = None) -> dict[str, float]:
+    """The uncertainty settings of the estimator from a config file's ``uncertainty`` section.
+
+    The geometry's terms become one relative uncertainty of the normalization
+    ½ρ(2πfRΦ)²SN: √((u_ρ/ρ)² + (2u_R/R)² + (2u_φ₀/φ₀)² + (u_S/S)²) (Φ ∝ φ₀).
+
+    Args:
+        config: robot and bench.
+        uncertainty: the section (keys of UNCERTAINTY_KEYS; a missing key is 0).
+        counts_per_revolution: the encoder's counts (its quantization step), if known.
+
+    Raises:
+        ValueError: an unknown key or a value that is not a finite number >= 0.
+    """
+    unknown = sorted(set(uncertainty) - set(UNCERTAINTY_KEYS))
+    if unknown:
+        raise ValueError(f'uncertainty.{unknown[0]}: unknown key (allowed: '
+                         f'{", ".join(UNCERTAINTY_KEYS)})')
+    u: dict[str, float] = {}
+    for key in UNCERTAINTY_KEYS:
+        value = uncertainty.get(key, 0.0)
+        if isinstance(value, bool) or not isinstance(value, (int, float)) \
+                or not math.isfinite(value) or value < 0:
+            raise ValueError(f'uncertainty.{key} = {value!r}: must be a finite number >= 0')
+        u[key] = float(value)
+    robot, bench = config.robot, config.bench
+    geometry = math.sqrt((u['air_density'] / bench.air_density) ** 2
+                         + (2 * u['wing_length'] / robot.wing_length) ** 2
+                         + (2 * math.radians(u['flapping_amplitude_deg'])
+                            / robot.flapping_amplitude) ** 2
+                         + (u['wing_area'] / robot.wing_area) ** 2)
+    return {'robot_mass_uncertainty': u['robot_mass'], 'rod_mass_uncertainty': u['rod_mass'],
+            'gravity_uncertainty': u['gravity'], 'pendulum_zero_uncertainty': u['pendulum_zero'],
+            'encoder_resolution': (2 * math.pi / counts_per_revolution
+                                   if counts_per_revolution else 0.0),
+            'normalization_uncertainty': geometry,
+            'load_cell_drift_uncertainty': u['load_cell_drift']}
+
+
+def config_uncertainty(path: Any, config: BenchModelConfig) -> dict[str, float]:
+    """:func:`uncertainty_settings` of a configuration file (its ``uncertainty`` section and
+    the encoder's ``sensors.pendulum.counts_per_revolution``).
+
+    Raises:
+        StartupError: the file cannot be read, or a value of the section is invalid.
+    """
+    from bifr_bench.config import node_section
+    from bifr_bench.ros.node_main import StartupError
+
+    counts = node_section(path, 'sensors', 'pendulum').get('counts_per_revolution')
+    try:
+        return uncertainty_settings(config, node_section(path, 'uncertainty'), counts)
+    except ValueError as error:
+        raise StartupError(f'config_file {str(path)!r}: {error}') from error
 
 
 def estimator_settings(config: BenchModelConfig, setup: str, **method: Any
@@ -45,7 +112,8 @@ def estimator_settings(config: BenchModelConfig, setup: str, **method: Any
     Args:
         config: robot and bench (bifr_model configuration).
         setup: ``'fixed'`` or ``'oscillatory'``.
-        method: method parameters of :class:`EstimatorSettings` (window sizes, ...).
+        method: further parameters of :class:`EstimatorSettings` (window sizes, the
+            uncertainties of :func:`uncertainty_settings`, ...).
     """
     robot, bench = config.robot, config.bench
 
@@ -101,6 +169,9 @@ class EstimatorIO:
             return self.estimator.add_markers(t, ids, positions, visible)
         if topic == 'stroboscope/frequency':
             return self.estimator.add_stroboscope(t, message.frequency)
+        if topic == 'load_cell/zero':
+            return self.estimator.add_load_cell_zero(t, message.residual,
+                                                     message.zero_standard_uncertainty)
         raise KeyError(f'the estimator reads no topic {topic!r}')
 
     def seconds(self, time: Any) -> float:
@@ -142,6 +213,26 @@ class EstimatorIO:
             thrust_coefficient=mean.thrust_coefficient,
             thrust_coefficient_standard_error=mean.thrust_coefficient_standard_error,
             cycle_count=mean.cycle_count, last_cycle_index=mean.last_cycle_index,
-            mean_pendulum_angle=mean.mean_pendulum_angle)
+            mean_pendulum_angle=mean.mean_pendulum_angle,
+            thrust_uncertainty=mean.thrust_uncertainty,
+            thrust_statistical_uncertainty=mean.thrust_statistical_uncertainty,
+            thrust_coefficient_uncertainty=mean.thrust_coefficient_uncertainty,
+            thrust_coefficient_statistical_uncertainty=(
+                mean.thrust_coefficient_statistical_uncertainty),
+            flapping_frequency_uncertainty=mean.flapping_frequency_uncertainty,
+            budget_terms=[name for name, _ in mean.budget],
+            budget_values=[float(value) for _, value in mean.budget],
+            first_cycle_index=max(0, mean.first_cycle_index), gap_restarts=mean.gap_restarts)
+        nan = math.nan
+        zero = mean.zero
+        before = zero.before if zero is not None else None
+        after = zero.after if zero is not None else None
+        message.zero_before = before.residual if before is not None else nan
+        message.zero_before_time = before.time - mean.stamp if before is not None else nan
+        message.zero_after = after.residual if after is not None else nan
+        message.zero_after_time = after.time - mean.stamp if after is not None else nan
+        message.drift_rate = zero.drift_rate if zero is not None else nan
+        message.drift_correction = zero.correction if zero is not None else nan
+        message.drift_corrected = zero is not None and zero.drift_corrected
         message.header.stamp = self.stamp(mean.stamp)
         return message

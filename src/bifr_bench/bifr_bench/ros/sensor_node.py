@@ -148,6 +148,7 @@ class SensorNode(Node):
         age = (time.monotonic() - self.last_sample_wall) if self.last_sample_wall else None
         values: dict[str, object] = {
             'source': self.settings['source'],
+            'seed': self.settings['seed'],    # the noise's seed: recorded with the run
             'configured_rate_hz': self.configured_rate,
             'achieved_rate_hz': rate,
             'published_samples': self.published.total,

@@ -90,6 +90,27 @@ class LoadCellModel:
         return filtered + self.settings.offset + self.settings.drift * np.asarray(times) + noise
 
 
+def tare_window(noise: float, rate: float, run_statistical_error: float,
+                ratio: float = 1.0 / 3.0) -> float:
+    """Length of each zero's window, s, so that the zero's noise is at most ``ratio`` of the
+    run's statistical error.
+
+    Linear interpolation between two zeros of n readings each, at the middle of the run,
+    has the noise σ/√(2n) (white noise σ per reading); σ/√(2n) <= ratio·u_run gives
+    n >= σ²/(2·ratio²·u_run²). For a run whose error is the white noise itself,
+    u_run = σ/√(rate·T_run), this is 4.5·T_run at ratio 1/3.
+
+    Args:
+        noise: σ, N, standard deviation of a reading.
+        rate: readings per second, Hz.
+        run_statistical_error: u_run, N, statistical standard error of the run's mean.
+        ratio: largest zero noise, as a fraction of u_run.
+    """
+    if not (noise > 0 and rate > 0 and run_statistical_error > 0 and ratio > 0):
+        raise ValueError('noise, rate, run_statistical_error and ratio must be > 0')
+    return noise ** 2 / (2.0 * ratio ** 2 * run_statistical_error ** 2) / rate
+
+
 class Tare:
     """Zeroes a force sensor: the mean of its last readings becomes the new zero.
 
@@ -101,11 +122,35 @@ class Tare:
         if window < 1:
             raise ValueError(f'tare window must be >= 1 reading, got {window!r}')
         self._recent: deque[float] = deque(maxlen=window)
+        self._stamps: deque[float] = deque(maxlen=window)
         self.offset = 0.0
 
-    def add(self, readings: np.ndarray) -> None:
-        """Remember the latest raw readings."""
-        self._recent.extend(np.asarray(readings, dtype=float).tolist())
+    def add(self, readings: np.ndarray, stamps: np.ndarray | None = None) -> None:
+        """Remember the latest raw readings (and their stamps, s)."""
+        readings = np.asarray(readings, dtype=float)
+        self._recent.extend(readings.tolist())
+        self._stamps.extend((np.full(readings.size, np.nan) if stamps is None
+                             else np.asarray(stamps, dtype=float)).tolist())
+
+    def read(self) -> tuple[float, float, float, int]:
+        """The zero the remembered readings give, without applying it.
+
+        Returns:
+            (zero N: their mean, its standard uncertainty N (batch means), the middle of
+            their stamps s (NaN without stamps), their number).
+
+        Raises:
+            RuntimeError: no reading arrived yet.
+        """
+        if not self._recent:
+            raise RuntimeError('no load-cell reading yet to tare with')
+        from bifr_bench.estimation.uncertainty import zero_standard_uncertainty
+
+        readings = np.array(self._recent)
+        stamps = np.array(self._stamps)
+        middle = 0.5 * (stamps[0] + stamps[-1])
+        return float(readings.mean()), zero_standard_uncertainty(readings), float(middle), \
+            readings.size
 
     def tare(self) -> float:
         """Set the zero to the mean of the remembered readings and return it (N).
@@ -113,9 +158,7 @@ class Tare:
         Raises:
             RuntimeError: no reading arrived yet.
         """
-        if not self._recent:
-            raise RuntimeError('no load-cell reading yet to tare with')
-        self.offset = float(np.mean(self._recent))
+        self.offset = self.read()[0]
         return self.offset
 
     def apply(self, readings: np.ndarray) -> np.ndarray:

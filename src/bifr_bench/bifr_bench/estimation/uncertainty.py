@@ -1,0 +1,149 @@
+"""The uncertainty budget of a mean thrust and its C_T, in the terms of the GUM.
+
+Every term is a standard uncertainty (k = 1) in the unit of the result, its contribution
+|c_i|·u(x_i) (c_i: sensitivity coefficient); the terms are uncorrelated and add in
+quadrature, u_c = √Σ u_i². docs/estimator.md lists each term, its formula and its size in
+the default run.
+
+Statistical part. Neighbouring cycles are not independent (a pendulum still swinging
+slowly, a drift), so s/√N would understate the error of the mean; the standard error is
+corrected by the integrated autocorrelation time of the per-cycle values (Geyer's initial
+positive sequence estimator), never below s/√N.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+
+def correlated_standard_error(values: np.ndarray) -> float:
+    """Standard error of the mean of a correlated sequence, s·√(τ_int/N), in its unit.
+
+    τ_int = 1 + 2Σρ_k, the sum of the sample autocorrelations ρ_k cut where Geyer's pairs
+    ρ_{2m} + ρ_{2m+1} stop being positive (lags up to N/4); τ_int is floored at 1 so that a
+    chance anticorrelation never shrinks the error below s/√N. NaN below two values.
+    """
+    x = np.asarray(values, dtype=float)
+    n = x.size
+    if n < 2:
+        return math.nan
+    centred = x - x.mean()
+    variance = float(np.dot(centred, centred)) / n
+    if variance == 0.0:
+        return 0.0
+    max_lag = n // 4
+    rho = [1.0] + [float(np.dot(centred[:-k], centred[k:])) / (n * variance)
+                   for k in range(1, max_lag + 1)]
+    tau = -1.0
+    for m in range(0, len(rho) - 1, 2):
+        pair = rho[m] + rho[m + 1]
+        if pair <= 0.0:
+            break
+        tau += 2.0 * pair
+    tau = max(1.0, tau)
+    sample_variance = variance * n / (n - 1)
+    return math.sqrt(tau * sample_variance / n)
+
+
+def zero_standard_uncertainty(readings: np.ndarray, batches: int = 20) -> float:
+    """Standard uncertainty of the mean of the readings taken at rest (a zero), N.
+
+    Batch means: the window is cut into ``batches`` consecutive batches and the standard
+    error of their means is taken, so that noise correlated over less than a batch (the
+    anti-aliasing filter, mount ringing) is counted correctly. Fewer readings than
+    ``2·batches``: s/√n. NaN below two readings.
+    """
+    x = np.asarray(readings, dtype=float)
+    n = x.size
+    if n < 2:
+        return math.nan
+    if n < 2 * batches:
+        return float(np.std(x, ddof=1) / math.sqrt(n))
+    size = n // batches
+    means = x[:size * batches].reshape(batches, size).mean(axis=1)
+    return float(np.std(means, ddof=1) / math.sqrt(batches))
+
+
+@dataclass(frozen=True)
+class LoadCellZero:
+    """One zero of the load cell read with the motor off (a tare, or the check after a run).
+
+    Attributes:
+        time: s, middle of the window of readings.
+        residual: N, mean over the window of the readings as published after this zero
+            (0 for a tare that was applied; the drift since the tare for a check).
+        uncertainty: N, standard uncertainty of that mean.
+    """
+
+    time: float
+    residual: float
+    uncertainty: float
+
+
+@dataclass(frozen=True)
+class ZeroCorrection:
+    """The load-cell zero correction of a fixed-test mean, and its uncertainty terms.
+
+    Attributes:
+        before, after: the zeros before and after the cycles (None: not read).
+        correction: N, subtracted from the mean force: the zero interpolated linearly
+            between the two zeros at the mean time of the cycles (the zero before alone
+            without a zero after).
+        drift_rate: N/s, (r_after − r_before)/(t_after − t_before) (NaN without both).
+        zero_uncertainty: N, of the interpolated zero, √((1−a)²u_b² + a²u_a²).
+        drift_uncertainty: N, the drift residual: 0 when both zeros are read (the linear
+            correction removes a linear drift exactly); otherwise the assumed drift rate
+            bound times the time since the zero.
+    """
+
+    before: LoadCellZero | None
+    after: LoadCellZero | None
+    correction: float
+    drift_rate: float
+    zero_uncertainty: float
+    drift_uncertainty: float
+
+    @property
+    def drift_corrected(self) -> bool:
+        """Whether both zeros were read and the drift between them is corrected."""
+        return self.before is not None and self.after is not None
+
+
+def zero_correction(before: LoadCellZero | None, after: LoadCellZero | None,
+                    mean_time: float, drift_bound: float) -> ZeroCorrection:
+    """The correction of a mean force whose cycles are centred at ``mean_time`` (s).
+
+    Args:
+        before: the last zero read before the first cycle (None: none).
+        after: the first zero read after the last cycle (None: none yet).
+        mean_time: s, mean of the cycles' mid times.
+        drift_bound: N/s, standard uncertainty of the drift rate when it is not measured.
+    """
+    if before is not None and after is not None and after.time > before.time:
+        a = (mean_time - before.time) / (after.time - before.time)
+        rate = (after.residual - before.residual) / (after.time - before.time)
+        return ZeroCorrection(
+            before, after, before.residual + a * (after.residual - before.residual), rate,
+            math.hypot((1.0 - a) * before.uncertainty, a * after.uncertainty), 0.0)
+    if before is not None:
+        return ZeroCorrection(before, None, before.residual, math.nan, before.uncertainty,
+                              drift_bound * abs(mean_time - before.time))
+    return ZeroCorrection(None, None, 0.0, math.nan, 0.0, math.nan)
+
+
+def budget_total(terms: dict[str, float]) -> float:
+    """Combined standard uncertainty √Σu_i² of uncorrelated terms (NaN if any is NaN)."""
+    return math.sqrt(sum(u * u for u in terms.values()))
+
+
+def relative_change_uncertainty(change: float, relative_terms: list[float]) -> float:
+    """u of a relative change r − 1 of a ratio r, from the ratio's relative terms, 1.
+
+    The ratio C_T,osc/C_T,fixed = (T_osc/T_fix)·(f_fix/f_osc)²: what both tests share
+    (ρ, R, Φ, S, N and the f-dependence of the normalization) cancels and is not a term;
+    the relative terms are u(T_osc)/T_osc, u(T_fix)/T_fix, 2u(f_osc)/f_osc, 2u(f_fix)/f_fix.
+    """
+    return (1.0 + change) * math.sqrt(sum(t * t for t in relative_terms))
