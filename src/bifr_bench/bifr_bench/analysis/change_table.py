@@ -26,6 +26,8 @@ class ChangeRow:
         fixed: the fixed test (None: no measured change). oscillatory: the oscillatory test.
         measured_change: (C̄_T osc − C̄_T fixed)/C̄_T fixed, 1 (NaN without a fixed test).
         modelled_change: (C̄_Tv − C̄_T0)/C̄_T0 of the model on the oscillatory cycles, 1.
+        measured_change_uncertainty, modelled_change_uncertainty: standard uncertainties
+            (k = 1), 1 (the shared geometry cancels in the measured one).
     """
 
     robot_model: str
@@ -34,6 +36,14 @@ class ChangeRow:
     oscillatory: ExperimentResult
     measured_change: float
     modelled_change: float
+    measured_change_uncertainty: float = math.nan
+    modelled_change_uncertainty: float = math.nan
+
+    @property
+    def normalized_difference(self) -> float:
+        """(measured − modelled change) in units of its standard uncertainty."""
+        return ((self.measured_change - self.modelled_change)
+                / math.hypot(self.measured_change_uncertainty, self.modelled_change_uncertainty))
 
 
 def change_rows(groups: Sequence[FrequencyGroup]) -> list[ChangeRow]:
@@ -46,35 +56,50 @@ def change_rows(groups: Sequence[FrequencyGroup]) -> list[ChangeRow]:
         if group.fixed is not None:
             comparison = ModelComparison(group.robot_model, group.fixed, osc)
             measured, modelled = comparison.measured_change, comparison.modelled_change
+            u_measured = comparison.measured_change_uncertainty
         else:
             measured, modelled = math.nan, osc.model_relative_change
+            u_measured = math.nan
         rows.append(ChangeRow(group.robot_model, osc.flapping_frequency, group.fixed, osc,
-                              measured, modelled))
+                              measured, modelled, u_measured,
+                              osc.model_relative_change_uncertainty))
     return rows
 
 
-def _percent(value: float, digits: int) -> str:
-    return '—' if math.isnan(value) else f'{100 * value:+.{digits}f} %'
+def _percent(value: float, digits: int, u: float = math.nan) -> str:
+    if math.isnan(value):
+        return '—'
+    return (f'{100 * value:+.{digits}f} %' if math.isnan(u)
+            else f'{100 * value:+.{digits}f} ± {100 * u:.{digits}f} %')
 
 
 def _mean(result: ExperimentResult | None) -> str:
     if result is None:
         return '—'
-    return f'{result.thrust_coefficient:.5f} ± {result.thrust_coefficient_standard_error:.5f}'
+    return f'{result.thrust_coefficient:.5f} ± {result.thrust_coefficient_uncertainty:.5f}'
 
 
 def markdown_table(rows: Sequence[ChangeRow]) -> str:
     """The table as Markdown (changes in %)."""
     lines = ['| model | f (Hz) | C̄_T fixed | C̄_T oscillatory | measured change | '
-             'model C̄_T0 | model C̄_Tv | modelled change | steady cycles (fixed / osc.) |',
-             '|---|---|---|---|---|---|---|---|---|']
+             'model C̄_T0 (configured) | model C̄_T0 | model C̄_Tv | modelled change | '
+             'difference / u | steady cycles (fixed / osc.) |',
+             '|---|---|---|---|---|---|---|---|---|---|---|']
     for row in rows:
         osc = row.oscillatory
         cycles = f'{row.fixed.cycle_count if row.fixed else "—"} / {osc.cycle_count}'
+        difference = row.normalized_difference
         lines.append(f'| {row.robot_model} | {row.frequency:.2f} | {_mean(row.fixed)} | '
-                     f'{_mean(osc)} | {_percent(row.measured_change, 2)} | '
+                     f'{_mean(osc)} | '
+                     f'{_percent(row.measured_change, 2, row.measured_change_uncertainty)} | '
+                     f'{osc.model_configured_ct0:.5f} | '
                      f'{osc.model_mean_ct0:.5f} | {osc.model_mean_ctv:.5f} | '
-                     f'{_percent(row.modelled_change, 3)} | {cycles} |')
+                     f'{_percent(row.modelled_change, 3, row.modelled_change_uncertainty)} | '
+                     f'{"—" if math.isnan(difference) else f"{difference:+.1f}"} | {cycles} |')
+    lines.append('')
+    lines.append('± : combined standard uncertainty (k = 1; docs/estimator.md). Model C̄_T0 '
+                 '(configured): the model for the configured kinematics at the measured f, '
+                 'to compare with the fixed test\'s C̄_T.')
     return '\n'.join(lines)
 
 
@@ -82,7 +107,9 @@ CSV_COLUMNS = ('robot_model', 'frequency_hz', 'ct_fixed', 'ct_fixed_standard_err
                'ct_oscillatory', 'ct_oscillatory_standard_error', 'measured_change_percent',
                'model_mean_ct0', 'model_mean_ctv', 'modelled_change_percent',
                'fixed_cycles', 'oscillatory_cycles', 'predicted_cycles', 'fixed_bag',
-               'oscillatory_bag')
+               'oscillatory_bag', 'ct_fixed_uncertainty', 'ct_oscillatory_uncertainty',
+               'measured_change_uncertainty_percent', 'modelled_change_uncertainty_percent',
+               'model_configured_ct0')
 
 
 def csv_table(rows: Sequence[ChangeRow]) -> str:
@@ -100,7 +127,9 @@ def csv_table(rows: Sequence[ChangeRow]) -> str:
                   100 * row.measured_change, osc.model_mean_ct0, osc.model_mean_ctv,
                   100 * row.modelled_change, fixed.cycle_count if fixed else '',
                   osc.cycle_count, osc.predicted_cycles, str(fixed.bag) if fixed else '',
-                  str(osc.bag))
+                  str(osc.bag), fixed.thrust_coefficient_uncertainty if fixed else nan,
+                  osc.thrust_coefficient_uncertainty, 100 * row.measured_change_uncertainty,
+                  100 * row.modelled_change_uncertainty, osc.model_configured_ct0)
         writer.writerow(['' if isinstance(v, float) and math.isnan(v) else
                          repr(v) if isinstance(v, float) else v for v in values])
     return out.getvalue()

@@ -32,12 +32,16 @@ class CoefficientPoint:
     Attributes:
         setup: ``'fixed'`` or ``'oscillatory'``. frequency: f, Hz.
         value: C̄_T, 1. standard_error: across cycles, 1.
+        uncertainty: combined standard uncertainty u_c(C̄_T), 1 (NaN: not known).
+        statistical: its statistical part, 1.
     """
 
     setup: str
     frequency: float
     value: float
     standard_error: float
+    uncertainty: float = float('nan')
+    statistical: float = float('nan')
 
 
 def _figure(width: float = 7.0, height: float = 4.2) -> Figure:
@@ -99,21 +103,34 @@ def coefficient_vs_frequency_figure(robot_model: str, points: Sequence[Coefficie
                                     ) -> Figure:
     """C̄_T against f for one robot: the fixed and the oscillatory tests on one axis.
 
-    Error bars: the standard error across cycles.
+    Error bars: the combined standard uncertainty (k = 1; thin, with caps) and its
+    statistical part (thick, no caps); where no budget is known, the standard error across
+    cycles. The axis spans at least ±5 % of the mean, so that a difference is seen at its
+    size rather than filling the plot.
     """
     figure = _figure()
     axes = figure.add_subplot()
+    spans: list[float] = []
     for setup, style in SETUP_STYLE.items():
         mine = sorted((p for p in points if p.setup == setup), key=lambda p: p.frequency)
         if not mine:
             continue
-        axes.errorbar([p.frequency for p in mine], [p.value for p in mine],
-                      yerr=[p.standard_error for p in mine], capsize=4, linewidth=1.5,
-                      markersize=6, **style)
+        total = [p.uncertainty if np.isfinite(p.uncertainty) else p.standard_error
+                 for p in mine]
+        x, y = [p.frequency for p in mine], [p.value for p in mine]
+        axes.errorbar(x, y, yerr=total, capsize=4, linewidth=1.5, markersize=6, **style)
+        statistical = [p.statistical if np.isfinite(p.statistical) else 0.0 for p in mine]
+        axes.errorbar(x, y, yerr=statistical, fmt='none', elinewidth=4, capsize=0,
+                      color=style.get('color'), alpha=0.6)
+        spans.extend(v + sign * u for v, u in zip(y, total) for sign in (-1, 1))
+    if spans:
+        centre = float(np.mean(spans))
+        half = max(0.05 * abs(centre), 0.55 * (max(spans) - min(spans)))
+        axes.set_ylim(centre - half, centre + half)
     axes.set_xlabel('flapping frequency f (Hz)')
     axes.set_ylabel('mean thrust coefficient C̄_T (1)')
-    axes.set_title(f'Model {robot_model}: C̄_T vs f (error bars: standard error across cycles)',
-                   fontsize='medium')
+    axes.set_title(f'Model {robot_model}: C̄_T vs f (bars: total standard uncertainty; '
+                   'thick: statistical part)', fontsize='medium')
     axes.grid(True, alpha=0.3)
     frequencies = [p.frequency for p in points]
     if frequencies and max(frequencies) - min(frequencies) < 0.5:

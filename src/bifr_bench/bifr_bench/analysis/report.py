@@ -120,12 +120,15 @@ def build_report(bags: Sequence[Path | str], output: Path,
         config = robot_config(model, options.configs)
         points = [figures.CoefficientPoint(r.setup, r.flapping_frequency,
                                            r.thrust_coefficient,
-                                           r.thrust_coefficient_standard_error)
+                                           r.thrust_coefficient_standard_error,
+                                           r.thrust_coefficient_uncertainty,
+                                           r.thrust_coefficient_statistical_uncertainty)
                   for r in results if r.robot_model == model]
         add(f'ct_vs_f_{model}.png', figures.coefficient_vs_frequency_figure(model, points),
             f'Model {model}: C̄_T vs f',
             'Mean thrust coefficient of each test, fixed (load cell) and oscillatory '
-            '(pendulum), error bars the standard error across steady cycles.')
+            '(pendulum); error bars the combined standard uncertainty (k = 1), the thick part '
+            'its statistical part (docs/estimator.md).')
         osc_group = pick_group(groups, model, options.frequency, 'oscillatory')
         if osc_group is not None and osc_group.oscillatory is not None:
             data = read_cycles(osc_group.oscillatory.bag)

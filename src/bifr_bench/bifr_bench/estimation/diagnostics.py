@@ -107,6 +107,8 @@ class DiagnosticsSnapshot:
         cycles_incomplete: reported cycles a stream did not cover (not steady).
         cycles_dropped: reason → cycles not reported.
         mean_resets: times the running mean restarted (operating point changed).
+        gap_restarts: times the running mean restarted after a gap in the steady cycles
+            (a sensor gap, a dropped or incomplete cycle): a mean never spans a gap.
         buffered_samples: samples held in memory (bounded: a few seconds of data).
         warnings: human-readable problems, empty when all is well.
     """
@@ -128,6 +130,7 @@ class DiagnosticsSnapshot:
     mean_resets: int
     buffered_samples: int
     warnings: tuple[str, ...]
+    gap_restarts: int = 0
 
     @property
     def ok(self) -> bool:
@@ -164,5 +167,6 @@ class DiagnosticsSnapshot:
         for reason, count in sorted(self.cycles_dropped.items()):
             values[f'cycles.dropped.{reason}'] = str(count)
         values['mean_resets'] = str(self.mean_resets)
+        values['gap_restarts'] = str(self.gap_restarts)
         values['buffered_samples'] = str(self.buffered_samples)
         return values

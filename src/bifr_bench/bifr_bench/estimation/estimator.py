@@ -373,6 +373,7 @@ class Estimator:
             cycles_completed=self._cycles_completed, cycles_steady=self._cycles_steady,
             cycles_incomplete=self._cycles_incomplete,
             cycles_dropped=dict(self._cycles_dropped), mean_resets=self._mean_resets,
+            gap_restarts=self._gap_restarts,
             buffered_samples=sum(len(b) for b in self._buffers()) + len(self._comparisons),
             warnings=tuple(warnings))
 
@@ -594,7 +595,6 @@ class Estimator:
         elif not self._accumulator.follows(index):
             # A gap (a sensor stopped, a cycle dropped) is never joined: a new mean starts.
             self._accumulator.reset()
-            self._mean_resets += 1
             self._gap_restarts += 1
         cycle_thrust = (float(pendulum_thrust(pendulum_angle, s.robot_mass, s.rod_mass,
                                               s.gravity))

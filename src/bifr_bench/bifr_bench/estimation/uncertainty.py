@@ -52,9 +52,11 @@ def zero_standard_uncertainty(readings: np.ndarray, batches: int = 20) -> float:
     """Standard uncertainty of the mean of the readings taken at rest (a zero), N.
 
     Batch means: the window is cut into ``batches`` consecutive batches and the standard
-    error of their means is taken, so that noise correlated over less than a batch (the
-    anti-aliasing filter, mount ringing) is counted correctly. Fewer readings than
-    ``2·batches``: s/√n. NaN below two readings.
+    error of their mean is taken, so that noise correlated over less than a batch (the
+    anti-aliasing filter, mount ringing) is counted correctly. The scatter is taken about a
+    straight line through the batch means: a drift within the window is not noise (the
+    zero stands for the window's middle, where a linear drift's mean is). Fewer readings
+    than ``2·batches``: s/√n. NaN below two readings.
     """
     x = np.asarray(readings, dtype=float)
     n = x.size
@@ -64,7 +66,9 @@ def zero_standard_uncertainty(readings: np.ndarray, batches: int = 20) -> float:
         return float(np.std(x, ddof=1) / math.sqrt(n))
     size = n // batches
     means = x[:size * batches].reshape(batches, size).mean(axis=1)
-    return float(np.std(means, ddof=1) / math.sqrt(batches))
+    index = np.arange(batches, dtype=float)
+    residuals = means - np.polyval(np.polyfit(index, means, 1), index)
+    return float(math.sqrt(np.dot(residuals, residuals) / (batches - 2) / batches))
 
 
 @dataclass(frozen=True)

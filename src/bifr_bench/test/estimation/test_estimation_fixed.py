@@ -75,4 +75,7 @@ def test_load_cell_stopping_for_two_seconds_and_restarting(run, result):
     for cycle in (c for c in faulty.cycles if c.start_time > 6.0):
         assert cycle.mean_thrust == reference[cycle.index].mean_thrust
     assert faulty.means[-1].thrust == pytest.approx(0.07, rel=0.01)
-    assert final.mean_resets == 0
+    # The gap is never joined: the mean restarts after it, and says so.
+    assert final.mean_resets == 0 and final.gap_restarts == faulty.means[-1].gap_restarts == 1
+    assert faulty.means[-1].start_time > 6.0
+    assert all(m.stamp < 4.0 or m.start_time > 6.0 for m in faulty.means)
