@@ -45,8 +45,8 @@ PARAMETERS = [
               minimum=-100.0, maximum=100.0),
     Parameter('drift', _DEFAULTS.drift, 'slow drift of the offset, N/s', minimum=-1.0,
               maximum=1.0),
-    Parameter('tare_window', 1.0, 'length of the average the tare takes, s', minimum=0.0,
-              maximum=60.0, exclusive_minimum=True),
+    Parameter('tare_window', 1.0, 'length of the average each zero takes (tare, read_zero), s',
+              minimum=0.0, maximum=3600.0, exclusive_minimum=True),
     Parameter('auto_tare', True, 'with source "sim": tare once by itself from the readings '
               'taken while the virtual bench\'s motor is still off (as an operator would)'),
     Parameter('frame_id', 'load_cell', 'frame of the wrench (x: the cell\'s axis)'),
