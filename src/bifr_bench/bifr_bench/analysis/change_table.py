@@ -96,10 +96,36 @@ def markdown_table(rows: Sequence[ChangeRow]) -> str:
                      f'{osc.model_mean_ct0:.5f} | {osc.model_mean_ctv:.5f} | '
                      f'{_percent(row.modelled_change, 3, row.modelled_change_uncertainty)} | '
                      f'{"—" if math.isnan(difference) else f"{difference:+.1f}"} | {cycles} |')
-    lines.append('')
-    lines.append('± : combined standard uncertainty (k = 1; docs/estimator.md). Model C̄_T0 '
-                 '(configured): the model for the configured kinematics at the measured f, '
-                 'to compare with the fixed test\'s C̄_T.')
+    return '\n'.join(lines)
+
+
+#: What the report says under the change table.
+CHANGE_TABLE_NOTE = ('± : combined standard uncertainty (k = 1; docs/estimator.md); the '
+                     'C̄_T\'s include the geometry (ρ, R, Φ, S), which the changes share and '
+                     'cancel. Difference / u: (measured − modelled change) in units of its '
+                     'standard uncertainty. Model C̄_T0 (configured): the model for the '
+                     'configured kinematics at the measured f, to compare with the fixed '
+                     'test\'s C̄_T.')
+
+
+def budget_table(results: Sequence[ExperimentResult]) -> str:
+    """Every test's T̄ with its uncertainty budget, the load cell's zeros and the seed."""
+    names = sorted({name for r in results for name, _ in r.budget})
+    lines = ['| test | f (Hz) | T̄ (mN) | u_c (mN) | statistical (mN) | '
+             + ' | '.join(f'{n} (mN)' for n in names)
+             + ' | drift rate (N/s) | drift correction (mN) | seed |',
+             '|' + '---|' * (8 + len(names))]
+    for r in sorted(results, key=lambda r: (r.robot_model, r.flapping_frequency, r.setup)):
+        terms = dict(r.budget)
+        cells = ['—' if n not in terms else f'{1e3 * terms[n]:.4f}' for n in names]
+        drift = (f'{r.drift_rate:.2e}' if r.drift_corrected else '— (one zero)') \
+            if r.setup == 'fixed' else '—'
+        correction = f'{1e3 * r.drift_correction:.4f}' if math.isfinite(r.drift_correction) \
+            else '—'
+        lines.append(f'| {r.setup} {r.robot_model} | {r.flapping_frequency:.2f} | '
+                     f'{1e3 * r.thrust:.4f} | {1e3 * r.thrust_uncertainty:.4f} | '
+                     f'{1e3 * r.thrust_statistical_uncertainty:.4f} | ' + ' | '.join(cells)
+                     + f' | {drift} | {correction} | {r.seed} |')
     return '\n'.join(lines)
 
 

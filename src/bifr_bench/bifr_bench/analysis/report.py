@@ -31,7 +31,8 @@ from bifr_model.normalization import reference_speed, thrust_scale
 from bifr_bench.analysis import figures
 from bifr_bench.analysis.averaging import average_cycles, average_predictions
 from bifr_bench.analysis.bagdata import read_cycles
-from bifr_bench.analysis.change_table import change_rows, csv_table, markdown_table
+from bifr_bench.analysis.change_table import (CHANGE_TABLE_NOTE, budget_table, change_rows,
+                                              csv_table, markdown_table)
 from bifr_bench.analysis.errors import AnalysisError
 from bifr_bench.analysis.html import Section, report_page
 from bifr_bench.analysis.robots import robot_config
@@ -178,10 +179,12 @@ def build_report(bags: Sequence[Path | str], output: Path,
              'Measured change: the oscillatory test\'s C̄_T against the fixed test\'s at the '
              'same frequency. Modelled change: (C̄_Tv − C̄_T0)/C̄_T0 of the model node on the '
              'oscillatory test\'s steady cycles. Built by bifr report on '
-             + time.strftime('%Y-%m-%d %H:%M:%S') + '.']
+             + time.strftime('%Y-%m-%d %H:%M:%S') + '.', CHANGE_TABLE_NOTE]
+    tables = [('Change of the mean thrust coefficient', table)] if rows else []
+    tables.append(('Uncertainty budget of the mean thrust (standard uncertainties, k = 1)',
+                   budget_table(results)))
     page = report_page('bifr report: thrust with and without self-induced vibration', intro,
-                       [('Change of the mean thrust coefficient', table)] if rows else [],
-                       sections, [str(r.bag) for r in results])
+                       tables, sections, [str(r.bag) for r in results])
     html_path = output / 'report.html'
     html_path.write_text(page, encoding='utf-8')
     return Report(output, html_path, {s.name: output / s.name for s in sections},

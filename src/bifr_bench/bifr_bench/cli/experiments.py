@@ -51,9 +51,11 @@ def run(args: argparse.Namespace) -> int:
         except (ExperimentError, ResultError, BagError) as error:
             raise CliError(str(error)) from error
         result = results[plan.robot_model, plan.setup]
-        print(f'  done: C_T = {result.thrust_coefficient:.5f} '
-              f'± {result.thrust_coefficient_standard_error:.5f} over {result.cycle_count} '
-              f'cycles at {result.flapping_frequency:.3f} Hz', flush=True)
+        print(f'  done: T = {1e3 * result.thrust:.4f} ± {1e3 * result.thrust_uncertainty:.4f} mN '
+              f'(statistical {1e3 * result.thrust_statistical_uncertainty:.4f}), C_T = '
+              f'{result.thrust_coefficient:.5f} ± {result.thrust_coefficient_uncertainty:.5f} '
+              f'over {result.cycle_count} cycles at {result.flapping_frequency:.3f} Hz, '
+              f'seed {result.seed}', flush=True)
     rows = [ModelComparison(model, results[model, 'fixed'], results[model, 'oscillatory'])
             for model in args.models]
     table = results_table(rows)
