@@ -47,6 +47,7 @@
     <param name="robot_model" value="$(var robot_model)"/>
     <param name="config_file" value="$(var config_file)"/>
     <param name="csv_file" value="$(var encoder_file)"/>
+    <param name="seed" value="$(var seed)"/>
   </node>
 
   <node pkg="bifr_bench" exec="mocap" name="mocap">
@@ -62,6 +63,7 @@
     <param name="robot_model" value="$(var robot_model)"/>
     <param name="config_file" value="$(var config_file)"/>
     <param name="csv_file" value="$(var stroboscope_file)"/>
+    <param name="seed" value="$(var seed)"/>
   </node>
 
   <node pkg="bifr_bench" exec="estimator" name="estimator">
