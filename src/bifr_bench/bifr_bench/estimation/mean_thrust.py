@@ -179,7 +179,17 @@ class MeanThrustAccumulator:
         # enters once, not per cycle (the period scatter s_τ bounds it, ≈ √2 σ_boundary).
         frequency_u = (frequency * math.sqrt(self.period.variance) / total_time
                        if self.count >= 2 else math.nan)
-        statistical = correlated_standard_error(np.array(self._thrusts))
+        values = np.array(self._thrusts)
+        correction = None
+        if s.setup != 'oscillatory':
+            correction = zero if zero is not None else zero_correction(
+                None, None, self.mean_time, s.load_cell_drift_uncertainty)
+            if correction.drift_corrected:
+                # The measured drift is not cycle-to-cycle scatter: taken out of the T_k,
+                # it would otherwise count as a correlation (a trend).
+                values = values - correction.drift_rate * (np.array(self._mid_times)
+                                                           - self.mean_time)
+        statistical = correlated_standard_error(values)
         terms: dict[str, float] = {'statistical': statistical}
         if s.setup == 'oscillatory':
             gamma_0 = self.pendulum_angle.mean
@@ -194,11 +204,9 @@ class MeanThrustAccumulator:
                 'pendulum_zero': weight * cos_g * s.pendulum_zero_uncertainty,
                 'encoder_quantization': weight * cos_g * s.encoder_resolution
                 / math.sqrt(12.0 * samples)})
-            correction = None
         else:
+            assert correction is not None
             gamma_0 = 0.0
-            correction = zero if zero is not None else zero_correction(
-                None, None, self.mean_time, s.load_cell_drift_uncertainty)
             thrust = self.thrust.mean - correction.correction
             terms.update({'zero': correction.zero_uncertainty,
                           'drift': correction.drift_uncertainty})
