@@ -263,8 +263,10 @@ class ModelComparison:
         return math.hypot(self.measured_change_uncertainty, self.modelled_change_uncertainty)
 
 
-def _pm(value: float, u: float, digits: int = 5) -> str:
-    return f'{value:.{digits}f} ± {u:.{digits}f}'
+def _pm(result: ExperimentResult) -> str:
+    """C̄_T ± u_c (statistical part), 5 decimals."""
+    return (f'{result.thrust_coefficient:.5f} ± {result.thrust_coefficient_uncertainty:.5f} '
+            f'(stat. {result.thrust_coefficient_statistical_uncertainty:.5f})')
 
 
 def results_table(rows: list[ModelComparison]) -> str:
@@ -279,17 +281,14 @@ def results_table(rows: list[ModelComparison]) -> str:
         gaps = ' (after a gap)' if f.gap_restarts or o.gap_restarts else ''
         lines.append(
             f'| {row.robot_model} | {o.flapping_frequency:.2f} | '
-            f'{_pm(f.thrust_coefficient, f.thrust_coefficient_uncertainty)} | '
-            f'{_pm(o.thrust_coefficient, o.thrust_coefficient_uncertainty)} | '
+            f'{_pm(f)} | {_pm(o)} | '
             f'{f.model_configured_ct0:.5f} | '
             f'{100 * row.measured_change:+.2f} ± {100 * row.measured_change_uncertainty:.2f} % | '
             f'{100 * row.modelled_change:+.3f} ± {100 * row.modelled_change_uncertainty:.3f} % | '
             f'{row.difference / row.difference_uncertainty:+.1f} | '
             f'{f.cycle_count} / {o.cycle_count}{gaps} | {f.seed} / {o.seed} |')
     lines.append('')
-    lines.append('± : combined standard uncertainty (k = 1). C̄_T\'s includes the geometry '
-                 '(ρ, R, Φ, S), which the changes share and cancel; statistical parts: '
-                 + '; '.join(f'{r.robot_model} {r.fixed.thrust_coefficient_statistical_uncertainty:.5f}'
-                             f' / {r.oscillatory.thrust_coefficient_statistical_uncertainty:.5f}'
-                             for r in rows) + '.')
+    lines.append('± : combined standard uncertainty (k = 1, docs/estimator.md). C̄_T\'s '
+                 'includes the geometry (ρ, R, Φ, S), which both changes share and cancel; '
+                 'difference / u: (measured − predicted change) in units of its u.')
     return '\n'.join(lines)

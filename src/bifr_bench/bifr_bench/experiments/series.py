@@ -213,7 +213,8 @@ def _monitor(plan: ExperimentPlan, launcher: subprocess.Popen[bytes],
             count = latest[-1].cycle_count
             _call(node, spin_until, '/bench_sim/stop_motor')
             stopped = len(readings)
-            spin_until(lambda: len(readings) - stopped >= (SETTLE_TIME + window) * _LOAD_CELL_RATE + 100,
+            after = (SETTLE_TIME + window) * _LOAD_CELL_RATE + 100
+            spin_until(lambda: len(readings) - stopped >= after,
                        f'{SETTLE_TIME + window:g} s of load-cell readings after the stop')
             _call(node, spin_until, '/load_cell/read_zero')
             spin_until(lambda: latest[-1].drift_corrected and latest[-1].cycle_count >= count,
