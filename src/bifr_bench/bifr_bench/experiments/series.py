@@ -199,6 +199,10 @@ def _monitor(plan: ExperimentPlan, launcher: subprocess.Popen[bytes],
         node.create_subscription(WrenchStamped, '/load_cell/wrench', readings.append,
                                  SENSOR_QOS, raw=True)
     try:
+        # The bag must hold every cycle of the mean: the recorder (the only subscriber of
+        # the mean besides this monitor) is subscribed before the motor starts.
+        spin_until(lambda: node.count_subscribers('/estimator/mean_thrust') >= 2,
+                   'the recorder\'s subscription')
         if fixed:
             # The zero before: a whole window of readings with the motor off.
             rest = len(readings)
