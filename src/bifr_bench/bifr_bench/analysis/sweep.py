@@ -134,7 +134,7 @@ def run_sweep(runs: Sequence[SweepRun], runner: Runner, force: bool = False,
             continue
         seconds = time.monotonic() - start
         progress(f'  done in {seconds:.0f} s: C_T = {result.thrust_coefficient:.5f} '
-                 f'± {result.thrust_coefficient_standard_error:.5f} over '
+                 f'± {result.thrust_coefficient_uncertainty:.5f} over '
                  f'{result.cycle_count} cycles at {result.flapping_frequency:.3f} Hz')
         outcomes.append(SweepOutcome(run, 'ran', result, '', seconds))
     return outcomes
@@ -142,15 +142,16 @@ def run_sweep(runs: Sequence[SweepRun], runner: Runner, force: bool = False,
 
 def summary_table(outcomes: Sequence[SweepOutcome]) -> str:
     """The sweep's runs as a Markdown table."""
-    lines = ['| model | setup | f set (Hz) | f measured (Hz) | C̄_T | T̄ (mN) | steady cycles | '
-             'status | bag |', '|---|---|---|---|---|---|---|---|---|']
+    lines = ['| model | setup | f set (Hz) | f measured (Hz) | C̄_T ± u_c | T̄ ± u_c (mN) | '
+             'steady cycles | status | bag |', '|---|---|---|---|---|---|---|---|---|']
     for o in outcomes:
         plan, r = o.run.plan, o.result
         if r is None:
             values = f'— | — | — | — | failed: {o.message}'
         else:
             values = (f'{r.flapping_frequency:.3f} | {r.thrust_coefficient:.5f} ± '
-                      f'{r.thrust_coefficient_standard_error:.5f} | {1e3 * r.thrust:.3f} | '
+                      f'{r.thrust_coefficient_uncertainty:.5f} | {1e3 * r.thrust:.3f} ± '
+                      f'{1e3 * r.thrust_uncertainty:.3f} | '
                       f'{r.cycle_count} | {o.status}' + (f' ({o.seconds:.0f} s)'
                                                          if o.status == 'ran' else ''))
         lines.append(f'| {plan.robot_model} | {plan.setup} | {o.run.frequency:.2f} | {values} '

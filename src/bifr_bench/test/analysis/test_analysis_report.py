@@ -41,10 +41,12 @@ def recorded(bag: str) -> dict[str, float]:
     mean = sample_messages(bag, '/estimator/mean_thrust')[-1]
     steady = {c.cycle_index for c in sample_messages(bag, '/estimator/cycles') if c.steady}
     predictions = [p for p in sample_messages(bag, '/model/prediction')
-                   if p.cycle_index in steady and p.cycle_index <= mean.last_cycle_index]
+                   if p.cycle_index in steady
+                   and mean.first_cycle_index <= p.cycle_index <= mean.last_cycle_index]
     ct0 = float(np.mean([p.mean_thrust_coefficient_no_vibration for p in predictions]))
     ctv = float(np.mean([p.mean_thrust_coefficient_with_vibration for p in predictions]))
     return {'ct': mean.thrust_coefficient, 'se': mean.thrust_coefficient_standard_error,
+            'u': mean.thrust_coefficient_uncertainty,
             'cycles': mean.cycle_count, 'f': mean.flapping_frequency, 'ct0': ct0, 'ctv': ctv}
 
 
@@ -81,8 +83,8 @@ def test_the_table_equals_the_recorded_outputs(report: Report) -> None:
             100 * (osc['ctv'] - osc['ct0']) / osc['ct0'], rel=1e-12)
         line = next(l for l in report.markdown.read_text().splitlines()
                     if l.startswith(f'| {model} |'))
-        assert f'{fixed["ct"]:.5f} ± {fixed["se"]:.5f}' in line
-        assert f'{100 * (osc["ctv"] - osc["ct0"]) / osc["ct0"]:+.3f} %' in line
+        assert f'{fixed["ct"]:.5f} ± {fixed["u"]:.5f}' in line
+        assert f'{100 * (osc["ctv"] - osc["ct0"]) / osc["ct0"]:+.3f} ± ' in line
     page = report.html.read_text()
     assert '<table>' in page and 'measured change' in page and 'modelled change' in page
 
@@ -91,7 +93,7 @@ def test_the_series_means_over_its_target_cycles(tmp_path: Path) -> None:
     """With --cycles 12 the table matches the series' results table of the sample bags."""
     built = build_report(BAGS[:2], tmp_path, ReportOptions(steady_cycles=12))
     expected = (SAMPLE_BAGS / 'results.md').read_text().splitlines()[2]
-    for cell in ('0.02949 ± 0.00003', '0.02945 ± 0.00001', '-0.13 %', '+0.064 %'):
+    for cell in ('0.02943 ± 0.00101', '0.02945 ± 0.00101', '+0.07 ± 0.25 %', '+0.064 ± 0.005 %'):
         assert cell in expected and cell in built.table
     assert set(built.figures) == {f for f in FIGURES if f.endswith('_A.png')}
 
@@ -102,7 +104,8 @@ def test_the_experiments_verb_builds_the_report_of_its_bags(tmp_path: Path) -> N
     page = _build_report(BAGS, tmp_path / 'report', 12)
     assert page == tmp_path / 'report' / 'report.html' and page.exists()
     table = (tmp_path / 'report' / 'change_table.md').read_text()
-    assert '| 12 / 12 |' in table and '-0.13 %' in table
+    # The fixed test's mean holds every cycle until the motor stopped (the tare protocol).
+    assert '| 16 / 12 |' in table and '+0.07 ± 0.25 %' in table
 
 
 def test_options_and_errors(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
