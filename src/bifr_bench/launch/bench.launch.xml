@@ -9,6 +9,7 @@
   <arg name="source" default="sim" description="sensor source: sim (virtual bench) or csv (lab files)"/>
   <arg name="config_file" default="$(find-pkg-share bifr_bench)/config/model_$(var robot_model).yaml"
        description="per-robot configuration: robot, bench, aerodynamics and sensor settings"/>
+  <arg name="mount" default="" description="rigid, spring or rod: overrides the config's bench.mount (empty: the config's)"/>
   <arg name="model_parameters" default="" description="fitted model YAML for the model node (empty: config_file)"/>
   <arg name="seed" default="0" description="seed of the virtual bench and the sensor noise"/>
   <arg name="tare_window" default="1.0" description="window of each load-cell zero, s (bifr experiments derives it from the run's length)"/>
@@ -23,7 +24,7 @@
   <arg name="mocap_file" default="" description="motion-capture export time,marker_id,x,y,z (source:=csv)"/>
   <arg name="stroboscope_file" default="" description="stroboscope readings time,frequency (source:=csv)"/>
 
-  <node pkg="bifr_bench" exec="bench_sim" name="bench_sim" if="$(var virtual_bench)">
+  <node pkg="bifr_bench" exec="bench_sim" name="bench_sim" on_exit="shutdown" if="$(var virtual_bench)">
     <param name="setup" value="$(var setup)"/>
     <param name="robot_model" value="$(var robot_model)"/>
     <param name="config_file" value="$(var config_file)"/>
@@ -31,9 +32,10 @@
     <param name="duration" value="$(var duration)"/>
     <param name="time_scale" value="$(var time_scale)"/>
     <param name="autostart" value="$(var autostart)"/>
+    <param name="mount" value="$(var mount)"/>
   </node>
 
-  <node pkg="bifr_bench" exec="load_cell" name="load_cell" if="$(var load_cell)">
+  <node pkg="bifr_bench" exec="load_cell" name="load_cell" on_exit="shutdown" if="$(var load_cell)">
     <param name="source" value="$(var source)"/>
     <param name="robot_model" value="$(var robot_model)"/>
     <param name="config_file" value="$(var config_file)"/>
@@ -42,7 +44,7 @@
     <param name="tare_window" value="$(var tare_window)"/>
   </node>
 
-  <node pkg="bifr_bench" exec="pendulum" name="pendulum" if="$(var pendulum)">
+  <node pkg="bifr_bench" exec="pendulum" name="pendulum" on_exit="shutdown" if="$(var pendulum)">
     <param name="source" value="$(var source)"/>
     <param name="robot_model" value="$(var robot_model)"/>
     <param name="config_file" value="$(var config_file)"/>
@@ -50,7 +52,7 @@
     <param name="seed" value="$(var seed)"/>
   </node>
 
-  <node pkg="bifr_bench" exec="mocap" name="mocap">
+  <node pkg="bifr_bench" exec="mocap" name="mocap" on_exit="shutdown">
     <param name="source" value="$(var source)"/>
     <param name="robot_model" value="$(var robot_model)"/>
     <param name="config_file" value="$(var config_file)"/>
@@ -58,7 +60,7 @@
     <param name="seed" value="$(var seed)"/>
   </node>
 
-  <node pkg="bifr_bench" exec="stroboscope" name="stroboscope">
+  <node pkg="bifr_bench" exec="stroboscope" name="stroboscope" on_exit="shutdown">
     <param name="source" value="$(var source)"/>
     <param name="robot_model" value="$(var robot_model)"/>
     <param name="config_file" value="$(var config_file)"/>
@@ -66,13 +68,13 @@
     <param name="seed" value="$(var seed)"/>
   </node>
 
-  <node pkg="bifr_bench" exec="estimator" name="estimator">
+  <node pkg="bifr_bench" exec="estimator" name="estimator" on_exit="shutdown">
     <param name="setup" value="$(var setup)"/>
     <param name="robot_model" value="$(var robot_model)"/>
     <param name="config_file" value="$(var config_file)"/>
   </node>
 
-  <node pkg="bifr_bench" exec="model" name="model">
+  <node pkg="bifr_bench" exec="model" name="model" on_exit="shutdown">
     <param name="robot_model" value="$(var robot_model)"/>
     <param name="config_file" value="$(var config_file)"/>
     <param name="model_parameters" value="$(var model_parameters)"/>

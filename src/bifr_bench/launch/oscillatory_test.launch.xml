@@ -2,7 +2,9 @@
   The oscillatory test: the robot at the end of the free pendulum. Mean thrust from the
   mean pendulum angle, T = (m + m_r/2) g sin(gamma_0); vibration from the encoder and mocap.
     bifr launch bifr_bench oscillatory_test.launch.xml robot_model:=B frequency:=8.0
+  mount:=rigid runs the rigid pendulum instead of the config's compliant mount.
   record:=true also records every topic to the bag at bag:=PATH.
+  view:=true serves every topic to Foxglove for live plots (bifr view; docs/foxglove_layout.json).
 -->
 <launch>
   <arg name="robot_model" default="A" description="robot on the bench: A (two wings) or B (four wings)"/>
@@ -10,10 +12,14 @@
   <arg name="source" default="sim" description="sensor source: sim (virtual bench) or csv (lab files)"/>
   <arg name="config_file" default="$(find-pkg-share bifr_bench)/config/model_$(var robot_model).yaml"
        description="per-robot configuration"/>
+  <arg name="mount" default="" description="rigid: the rigid pendulum; spring or rod: compliant (empty: the config's, a compliant preset)"/>
   <arg name="seed" default="0" description="seed of the virtual bench and the sensor noise"/>
+  <arg name="tare_window" default="1.0" description="window of each load-cell zero, s (no effect on the oscillatory test; accepted so that one argument list serves both tests)"/>
   <arg name="duration" default="0.0" description="bench time after which bench_sim stops, s (0: until stopped)"/>
   <arg name="autostart" default="true" description="start the motor after the rest (false: call /bench_sim/start_motor)"/>
   <arg name="record" default="false" description="record every topic to a bag"/>
+  <arg name="view" default="false" description="serve every topic to Foxglove for live plots (bifr view)"/>
+  <arg name="view_port" default="8765" description="WebSocket port of the live view when view:=true"/>
   <arg name="bag" default="oscillatory_test_$(var robot_model)" description="bag path when record:=true"/>
 
   <include file="$(find-pkg-share bifr_bench)/launch/bench.launch.xml">
@@ -23,9 +29,12 @@
     <arg name="source" value="$(var source)"/>
     <arg name="config_file" value="$(var config_file)"/>
     <arg name="seed" value="$(var seed)"/>
+    <arg name="tare_window" value="$(var tare_window)"/>
     <arg name="duration" value="$(var duration)"/>
     <arg name="autostart" value="$(var autostart)"/>
     <arg name="load_cell" value="false"/>
+    <arg name="mount" value="$(var mount)"/>
   </include>
   <executable cmd="$(find-pkg-prefix bifr_bench)/lib/bifr_bench/bifr bag record -a -o $(var bag)" name="recorder" if="$(var record)"/>
+  <executable cmd="$(find-pkg-prefix bifr_bench)/lib/bifr_bench/bifr view --port $(var view_port)" name="view" if="$(var view)"/>
 </launch>

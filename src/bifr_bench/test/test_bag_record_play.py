@@ -90,7 +90,8 @@ def test_record_play_record_gives_the_same_messages(tmp_path: Path, log_dir: Pat
             assert 'Published 360 messages' in player.output()
         assert recorder.stop() == 0, recorder.output()
     assert recorded(second) == sent
-    assert (second / 'second.db3').exists() and (first / 'first.mcap').exists()
+    # rosbag2's names of the first storage file: BAG_0.db3, BAG_0.mcap
+    assert (second / 'second_0.db3').exists() and (first / 'first_0.mcap').exists()
 
 
 def test_metadata_is_rosbag2_version_9_with_qos_and_type_hashes(tmp_path: Path,
@@ -103,7 +104,7 @@ def test_metadata_is_rosbag2_version_9_with_qos_and_type_hashes(tmp_path: Path,
             assert recorder.stop() == 0, recorder.output()
     info = yaml.safe_load((bag / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
     assert info['version'] == 9 and info['storage_identifier'] == 'sqlite3'
-    assert info['relative_file_paths'] == ['bag.db3'] and info['message_count'] == 30
+    assert info['relative_file_paths'] == ['bag_0.db3'] and info['message_count'] == 30
     topics = {t['topic_metadata']['name']: t for t in info['topics_with_message_count']}
     wrench = topics[WRENCH]['topic_metadata']
     assert wrench['type'] == 'geometry_msgs/msg/WrenchStamped'
@@ -155,15 +156,18 @@ def test_play_loops_at_rate_publishes_clock_and_selects_topics(tmp_path: Path,
         with ManagedProcess([BIFR, 'bag', 'play', str(bag), '--loop', '--rate', '0.5',
                              '--topics', WRENCH, '--clock', '200',
                              '--wait-for-subscribers', '1'], log_dir / 'play.log') as player:
-            probe.spin_until(lambda: len(wrenches.messages) >= 120, timeout=60,
-                             what='two and a half loops')
+            probe.spin_until(lambda: len(wrenches.messages) >= 150, timeout=60,
+                             what='three loops')
             player.signal(signal.SIGINT)
             assert player.wait(timeout=20) == 0, player.output()
     assert markers.messages == []
     assert wrenches.messages[:50] == [_wrench(i) for i in range(50)]
     assert wrenches.messages[50:100] == [_wrench(i) for i in range(50)]
-    loop = wrenches.receive_times[50:100]  # at rate 0.5, a loop of 0.49 s takes 0.98 s
-    assert 0.85 < loop[-1] - loop[0] < 1.3, loop[-1] - loop[0]
+    assert wrenches.messages[100:150] == [_wrench(i) for i in range(50)]
+    # At rate 0.5 a loop of 0.49 s takes 0.98 s (0.49 s at rate 1). Only receive times show
+    # the pacing; two whole loops make a delivery burst at either end a small part of it.
+    loops = wrenches.receive_times[50:150]
+    assert 1.6 < loops[-1] - loops[0] < 3.0, loops[-1] - loops[0]
     assert clock.messages, 'no /clock message'
     ticks = [c.clock.sec * 10**9 + c.clock.nanosec for c in clock.messages]
     assert all(stamps[0] <= t <= stamps[-1] for t in ticks)
@@ -190,6 +194,12 @@ def test_record_never_overwrites_and_reports_unwritable_paths(tmp_path: Path,
 def test_reader_errors_are_clear(tmp_path: Path) -> None:
     with pytest.raises(BagError, match='does not exist'):
         list(read_messages(tmp_path / 'nothing'))
+    # A killed recording: its storage file without metadata.yaml.
     (tmp_path / 'unfinished').mkdir()
+    (tmp_path / 'unfinished' / 'unfinished_0.mcap').write_bytes(b'\x89MCAP0\r\n')
     with pytest.raises(BagError, match='bifr bag recover'):
         list(read_messages(tmp_path / 'unfinished'))
+    # A directory that never was a bag gets no such hint.
+    (tmp_path / 'photos').mkdir()
+    with pytest.raises(BagError, match='is not a bag: it has no metadata.yaml and no .mcap'):
+        list(read_messages(tmp_path / 'photos'))

@@ -4,24 +4,28 @@
     bifr echo TOPIC [TYPE]                     print a topic's messages
     bifr topic list|info|hz|echo|pub           look at the graph's topics, publish
     bifr bag record|play|info|recover          rosbag2 bags (mcap, sqlite3)
+    bifr view [TOPIC ...]                      live plots in Foxglove (WebSocket server)
     bifr experiments [--models A B]            the paper's test series, with its table
     bifr fit BAG                               fit the model to a fixed test's load cell
     bifr sweep -f F ...                        the tests over a list of frequencies
     bifr report BAG ...                        figures, change table, HTML page of bags
+    bifr chart [--models A B]                  design chart of the compliant mount (offline)
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
-from bifr_bench.cli import bag, echo, experiments, fit, launch, report, sweep, topic
-from bifr_bench.cli.errors import CliError
+from bifr_bench.cli import bag, chart, echo, experiments, fit, launch, report, sweep, topic
+from bifr_bench.cli import view
+from bifr_bench.cli.errors import CliError, OneLineParser
 
 
 def build_parser() -> argparse.ArgumentParser:
     """The parser of every verb."""
-    parser = argparse.ArgumentParser(prog='bifr', description=__doc__,
+    parser = OneLineParser(prog='bifr', description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     commands = parser.add_subparsers(dest='command', metavar='COMMAND', required=True)
     launch.add_arguments(commands.add_parser(
@@ -34,6 +38,10 @@ def build_parser() -> argparse.ArgumentParser:
     bag.add_arguments(commands.add_parser(
         'bag', help='record, play, summarize and recover bags',
         description='Record, play, summarize and recover rosbag2 bags.'))
+    view.add_arguments(commands.add_parser(
+        'view', help='serve the topics to Foxglove for live plots',
+        description="Serve the graph's topics over the Foxglove WebSocket protocol (ros2msg "
+        'schemas, raw CDR), for live plots in the Foxglove app; see docs/foxglove_layout.json.'))
     experiments.add_arguments(commands.add_parser(
         'experiments', help="run the paper's experiment series",
         description='Run the fixed and oscillatory tests of each robot on the bench, record '
@@ -52,6 +60,11 @@ def build_parser() -> argparse.ArgumentParser:
         description="Build the report of a set of bags: C_T vs f, Δv and r·φ̇ over the "
         'cycle, C_T0 and C_Tv over the cycle, the change table (Markdown, CSV) and one '
         'self-contained HTML page.'))
+    chart.add_arguments(commands.add_parser(
+        'chart', help='design chart of the compliant mount (offline, physics core)',
+        description='Sweep the natural frequency of the compliant mount (f_n/f, '
+        'log-spaced) for each robot with the physics core, faster than real time, and '
+        'draw Δv/V_ref and the thrust change (C̄_Tv − C̄_T0)/C̄_T0 against f_n/f (PNG, CSV).'))
     return parser
 
 
@@ -73,6 +86,11 @@ def main(args: list[str] | None = None) -> int:
         return 1
     except KeyboardInterrupt:
         return 130
+    except BrokenPipeError:
+        # The reader went away (`bifr bag info B | head`): not an error; keep Python from
+        # complaining again when it flushes stdout at exit.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
 
 
 if __name__ == '__main__':

@@ -33,6 +33,10 @@ class CycleDropReason(enum.StrEnum):
     IRREGULAR_PERIOD = 'irregular_period'  # a period off the recent ones or the range
 
 
+# Out-of-order samples in a row after which a stream's clock counts as gone back (a
+# restarted simulation, a looped recording), not as a few disordered samples.
+CLOCK_JUMP_SAMPLES = 20
+
 SENSOR_STREAMS = ('encoder', 'load_cell', 'markers', 'stroboscope')
 DERIVED_STREAMS = ('flapping_angle', 'marker_pendulum_angle')
 STREAMS = SENSOR_STREAMS + DERIVED_STREAMS
@@ -80,6 +84,11 @@ class StreamStatus:
     backward_run: int
 
     @property
+    def clock_went_back(self) -> bool:
+        """The stream's stamps restarted in the past (``CLOCK_JUMP_SAMPLES`` in a row)."""
+        return self.backward_run >= CLOCK_JUMP_SAMPLES
+
+    @property
     def dropped_total(self) -> int:
         """All samples dropped, any reason."""
         return sum(self.dropped.values())
@@ -106,9 +115,10 @@ class DiagnosticsSnapshot:
         cycles_steady: of which steady.
         cycles_incomplete: reported cycles a stream did not cover (not steady).
         cycles_dropped: reason → cycles not reported.
-        mean_resets: times the running mean restarted (operating point changed).
-        gap_restarts: times the running mean restarted after a gap in the steady cycles
-            (a sensor gap, a dropped or incomplete cycle): a mean never spans a gap.
+        mean_resets: times the running mean restarted (the operating point changed, or
+            a stream did not cover a cycle: the mean never joins cycles across a hole).
+        gap_restarts: of those, the restarts at a hole in the steady cycles (a sensor gap,
+            an incomplete or dropped cycle): a mean never spans a gap.
         buffered_samples: samples held in memory (bounded: a few seconds of data).
         warnings: human-readable problems, empty when all is well.
     """

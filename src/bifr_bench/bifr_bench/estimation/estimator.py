@@ -46,8 +46,6 @@ _STANDARD_IDS = np.array(MARKER_IDS)
 _PERIOD_MEMORY = 5
 # Samples kept before the oldest needed time, s: neighbours for interpolation.
 _TRIM_MARGIN = 0.1
-# Out-of-order samples in a row that mean a clock reset rather than a disordered sample.
-_CLOCK_JUMP_SAMPLES = 20
 # Largest correction of the phase origin by the cycle's Fourier fit, cycles.
 _ORIGIN_SEARCH = 0.05
 
@@ -345,7 +343,7 @@ class Estimator:
                                   age=age, stale=age > timeout, required=required,
                                   backward_run=counters.backward_run)
             streams[name] = status
-            if counters.backward_run >= _CLOCK_JUMP_SAMPLES:
+            if status.clock_went_back:
                 warnings.append(f'{name}: {counters.backward_run} stamps in a row older than '
                                 f'{counters.last_stamp:.3f} s: its clock went back; restart '
                                 'the estimator')
@@ -572,6 +570,11 @@ class Estimator:
         else:
             self._steady.reset()
             self._cycles_incomplete += 1
+            # A hole in a stream: the running mean never joins the cycles on its two sides.
+            if self._accumulator.count:
+                self._accumulator.reset()
+                self._mean_resets += 1
+                self._gap_restarts += 1
         steady = verdict is not None and verdict.steady
         self._cycle_frequencies.append(frequency)
         stroboscope = self._stroboscope_at(end)
@@ -593,8 +596,9 @@ class Estimator:
             self._accumulator.reset()
             self._mean_resets += 1
         elif not self._accumulator.follows(index):
-            # A gap (a sensor stopped, a cycle dropped) is never joined: a new mean starts.
+            # A gap (a cycle dropped, φ interrupted) is never joined: a new mean starts.
             self._accumulator.reset()
+            self._mean_resets += 1
             self._gap_restarts += 1
         cycle_thrust = (float(pendulum_thrust(pendulum_angle, s.robot_mass, s.rod_mass,
                                               s.gravity))

@@ -10,7 +10,6 @@ at once. The launch ends when every process has ended.
 
 from __future__ import annotations
 
-import ctypes
 import os
 import shlex
 import signal
@@ -23,25 +22,19 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO, TextIO
 
+from bifr_bench.children import dying_with_parent
 from bifr_bench.stopping import StopRequest
 from bifr_bench.launching.description import ProcessSpec
 
-_PR_SET_PDEATHSIG = 1
+def _handles_sigint_itself(spec: ProcessSpec) -> bool:
+    """A ROS node (its argv holds --ros-args) or one of this package's own programs."""
+    return '--ros-args' in spec.argv or Path(spec.argv[0]).parent.name == 'bifr_bench'
 
 
-try:
-    _LIBC: ctypes.CDLL | None = ctypes.CDLL(None, use_errno=True)  # loaded before any fork
-except OSError:
-    _LIBC = None
-
-
-def die_with_parent() -> None:
-    """In a child (as preexec_fn): get SIGTERM when the parent dies, even by SIGKILL (Linux)."""
-    if _LIBC is not None:
-        try:
-            _LIBC.prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
-        except AttributeError:
-            pass
+# A process younger than this when the shutdown begins may still be starting: its SIGINT is
+# repeated every REPEAT_PERIOD until it ends (s).
+START_GRACE = 3.0
+REPEAT_PERIOD = 1.0
 
 
 @dataclass
@@ -51,6 +44,7 @@ class _Running:
     process: subprocess.Popen[bytes]
     readers: list[threading.Thread] = field(default_factory=list)
     reported: bool = False
+    started: float = field(default_factory=time.monotonic)
 
 
 class LaunchRunner:
@@ -106,9 +100,17 @@ class LaunchRunner:
         env.setdefault('PYTHONUNBUFFERED', '1')
         try:
             process = subprocess.Popen(
-                list(spec.argv), stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
-                stderr=subprocess.PIPE, env=env, cwd=spec.cwd, start_new_session=True,
-                preexec_fn=die_with_parent)
+                # A bench process starts with SIGINT ignored: Python installs its
+                # KeyboardInterrupt handler at start-up only when SIGINT is not ignored, and
+                # the bench's programs install their own as soon as they can
+                # (bifr_bench.entry, then bifr_bench.stopping), so a Ctrl-C while the
+                # interpreter still starts is dropped instead of printing a traceback from
+                # some import; the launcher repeats a SIGINT a young process may have
+                # dropped (``_shutdown``).
+                dying_with_parent(spec.argv, spec.cwd, env,
+                                  ignore_sigint=_handles_sigint_itself(spec)),
+                stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                env=env, cwd=spec.cwd, start_new_session=True)
         except OSError as error:
             self.say('ERROR', label, f"failed to start '{shlex.join(spec.argv)}': "
                                      f'{error.strerror} ({spec.source})')
@@ -211,11 +213,22 @@ class LaunchRunner:
                              f"seconds after receiving '{previous}', escalating to "
                              f"'{signal.Signals(signum).name}'")
                 self._signal(running, signum)
-            deadline = time.monotonic() + timeout
+            now = time.monotonic()
+            deadline = now + timeout
+            young = [r for r in alive if signum == signal.SIGINT
+                     and _handles_sigint_itself(r.spec) and now - r.started < START_GRACE]
+            repeat = now + REPEAT_PERIOD
             try:
                 while self._alive() and time.monotonic() < deadline:
                     self._collect(stopping=True)
                     time.sleep(0.05)
+                    if young and time.monotonic() >= repeat:
+                        # It may have dropped the first while its interpreter started.
+                        for running in young:
+                            if running.process.poll() is None and \
+                                    time.monotonic() - running.started < START_GRACE + timeout:
+                                self._signal(running, signal.SIGINT)
+                        repeat += REPEAT_PERIOD
             except KeyboardInterrupt:
                 self.say('WARNING', 'launch', 'interrupted again; escalating now')
             previous, timeout_before = signal.Signals(signum).name, timeout

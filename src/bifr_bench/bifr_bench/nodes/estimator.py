@@ -9,10 +9,12 @@ those of the pure core (bifr_bench.estimation, docs/estimator.md).
 
 from __future__ import annotations
 
+from collections import Counter
 from dataclasses import fields
 from functools import partial
 from typing import Any
 
+from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 
 from bifr_bench.config import ROBOT_MODELS, load_model_config, resolve_config_path
@@ -24,6 +26,10 @@ from bifr_bench.ros.estimator_io import config_uncertainty, estimator_settings
 from bifr_bench.ros.node_main import StartupError, run_node
 from bifr_bench.ros.parameters import Parameter, declare_parameters
 from bifr_bench.ros.qos import SENSOR_QOS
+from bifr_bench.ros.queued import queued_messages
+
+# Messages one input callback takes at most: 0.25 s of the 1 kHz streams.
+_DRAIN_LIMIT = 250
 
 PARAMETERS = [
     Parameter('setup', 'fixed', 'the test: "fixed" (load cell) or "oscillatory" (pendulum)',
@@ -50,13 +56,13 @@ METHOD_PARAMETERS = [
               'cycles the steady-state rule looks at', minimum=2, maximum=1000),
     Parameter('steady_angle_tolerance', _CORE_DEFAULTS['steady_angle_tolerance'],
               'largest spread of the per-cycle mean pendulum angle over steady_cycles, rad',
-              minimum=0.0, maximum=1.0, exclusive_minimum=True),
+              minimum=1e-6, maximum=1.0),
     Parameter('steady_frequency_tolerance', _CORE_DEFAULTS['steady_frequency_tolerance'],
               'largest relative spread of the per-cycle frequency over steady_cycles',
-              minimum=0.0, maximum=1.0, exclusive_minimum=True),
+              minimum=1e-6, maximum=1.0),
     Parameter('staleness_timeout', 2.0, 'how far a sensor stream may lag the newest one '
               'before it counts as stale and cycles close without it, s',
-              minimum=0.0, maximum=60.0, exclusive_minimum=True),
+              minimum=0.01, maximum=60.0),
 ]
 
 
@@ -74,11 +80,20 @@ class EstimatorNode(Node):
                                           **method)
         except SettingsError as error:
             raise StartupError(str(error)) from error
+        self.estimator_settings = settings
         self.io = EstimatorIO(Estimator(settings), s['joint_name'])
+        # Times the core was recreated because a required stream's clock went back.
+        self.restarts = 0
         self.publishers_ = {topic: self.create_publisher(cls, topic, SENSOR_QOS)
                             for topic, cls in OUTPUT_TOPICS.items()}
-        for topic, cls in INPUT_TOPICS.items():
-            self.create_subscription(cls, topic, partial(self._on_sample, topic), SENSOR_QOS)
+        # Samples DDS reports lost on the way (a stalled estimator whose publishers' history
+        # overflowed): counted per topic, beside the core's own gap counts.
+        self.lost: Counter[str] = Counter()
+        self.inputs = {topic: self.create_subscription(
+            cls, topic, partial(self._on_sample, topic), SENSOR_QOS,
+            event_callbacks=SubscriptionEventCallbacks(
+                message_lost=partial(self._on_lost, topic)))
+            for topic, cls in INPUT_TOPICS.items()}
         self.received = 0
         self.snapshot = None
         self.create_timer(s['poll_period'], self._poll)
@@ -91,6 +106,14 @@ class EstimatorNode(Node):
         # The core screens every sample (NaN, disorder, gaps) and counts what it drops.
         self.io.feed(topic, message)
         self.received += 1
+        # And whatever else of the topic is waiting (a sensor's burst, or a backlog after
+        # a stall), bounded so that the other topics and the poll timer get their turn.
+        for queued in queued_messages(self.inputs[topic], _DRAIN_LIMIT):
+            self.io.feed(topic, queued)
+            self.received += 1
+
+    def _on_lost(self, topic: str, info: Any) -> None:
+        self.lost[topic] += info.total_count_change
 
     def _poll(self) -> None:
         if self.io.origin_ns is None:
@@ -105,12 +128,26 @@ class EstimatorNode(Node):
         for mean in output.mean_thrust:
             self.publishers_['estimator/mean_thrust'].publish(self.io.mean_thrust_message(mean))
         self.snapshot = output.diagnostics
+        jumped = [name for name, stream in self.snapshot.streams.items()
+                  if stream.required and stream.clock_went_back]
+        if jumped:
+            # A restarted bench or a looped recording: the samples before and after share
+            # nothing, and the core never follows a clock back. Start afresh on the new one
+            # (the samples it took as out of order are lost, and counted here).
+            self.restarts += 1
+            self.get_logger().warning(
+                f'the clock of {", ".join(jumped)} went back: the estimator starts afresh '
+                f'(restart {self.restarts})')
+            self.io = EstimatorIO(Estimator(self.estimator_settings), self.io.joint_name)
 
     def _status(self, period: float) -> Status:
         if self.snapshot is None:
             return Status(WARN, 'no sensor sample yet', {'received_messages': self.received})
-        values: dict[str, object] = {'received_messages': self.received,
-                                     **self.snapshot.key_values()}
+        values: dict[str, object] = {
+            'received_messages': self.received,
+            'estimator_restarts': self.restarts,
+            **{f'lost_in_transport.{topic}': self.lost[topic] for topic in INPUT_TOPICS},
+            **self.snapshot.key_values()}
         if self.snapshot.warnings:
             return Status(WARN, '; '.join(self.snapshot.warnings), values)
         return Status(OK, 'ok', values)

@@ -28,17 +28,13 @@ from bifr_bench.sources.lab_files import read_load_cell
 
 _DEFAULTS = LoadCellSettings()
 PARAMETERS = [
-    Parameter('rate', _DEFAULTS.rate, 'DAQ sampling rate, Hz', minimum=0.0, maximum=20000.0,
-              exclusive_minimum=True),
+    Parameter('rate', _DEFAULTS.rate, 'DAQ sampling rate, Hz', minimum=1.0, maximum=20000.0),
     Parameter('mount_natural_frequency', _DEFAULTS.mount_natural_frequency,
-              'natural frequency of mount and cell, Hz', minimum=0.0, maximum=1e5,
-              exclusive_minimum=True),
+              'natural frequency of mount and cell, Hz', minimum=1.0, maximum=1e5),
     Parameter('mount_damping_ratio', _DEFAULTS.mount_damping_ratio,
-              'damping ratio of mount and cell, 1', minimum=0.0, maximum=10.0,
-              exclusive_minimum=True),
+              'damping ratio of mount and cell, 1', minimum=1e-4, maximum=10.0),
     Parameter('filter_cutoff', _DEFAULTS.filter_cutoff,
-              'cut-off of the analog low-pass before the DAQ, Hz', minimum=0.0, maximum=1e4,
-              exclusive_minimum=True),
+              'cut-off of the analog low-pass before the DAQ, Hz', minimum=0.1, maximum=1e4),
     Parameter('noise', _DEFAULTS.noise, 'standard deviation of the measurement noise, N',
               minimum=0.0, maximum=10.0),
     Parameter('offset', _DEFAULTS.offset, 'reading at zero load before tare, N',
@@ -46,7 +42,7 @@ PARAMETERS = [
     Parameter('drift', _DEFAULTS.drift, 'slow drift of the offset, N/s', minimum=-1.0,
               maximum=1.0),
     Parameter('tare_window', 1.0, 'length of the average each zero takes (tare, read_zero), s',
-              minimum=0.0, maximum=3600.0, exclusive_minimum=True),
+              minimum=1e-3, maximum=3600.0),
     Parameter('auto_tare', True, 'with source "sim": tare once by itself from the readings '
               'taken while the virtual bench\'s motor is still off (as an operator would)'),
     Parameter('frame_id', 'load_cell', 'frame of the wrench (x: the cell\'s axis)'),

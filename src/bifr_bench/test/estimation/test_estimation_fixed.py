@@ -75,7 +75,11 @@ def test_load_cell_stopping_for_two_seconds_and_restarting(run, result):
     for cycle in (c for c in faulty.cycles if c.start_time > 6.0):
         assert cycle.mean_thrust == reference[cycle.index].mean_thrust
     assert faulty.means[-1].thrust == pytest.approx(0.07, rel=0.01)
-    # The gap is never joined: the mean restarts after it, and says so.
-    assert final.mean_resets == 0 and final.gap_restarts == faulty.means[-1].gap_restarts == 1
+    # The running mean restarted at the hole: it holds the steady cycles after it only,
+    # and says so.
+    assert final.mean_resets == 1 and final.gap_restarts == faulty.means[-1].gap_restarts == 1
+    after = [c for c in faulty.cycles if c.steady and c.start_time > 6.0
+             and c.index <= faulty.means[-1].last_cycle_index]
+    assert faulty.means[-1].cycle_count == len(after)
     assert faulty.means[-1].start_time > 6.0
     assert all(m.stamp < 4.0 or m.start_time > 6.0 for m in faulty.means)
