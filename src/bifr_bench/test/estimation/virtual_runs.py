@@ -53,10 +53,16 @@ class Physics:
 
 def integrate(model: str, setup: str, duration: float, spin_up_time: float = 1.0,
               frequency: float | None = None) -> Physics:
-    """Integrate ``duration`` s of the bench physics (motor starting at t = 0)."""
+    """Integrate ``duration`` s of the bench physics (motor starting at t = 0).
+
+    The pendulum is the rigid one: on a compliant mount the paper's T̄ = (m + m_r/2)·g·sin γ₀
+    reads the mount's static deflection as a bias (2 %, docs/bench.md) that the estimator
+    does not correct yet, and markers 1 & 2 see the rod's end, not the robot.
+    """
     path = config_path(model)
     config = load_config(path)
-    bench = Bench(config, setup, frequency=frequency, dt=DT, spin_up_time=spin_up_time)
+    bench = Bench(config, setup, frequency=frequency, dt=DT, spin_up_time=spin_up_time,
+                  **({'mount': 'rigid'} if setup == 'oscillatory' else {}))
     samples = bench.advance(int(round(duration / DT)))
     settings = estimator_settings(config, setup, **config_uncertainty(path, config))
     return Physics(config, setup, samples, settings)
