@@ -52,7 +52,7 @@ def oscillatory_runs() -> list[vr.RunResult]:
 def test_fixed_mean_thrust_is_calibrated(fixed_runs: list[vr.RunResult]) -> None:
     z = np.array([r.normalized_error for r in fixed_runs])
     within_1, within_2 = coverage(z)
-    # Measured (100 runs): 1 u 0.70, 2 u 0.97.
+    # Measured (100 runs): 1 u 0.71, 2 u 0.97.
     assert 0.58 <= within_1 <= 0.78, within_1
     assert 0.90 <= within_2 <= 1.00, within_2
     for run in fixed_runs:
@@ -67,7 +67,7 @@ def test_fixed_mean_thrust_is_calibrated(fixed_runs: list[vr.RunResult]) -> None
 def test_oscillatory_mean_thrust_is_calibrated(oscillatory_runs: list[vr.RunResult]) -> None:
     z = np.array([r.normalized_error for r in oscillatory_runs])
     within_1, within_2 = coverage(z)
-    # Measured (100 runs): 1 u 0.66, 2 u 0.95.
+    # Measured (100 runs): 1 u 0.64, 2 u 0.94.
     assert 0.58 <= within_1 <= 0.78, within_1
     assert 0.90 <= within_2 <= 1.00, within_2
     for run in oscillatory_runs:
