@@ -89,12 +89,22 @@ def test_the_table_equals_the_recorded_outputs(report: Report) -> None:
     assert '<table>' in page and 'measured change' in page and 'modelled change' in page
 
 
+def _results_row(model: str) -> list[str]:
+    """The cells of a robot's row of the sample bags' results table (bags/results.md)."""
+    line = next(l for l in (SAMPLE_BAGS / 'results.md').read_text().splitlines()
+                if l.startswith(f'| {model} |'))
+    return [cell.strip() for cell in line.strip().strip('|').split('|')]
+
+
 def test_the_series_means_over_its_target_cycles(tmp_path: Path) -> None:
     """With --cycles 12 the table matches the series' results table of the sample bags."""
     built = build_report(BAGS[:2], tmp_path, ReportOptions(steady_cycles=12))
-    expected = (SAMPLE_BAGS / 'results.md').read_text().splitlines()[2]
-    for cell in ('0.02943 ± 0.00101', '0.02945 ± 0.00101', '+0.07 ± 0.25 %', '+0.064 ± 0.005 %'):
-        assert cell in expected and cell in built.table
+    row = _results_row('A')
+    # C̄_T ± u_c of both tests (the series adds the statistical part), both changes ± u.
+    cells = [row[2].split(' (stat.')[0], row[3].split(' (stat.')[0], row[5], row[6]]
+    assert all('±' in cell for cell in cells)
+    for cell in cells:
+        assert cell in built.table
     assert set(built.figures) == {f for f in FIGURES if f.endswith('_A.png')}
 
 
@@ -105,7 +115,9 @@ def test_the_experiments_verb_builds_the_report_of_its_bags(tmp_path: Path) -> N
     assert page == tmp_path / 'report' / 'report.html' and page.exists()
     table = (tmp_path / 'report' / 'change_table.md').read_text()
     # The fixed test's mean holds every cycle until the motor stopped (the tare protocol).
-    assert '| 16 / 12 |' in table and '+0.07 ± 0.25 %' in table
+    for model in ('A', 'B'):
+        row = _results_row(model)
+        assert f'| {row[8].split(" (")[0]} |' in table and row[5] in table
 
 
 def test_options_and_errors(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
