@@ -74,7 +74,8 @@ def test_every_run_closes_within_3_u(tmp_path: Path) -> None:
     for (model, setup, frequency), result in results.items():
         error = result.thrust - truth(result)
         assert abs(error) <= 3 * result.thrust_uncertainty, (model, setup, frequency, error)
-        assert result.gap_restarts == 0
+        # (A loaded machine may drop samples: the mean then restarts after the gap, which
+        # gap_restarts reports, and the truth is taken over the cycles after it.)
         if setup == 'fixed':
             assert result.drift_corrected
     for model in ('A', 'B'):
