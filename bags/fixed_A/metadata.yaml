@@ -3,69 +3,23 @@ rosbag2_bagfile_information:
   compression_mode: ''
   custom_data: null
   duration:
-    nanoseconds: 26695526227
+    nanoseconds: 26476589605
   files:
   - duration:
-      nanoseconds: 26695526227
-    message_count: 32384
-    path: fixed_A.mcap
+      nanoseconds: 26476589605
+    message_count: 31322
+    path: fixed_A_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797770428398669002
-  message_count: 32384
+      nanoseconds_since_epoch: 1797771322591379985
+  message_count: 31322
   relative_file_paths:
-  - fixed_A.mcap
+  - fixed_A_0.mcap
   ros_distro: rosbags
   starting_time:
-    nanoseconds_since_epoch: 1797770428398669002
+    nanoseconds_since_epoch: 1797771322591379985
   storage_identifier: mcap
   topics_with_message_count:
-  - message_count: 152
-    topic_metadata:
-      name: /diagnostics
-      offered_qos_profiles:
-      - avoid_ros_namespace_conventions: false
-        deadline:
-          nsec: 854775807
-          sec: 9223372036
-        depth: 0
-        durability: volatile
-        history: unknown
-        lifespan:
-          nsec: 854775807
-          sec: 9223372036
-        liveliness: automatic
-        liveliness_lease_duration:
-          nsec: 854775807
-          sec: 9223372036
-        reliability: reliable
-      serialization_format: cdr
-      type: diagnostic_msgs/msg/DiagnosticArray
-      type_description_hash: 
-        RIHS01_5a8a36efb05fb25070fa0fb3810290c0e6cd4862b54a8fb975a1ee8dc55a333e
-  - message_count: 54
-    topic_metadata:
-      name: /stroboscope/frequency
-      offered_qos_profiles:
-      - avoid_ros_namespace_conventions: false
-        deadline:
-          nsec: 854775807
-          sec: 9223372036
-        depth: 0
-        durability: volatile
-        history: unknown
-        lifespan:
-          nsec: 854775807
-          sec: 9223372036
-        liveliness: automatic
-        liveliness_lease_duration:
-          nsec: 854775807
-          sec: 9223372036
-        reliability: reliable
-      serialization_format: cdr
-      type: bifr_msgs/msg/StroboscopeFrequency
-      type_description_hash: 
-        RIHS01_93601c563ca739331870fdf945a9e414f8aedee2f3c612c23f081a79adc65202
-  - message_count: 2680
+  - message_count: 2646
     topic_metadata:
       name: /bench/state
       offered_qos_profiles:
@@ -88,7 +42,30 @@ rosbag2_bagfile_information:
       type: bifr_msgs/msg/BenchState
       type_description_hash: 
         RIHS01_0b3ef3ce4af51780bc539c39c1303b1020cb46c0004dba48f53ea63e13ff7a38
-  - message_count: 24
+  - message_count: 146
+    topic_metadata:
+      name: /diagnostics
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 854775807
+          sec: 9223372036
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 854775807
+          sec: 9223372036
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 854775807
+          sec: 9223372036
+        reliability: reliable
+      serialization_format: cdr
+      type: diagnostic_msgs/msg/DiagnosticArray
+      type_description_hash: 
+        RIHS01_5a8a36efb05fb25070fa0fb3810290c0e6cd4862b54a8fb975a1ee8dc55a333e
+  - message_count: 21
     topic_metadata:
       name: /model/prediction
       offered_qos_profiles:
@@ -111,53 +88,7 @@ rosbag2_bagfile_information:
       type: bifr_msgs/msg/CyclePrediction
       type_description_hash: 
         RIHS01_4f9d0532a76512230cd735a14444a10776be7e6f8b22b9a0a88cb8180a6a1a05
-  - message_count: 24530
-    topic_metadata:
-      name: /load_cell/wrench
-      offered_qos_profiles:
-      - avoid_ros_namespace_conventions: false
-        deadline:
-          nsec: 854775807
-          sec: 9223372036
-        depth: 0
-        durability: volatile
-        history: unknown
-        lifespan:
-          nsec: 854775807
-          sec: 9223372036
-        liveliness: automatic
-        liveliness_lease_duration:
-          nsec: 854775807
-          sec: 9223372036
-        reliability: reliable
-      serialization_format: cdr
-      type: geometry_msgs/msg/WrenchStamped
-      type_description_hash: 
-        RIHS01_8dc3deaf06b2ab281f9f9a742a8961c328ca7cec16e3fd6586d3a5c83fa78f77
-  - message_count: 3
-    topic_metadata:
-      name: /load_cell/zero
-      offered_qos_profiles:
-      - avoid_ros_namespace_conventions: false
-        deadline:
-          nsec: 854775807
-          sec: 9223372036
-        depth: 0
-        durability: volatile
-        history: unknown
-        lifespan:
-          nsec: 854775807
-          sec: 9223372036
-        liveliness: automatic
-        liveliness_lease_duration:
-          nsec: 854775807
-          sec: 9223372036
-        reliability: reliable
-      serialization_format: cdr
-      type: bifr_msgs/msg/LoadCellZero
-      type_description_hash: 
-        RIHS01_445a9a86e801b8f1a453bd1333f22ddfe8298f32ad419d76e67e6da30f296cc6
-  - message_count: 4900
+  - message_count: 4754
     topic_metadata:
       name: /mocap/markers
       offered_qos_profiles:
@@ -180,7 +111,30 @@ rosbag2_bagfile_information:
       type: bifr_msgs/msg/MarkerFrame
       type_description_hash: 
         RIHS01_47849004849f7f998feb87c76e8f698ec30886ab2fd6de5e7fc7a3e5088a7a64
-  - message_count: 24
+  - message_count: 47
+    topic_metadata:
+      name: /stroboscope/frequency
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 854775807
+          sec: 9223372036
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 854775807
+          sec: 9223372036
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 854775807
+          sec: 9223372036
+        reliability: reliable
+      serialization_format: cdr
+      type: bifr_msgs/msg/StroboscopeFrequency
+      type_description_hash: 
+        RIHS01_93601c563ca739331870fdf945a9e414f8aedee2f3c612c23f081a79adc65202
+  - message_count: 21
     topic_metadata:
       name: /estimator/cycles
       offered_qos_profiles:
@@ -226,7 +180,7 @@ rosbag2_bagfile_information:
       type: bifr_msgs/msg/VibrationVelocity
       type_description_hash: 
         RIHS01_f09da6ae6e19dbe7ddda42f5b99dd279bdc37805b82cb14a1b31b6dd0292b3ff
-  - message_count: 17
+  - message_count: 14
     topic_metadata:
       name: /estimator/mean_thrust
       offered_qos_profiles:
@@ -249,4 +203,50 @@ rosbag2_bagfile_information:
       type: bifr_msgs/msg/MeanThrust
       type_description_hash: 
         RIHS01_8a96ba856acd729efa82eb5f7c6d95f1de90124a4d5bf702d8d00c9ffe462daa
+  - message_count: 23670
+    topic_metadata:
+      name: /load_cell/wrench
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 854775807
+          sec: 9223372036
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 854775807
+          sec: 9223372036
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 854775807
+          sec: 9223372036
+        reliability: reliable
+      serialization_format: cdr
+      type: geometry_msgs/msg/WrenchStamped
+      type_description_hash: 
+        RIHS01_8dc3deaf06b2ab281f9f9a742a8961c328ca7cec16e3fd6586d3a5c83fa78f77
+  - message_count: 3
+    topic_metadata:
+      name: /load_cell/zero
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 854775807
+          sec: 9223372036
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 854775807
+          sec: 9223372036
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 854775807
+          sec: 9223372036
+        reliability: reliable
+      serialization_format: cdr
+      type: bifr_msgs/msg/LoadCellZero
+      type_description_hash: 
+        RIHS01_445a9a86e801b8f1a453bd1333f22ddfe8298f32ad419d76e67e6da30f296cc6
   version: 9
