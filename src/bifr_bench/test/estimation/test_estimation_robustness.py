@@ -110,7 +110,9 @@ def test_wing_markers_occluded_for_a_cycle(run, clean):
     assert diagnostics.cycles_dropped == {'phase_gap': 2}
     assert {c.index for c in clean.cycles} - {c.index for c in result.cycles} == {29, 30}
     assert_same_cycles_after(result, clean, after=5.3)
-    assert diagnostics.mean_resets == 0
+    # The mean never joins the cycles on the two sides of the lost ones: it restarts.
+    assert diagnostics.mean_resets == diagnostics.gap_restarts == 1
+    assert result.means[-1].first_cycle_index > 30
     assert_final_mean_correct(result)
 
 
