@@ -57,7 +57,9 @@ def test_existing_bags_are_skipped_unless_forced(tmp_path: Path) -> None:
     assert outcomes[0].result == read_result(runs[0].plan.bag, 12)
     assert 'skipped, ' in lines[0] and '[2/2]' in lines[1]
     table = summary_table(outcomes)
-    assert '| A | fixed | 6.00 | 6.000 | 0.02943 ± 0.00101 | 19.8' in table
+    r = outcomes[0].result
+    assert (f'| A | fixed | 6.00 | {r.flapping_frequency:.3f} | {r.thrust_coefficient:.5f} ± '
+            f'{r.thrust_coefficient_uncertainty:.5f} | {1e3 * r.thrust:.3f} ± ') in table
     assert 'failed: the launch ended early' in table
     ran.clear()
     outcomes = run_sweep(runs[:1], runner, force=True, progress=lines.append)
