@@ -51,3 +51,21 @@ def test_sample_bag_replayed_offline_equals_live(setup: str, model: str) -> None
         assert a.mean_thrust_coefficient_no_vibration == pytest.approx(
             b.mean_thrust_coefficient_no_vibration, rel=1e-9)
         assert a.relative_change == pytest.approx(b.relative_change, rel=1e-6, abs=1e-12)
+
+
+@pytest.mark.parametrize('setup, model', [('fixed', 'A'), ('fixed', 'B'),
+                                          ('oscillatory', 'A'), ('oscillatory', 'B')])
+def test_the_final_mean_and_its_budget_replay_identically(setup: str, model: str) -> None:
+    # The tare protocol's zeros are in the bag (/load_cell/zero): the drift-corrected mean,
+    # its budget and its zeros come out of the offline path as they were published live.
+    bag = BAGS / f'{setup}_{model}'
+    offline = replay_bag(bag, load_model_config(default_config_path(model)), setup)
+    live, replayed = recorded_outputs(bag).mean_thrust[-1], offline.mean_thrust[-1]
+    assert live.drift_corrected == replayed.drift_corrected == (setup == 'fixed')
+    for field in ('thrust', 'thrust_uncertainty', 'thrust_statistical_uncertainty',
+                  'thrust_coefficient_uncertainty', 'drift_rate', 'drift_correction',
+                  'zero_before', 'zero_after', 'cycle_count'):
+        assert getattr(live, field) == pytest.approx(getattr(replayed, field), rel=1e-9,
+                                                     nan_ok=True), field
+    assert list(live.budget_terms) == list(replayed.budget_terms)
+    np.testing.assert_allclose(live.budget_values, replayed.budget_values, rtol=1e-9)
