@@ -97,7 +97,9 @@ def _diagnostic(messages: list[DiagnosticArray], node: str, key: str) -> str:
 def _last_mean_and_truth(run: dict[str, list], truth: str) -> tuple[MeanThrust, list, float]:
     """The last running mean, its steady cycles, and the true mean thrust over them."""
     mean = run['means'][-1]
-    steady = [c for c in run['cycles'] if c.steady and c.cycle_index <= mean.last_cycle_index]
+    # The mean holds the consecutive steady cycles since its start (a gap restarts it).
+    steady = [c for c in run['cycles'] if c.steady
+              and mean.first_cycle_index <= c.cycle_index <= mean.last_cycle_index]
     start = to_seconds(steady[0].header.stamp)
     end = to_seconds(steady[-1].header.stamp) + steady[-1].period
     times, values = _truth(run['state'], truth)
