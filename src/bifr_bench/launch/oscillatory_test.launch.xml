@@ -14,6 +14,7 @@
        description="per-robot configuration"/>
   <arg name="mount" default="rigid" description="rigid: the rigid pendulum; spring or rod: compliant; empty: the config's (a compliant preset). Rigid by default until the estimator measures the vibration at the robot on a compliant mount (docs/bench.md)"/>
   <arg name="seed" default="0" description="seed of the virtual bench and the sensor noise"/>
+  <arg name="tare_window" default="1.0" description="window of each load-cell zero, s (no effect on the oscillatory test; accepted so that one argument list serves both tests)"/>
   <arg name="duration" default="0.0" description="bench time after which bench_sim stops, s (0: until stopped)"/>
   <arg name="autostart" default="true" description="start the motor after the rest (false: call /bench_sim/start_motor)"/>
   <arg name="record" default="false" description="record every topic to a bag"/>
@@ -28,6 +29,7 @@
     <arg name="source" value="$(var source)"/>
     <arg name="config_file" value="$(var config_file)"/>
     <arg name="seed" value="$(var seed)"/>
+    <arg name="tare_window" value="$(var tare_window)"/>
     <arg name="duration" value="$(var duration)"/>
     <arg name="autostart" value="$(var autostart)"/>
     <arg name="load_cell" value="false"/>

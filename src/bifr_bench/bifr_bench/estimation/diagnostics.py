@@ -117,6 +117,8 @@ class DiagnosticsSnapshot:
         cycles_dropped: reason → cycles not reported.
         mean_resets: times the running mean restarted (the operating point changed, or
             a stream did not cover a cycle: the mean never joins cycles across a hole).
+        gap_restarts: of those, the restarts at a hole in the steady cycles (a sensor gap,
+            an incomplete or dropped cycle): a mean never spans a gap.
         buffered_samples: samples held in memory (bounded: a few seconds of data).
         warnings: human-readable problems, empty when all is well.
     """
@@ -138,6 +140,7 @@ class DiagnosticsSnapshot:
     mean_resets: int
     buffered_samples: int
     warnings: tuple[str, ...]
+    gap_restarts: int = 0
 
     @property
     def ok(self) -> bool:
@@ -174,5 +177,6 @@ class DiagnosticsSnapshot:
         for reason, count in sorted(self.cycles_dropped.items()):
             values[f'cycles.dropped.{reason}'] = str(count)
         values['mean_resets'] = str(self.mean_resets)
+        values['gap_restarts'] = str(self.gap_restarts)
         values['buffered_samples'] = str(self.buffered_samples)
         return values
