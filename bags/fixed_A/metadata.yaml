@@ -3,23 +3,23 @@ rosbag2_bagfile_information:
   compression_mode: ''
   custom_data: null
   duration:
-    nanoseconds: 26476589605
+    nanoseconds: 24230612172
   files:
   - duration:
-      nanoseconds: 26476589605
-    message_count: 31322
+      nanoseconds: 24230612172
+    message_count: 29343
     path: fixed_A_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797771322591379985
-  message_count: 31322
+      nanoseconds_since_epoch: 1797772051980356822
+  message_count: 29343
   relative_file_paths:
   - fixed_A_0.mcap
   ros_distro: rosbags
   starting_time:
-    nanoseconds_since_epoch: 1797771322591379985
+    nanoseconds_since_epoch: 1797772051980356822
   storage_identifier: mcap
   topics_with_message_count:
-  - message_count: 2646
+  - message_count: 2425
     topic_metadata:
       name: /bench/state
       offered_qos_profiles:
@@ -42,10 +42,70 @@ rosbag2_bagfile_information:
       type: bifr_msgs/msg/BenchState
       type_description_hash: 
         RIHS01_0b3ef3ce4af51780bc539c39c1303b1020cb46c0004dba48f53ea63e13ff7a38
-  - message_count: 146
+  - message_count: 144
     topic_metadata:
       name: /diagnostics
       offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 854775807
+          sec: 9223372036
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 854775807
+          sec: 9223372036
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 854775807
+          sec: 9223372036
+        reliability: reliable
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 854775807
+          sec: 9223372036
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 854775807
+          sec: 9223372036
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 854775807
+          sec: 9223372036
+        reliability: reliable
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 854775807
+          sec: 9223372036
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 854775807
+          sec: 9223372036
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 854775807
+          sec: 9223372036
+        reliability: reliable
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 854775807
+          sec: 9223372036
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 854775807
+          sec: 9223372036
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 854775807
+          sec: 9223372036
+        reliability: reliable
       - avoid_ros_namespace_conventions: false
         deadline:
           nsec: 854775807
@@ -65,75 +125,6 @@ rosbag2_bagfile_information:
       type: diagnostic_msgs/msg/DiagnosticArray
       type_description_hash: 
         RIHS01_5a8a36efb05fb25070fa0fb3810290c0e6cd4862b54a8fb975a1ee8dc55a333e
-  - message_count: 21
-    topic_metadata:
-      name: /model/prediction
-      offered_qos_profiles:
-      - avoid_ros_namespace_conventions: false
-        deadline:
-          nsec: 854775807
-          sec: 9223372036
-        depth: 0
-        durability: volatile
-        history: unknown
-        lifespan:
-          nsec: 854775807
-          sec: 9223372036
-        liveliness: automatic
-        liveliness_lease_duration:
-          nsec: 854775807
-          sec: 9223372036
-        reliability: reliable
-      serialization_format: cdr
-      type: bifr_msgs/msg/CyclePrediction
-      type_description_hash: 
-        RIHS01_4f9d0532a76512230cd735a14444a10776be7e6f8b22b9a0a88cb8180a6a1a05
-  - message_count: 4754
-    topic_metadata:
-      name: /mocap/markers
-      offered_qos_profiles:
-      - avoid_ros_namespace_conventions: false
-        deadline:
-          nsec: 854775807
-          sec: 9223372036
-        depth: 0
-        durability: volatile
-        history: unknown
-        lifespan:
-          nsec: 854775807
-          sec: 9223372036
-        liveliness: automatic
-        liveliness_lease_duration:
-          nsec: 854775807
-          sec: 9223372036
-        reliability: reliable
-      serialization_format: cdr
-      type: bifr_msgs/msg/MarkerFrame
-      type_description_hash: 
-        RIHS01_47849004849f7f998feb87c76e8f698ec30886ab2fd6de5e7fc7a3e5088a7a64
-  - message_count: 47
-    topic_metadata:
-      name: /stroboscope/frequency
-      offered_qos_profiles:
-      - avoid_ros_namespace_conventions: false
-        deadline:
-          nsec: 854775807
-          sec: 9223372036
-        depth: 0
-        durability: volatile
-        history: unknown
-        lifespan:
-          nsec: 854775807
-          sec: 9223372036
-        liveliness: automatic
-        liveliness_lease_duration:
-          nsec: 854775807
-          sec: 9223372036
-        reliability: reliable
-      serialization_format: cdr
-      type: bifr_msgs/msg/StroboscopeFrequency
-      type_description_hash: 
-        RIHS01_93601c563ca739331870fdf945a9e414f8aedee2f3c612c23f081a79adc65202
   - message_count: 21
     topic_metadata:
       name: /estimator/cycles
@@ -157,6 +148,52 @@ rosbag2_bagfile_information:
       type: bifr_msgs/msg/CycleKinematics
       type_description_hash: 
         RIHS01_b8ae0661d9a5aacf8b06e9838846ed2328b54962c2ed72dac29b997a97639f6a
+  - message_count: 21
+    topic_metadata:
+      name: /model/prediction
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 854775807
+          sec: 9223372036
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 854775807
+          sec: 9223372036
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 854775807
+          sec: 9223372036
+        reliability: reliable
+      serialization_format: cdr
+      type: bifr_msgs/msg/CyclePrediction
+      type_description_hash: 
+        RIHS01_4f9d0532a76512230cd735a14444a10776be7e6f8b22b9a0a88cb8180a6a1a05
+  - message_count: 49
+    topic_metadata:
+      name: /stroboscope/frequency
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 854775807
+          sec: 9223372036
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 854775807
+          sec: 9223372036
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 854775807
+          sec: 9223372036
+        reliability: reliable
+      serialization_format: cdr
+      type: bifr_msgs/msg/StroboscopeFrequency
+      type_description_hash: 
+        RIHS01_93601c563ca739331870fdf945a9e414f8aedee2f3c612c23f081a79adc65202
   - message_count: 0
     topic_metadata:
       name: /estimator/delta_v
@@ -203,7 +240,30 @@ rosbag2_bagfile_information:
       type: bifr_msgs/msg/MeanThrust
       type_description_hash: 
         RIHS01_8a96ba856acd729efa82eb5f7c6d95f1de90124a4d5bf702d8d00c9ffe462daa
-  - message_count: 23670
+  - message_count: 4836
+    topic_metadata:
+      name: /mocap/markers
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 854775807
+          sec: 9223372036
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 854775807
+          sec: 9223372036
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 854775807
+          sec: 9223372036
+        reliability: reliable
+      serialization_format: cdr
+      type: bifr_msgs/msg/MarkerFrame
+      type_description_hash: 
+        RIHS01_47849004849f7f998feb87c76e8f698ec30886ab2fd6de5e7fc7a3e5088a7a64
+  - message_count: 21830
     topic_metadata:
       name: /load_cell/wrench
       offered_qos_profiles:

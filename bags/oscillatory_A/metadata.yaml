@@ -3,23 +3,23 @@ rosbag2_bagfile_information:
   compression_mode: ''
   custom_data: null
   duration:
-    nanoseconds: 8815426862
+    nanoseconds: 9396510872
   files:
   - duration:
-      nanoseconds: 8815426862
-    message_count: 11142
+      nanoseconds: 9396510872
+    message_count: 12716
     path: oscillatory_A_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797771357635412466
-  message_count: 11142
+      nanoseconds_since_epoch: 1797772083936462523
+  message_count: 12716
   relative_file_paths:
   - oscillatory_A_0.mcap
   ros_distro: rosbags
   starting_time:
-    nanoseconds_since_epoch: 1797771357635412466
+    nanoseconds_since_epoch: 1797772083936462523
   storage_identifier: mcap
   topics_with_message_count:
-  - message_count: 45
+  - message_count: 55
     topic_metadata:
       name: /diagnostics
       offered_qos_profiles:
@@ -95,7 +95,7 @@ rosbag2_bagfile_information:
       type: bifr_msgs/msg/CycleKinematics
       type_description_hash: 
         RIHS01_b8ae0661d9a5aacf8b06e9838846ed2328b54962c2ed72dac29b997a97639f6a
-  - message_count: 436
+  - message_count: 468
     topic_metadata:
       name: /estimator/delta_v
       offered_qos_profiles:
@@ -141,53 +141,7 @@ rosbag2_bagfile_information:
       type: bifr_msgs/msg/MeanThrust
       type_description_hash: 
         RIHS01_8a96ba856acd729efa82eb5f7c6d95f1de90124a4d5bf702d8d00c9ffe462daa
-  - message_count: 8731
-    topic_metadata:
-      name: /pendulum/joint_states
-      offered_qos_profiles:
-      - avoid_ros_namespace_conventions: false
-        deadline:
-          nsec: 854775807
-          sec: 9223372036
-        depth: 0
-        durability: volatile
-        history: unknown
-        lifespan:
-          nsec: 854775807
-          sec: 9223372036
-        liveliness: automatic
-        liveliness_lease_duration:
-          nsec: 854775807
-          sec: 9223372036
-        reliability: reliable
-      serialization_format: cdr
-      type: sensor_msgs/msg/JointState
-      type_description_hash: 
-        RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
-  - message_count: 17
-    topic_metadata:
-      name: /stroboscope/frequency
-      offered_qos_profiles:
-      - avoid_ros_namespace_conventions: false
-        deadline:
-          nsec: 854775807
-          sec: 9223372036
-        depth: 0
-        durability: volatile
-        history: unknown
-        lifespan:
-          nsec: 854775807
-          sec: 9223372036
-        liveliness: automatic
-        liveliness_lease_duration:
-          nsec: 854775807
-          sec: 9223372036
-        reliability: reliable
-      serialization_format: cdr
-      type: bifr_msgs/msg/StroboscopeFrequency
-      type_description_hash: 
-        RIHS01_93601c563ca739331870fdf945a9e414f8aedee2f3c612c23f081a79adc65202
-  - message_count: 1218
+  - message_count: 1868
     topic_metadata:
       name: /mocap/markers
       offered_qos_profiles:
@@ -210,30 +164,7 @@ rosbag2_bagfile_information:
       type: bifr_msgs/msg/MarkerFrame
       type_description_hash: 
         RIHS01_47849004849f7f998feb87c76e8f698ec30886ab2fd6de5e7fc7a3e5088a7a64
-  - message_count: 603
-    topic_metadata:
-      name: /bench/state
-      offered_qos_profiles:
-      - avoid_ros_namespace_conventions: false
-        deadline:
-          nsec: 854775807
-          sec: 9223372036
-        depth: 0
-        durability: volatile
-        history: unknown
-        lifespan:
-          nsec: 854775807
-          sec: 9223372036
-        liveliness: automatic
-        liveliness_lease_duration:
-          nsec: 854775807
-          sec: 9223372036
-        reliability: reliable
-      serialization_format: cdr
-      type: bifr_msgs/msg/BenchState
-      type_description_hash: 
-        RIHS01_0b3ef3ce4af51780bc539c39c1303b1020cb46c0004dba48f53ea63e13ff7a38
-  - message_count: 36
+  - message_count: 43
     topic_metadata:
       name: /model/prediction
       offered_qos_profiles:
@@ -256,4 +187,73 @@ rosbag2_bagfile_information:
       type: bifr_msgs/msg/CyclePrediction
       type_description_hash: 
         RIHS01_4f9d0532a76512230cd735a14444a10776be7e6f8b22b9a0a88cb8180a6a1a05
+  - message_count: 9290
+    topic_metadata:
+      name: /pendulum/joint_states
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 854775807
+          sec: 9223372036
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 854775807
+          sec: 9223372036
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 854775807
+          sec: 9223372036
+        reliability: reliable
+      serialization_format: cdr
+      type: sensor_msgs/msg/JointState
+      type_description_hash: 
+        RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
+  - message_count: 19
+    topic_metadata:
+      name: /stroboscope/frequency
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 854775807
+          sec: 9223372036
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 854775807
+          sec: 9223372036
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 854775807
+          sec: 9223372036
+        reliability: reliable
+      serialization_format: cdr
+      type: bifr_msgs/msg/StroboscopeFrequency
+      type_description_hash: 
+        RIHS01_93601c563ca739331870fdf945a9e414f8aedee2f3c612c23f081a79adc65202
+  - message_count: 917
+    topic_metadata:
+      name: /bench/state
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 854775807
+          sec: 9223372036
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 854775807
+          sec: 9223372036
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 854775807
+          sec: 9223372036
+        reliability: reliable
+      serialization_format: cdr
+      type: bifr_msgs/msg/BenchState
+      type_description_hash: 
+        RIHS01_0b3ef3ce4af51780bc539c39c1303b1020cb46c0004dba48f53ea63e13ff7a38
   version: 9

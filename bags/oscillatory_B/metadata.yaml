@@ -3,23 +3,23 @@ rosbag2_bagfile_information:
   compression_mode: ''
   custom_data: null
   duration:
-    nanoseconds: 10517681770
+    nanoseconds: 10967082856
   files:
   - duration:
-      nanoseconds: 10517681770
-    message_count: 10982
+      nanoseconds: 10967082856
+    message_count: 11969
     path: oscillatory_B_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797771420098573705
-  message_count: 10982
+      nanoseconds_since_epoch: 1797772135614416511
+  message_count: 11969
   relative_file_paths:
   - oscillatory_B_0.mcap
   ros_distro: rosbags
   starting_time:
-    nanoseconds_since_epoch: 1797771420098573705
+    nanoseconds_since_epoch: 1797772135614416511
   storage_identifier: mcap
   topics_with_message_count:
-  - message_count: 1048
+  - message_count: 1095
     topic_metadata:
       name: /bench/state
       offered_qos_profiles:
@@ -42,25 +42,10 @@ rosbag2_bagfile_information:
       type: bifr_msgs/msg/BenchState
       type_description_hash: 
         RIHS01_0b3ef3ce4af51780bc539c39c1303b1020cb46c0004dba48f53ea63e13ff7a38
-  - message_count: 55
+  - message_count: 53
     topic_metadata:
       name: /diagnostics
       offered_qos_profiles:
-      - avoid_ros_namespace_conventions: false
-        deadline:
-          nsec: 854775807
-          sec: 9223372036
-        depth: 0
-        durability: volatile
-        history: unknown
-        lifespan:
-          nsec: 854775807
-          sec: 9223372036
-        liveliness: automatic
-        liveliness_lease_duration:
-          nsec: 854775807
-          sec: 9223372036
-        reliability: reliable
       - avoid_ros_namespace_conventions: false
         deadline:
           nsec: 854775807
@@ -80,7 +65,7 @@ rosbag2_bagfile_information:
       type: diagnostic_msgs/msg/DiagnosticArray
       type_description_hash: 
         RIHS01_5a8a36efb05fb25070fa0fb3810290c0e6cd4862b54a8fb975a1ee8dc55a333e
-  - message_count: 41
+  - message_count: 44
     topic_metadata:
       name: /estimator/cycles
       offered_qos_profiles:
@@ -103,7 +88,7 @@ rosbag2_bagfile_information:
       type: bifr_msgs/msg/CycleKinematics
       type_description_hash: 
         RIHS01_b8ae0661d9a5aacf8b06e9838846ed2328b54962c2ed72dac29b997a97639f6a
-  - message_count: 322
+  - message_count: 432
     topic_metadata:
       name: /estimator/delta_v
       offered_qos_profiles:
@@ -126,7 +111,7 @@ rosbag2_bagfile_information:
       type: bifr_msgs/msg/VibrationVelocity
       type_description_hash: 
         RIHS01_f09da6ae6e19dbe7ddda42f5b99dd279bdc37805b82cb14a1b31b6dd0292b3ff
-  - message_count: 13
+  - message_count: 14
     topic_metadata:
       name: /estimator/mean_thrust
       offered_qos_profiles:
@@ -149,7 +134,7 @@ rosbag2_bagfile_information:
       type: bifr_msgs/msg/MeanThrust
       type_description_hash: 
         RIHS01_8a96ba856acd729efa82eb5f7c6d95f1de90124a4d5bf702d8d00c9ffe462daa
-  - message_count: 1586
+  - message_count: 1730
     topic_metadata:
       name: /mocap/markers
       offered_qos_profiles:
@@ -172,30 +157,7 @@ rosbag2_bagfile_information:
       type: bifr_msgs/msg/MarkerFrame
       type_description_hash: 
         RIHS01_47849004849f7f998feb87c76e8f698ec30886ab2fd6de5e7fc7a3e5088a7a64
-  - message_count: 41
-    topic_metadata:
-      name: /model/prediction
-      offered_qos_profiles:
-      - avoid_ros_namespace_conventions: false
-        deadline:
-          nsec: 854775807
-          sec: 9223372036
-        depth: 0
-        durability: volatile
-        history: unknown
-        lifespan:
-          nsec: 854775807
-          sec: 9223372036
-        liveliness: automatic
-        liveliness_lease_duration:
-          nsec: 854775807
-          sec: 9223372036
-        reliability: reliable
-      serialization_format: cdr
-      type: bifr_msgs/msg/CyclePrediction
-      type_description_hash: 
-        RIHS01_4f9d0532a76512230cd735a14444a10776be7e6f8b22b9a0a88cb8180a6a1a05
-  - message_count: 7860
+  - message_count: 8540
     topic_metadata:
       name: /pendulum/joint_states
       offered_qos_profiles:
@@ -218,7 +180,7 @@ rosbag2_bagfile_information:
       type: sensor_msgs/msg/JointState
       type_description_hash: 
         RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
-  - message_count: 16
+  - message_count: 17
     topic_metadata:
       name: /stroboscope/frequency
       offered_qos_profiles:
@@ -241,4 +203,27 @@ rosbag2_bagfile_information:
       type: bifr_msgs/msg/StroboscopeFrequency
       type_description_hash: 
         RIHS01_93601c563ca739331870fdf945a9e414f8aedee2f3c612c23f081a79adc65202
+  - message_count: 44
+    topic_metadata:
+      name: /model/prediction
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 854775807
+          sec: 9223372036
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 854775807
+          sec: 9223372036
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 854775807
+          sec: 9223372036
+        reliability: reliable
+      serialization_format: cdr
+      type: bifr_msgs/msg/CyclePrediction
+      type_description_hash: 
+        RIHS01_4f9d0532a76512230cd735a14444a10776be7e6f8b22b9a0a88cb8180a6a1a05
   version: 9
