@@ -9,8 +9,11 @@ clean cycles after the faults are correct.
 
 from __future__ import annotations
 
+import contextlib
 import time
+from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -24,7 +27,7 @@ from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.ros.time import to_seconds, to_stamp
 from bifr_bench.sensors.encoder import quantize_angle
 from bifr_bench.sensors.mocap import MARKER_IDS, MocapModel, MocapSettings
-from bifr_bench.testing import GraphProbe, ManagedProcess, node_command
+from bifr_bench.testing import Collector, GraphProbe, ManagedProcess, node_command
 from bifr_msgs.msg import Marker, MarkerFrame, MeanThrust, CycleKinematics
 
 pytestmark = pytest.mark.slow
@@ -81,19 +84,14 @@ def _last_values(messages: list[DiagnosticArray]) -> dict[str, str]:
     return {v.key: v.value for v in status.values}
 
 
-def test_faults_are_counted_and_the_estimates_recover(log_dir: Path) -> None:
-    model = 'A'
-    data = _recording(model)
-    frame_visible = data['visible'].copy()
-    occluded = (data['frame_time'] >= OCCLUDED[0]) & (data['frame_time'] < OCCLUDED[1])
-    frame_visible[np.ix_(occluded, [2, 3])] = False
-    stopped = lambda t: STOPPED[0] <= t < STOPPED[1]  # noqa: E731
-
+@contextlib.contextmanager
+def _estimator_fed_by_probe(log_dir: Path, model: str, **parameters: object) -> Iterator[
+        tuple[GraphProbe, ManagedProcess, Any, Any, Collector, Collector, Collector]]:
+    """An oscillatory estimator node, the probe's encoder and mocap publishers matched to
+    it, and the probe's collectors of its means, cycles and diagnostics."""
     with GraphProbe() as probe, ManagedProcess(
-            # Stale after 0.5 s, well inside the 2 s stop (the node's default, 2 s, is
-            # sized for streams lagging on a loaded machine).
             node_command('estimator', {'setup': 'oscillatory', 'robot_model': model,
-                                       'staleness_timeout': 0.5}),
+                                       **parameters}),
             log_dir / 'estimator.log') as estimator:
         encoder = probe.node.create_publisher(JointState, '/pendulum/joint_states', SENSOR_QOS)
         mocap = probe.node.create_publisher(MarkerFrame, '/mocap/markers', SENSOR_QOS)
@@ -103,6 +101,21 @@ def test_faults_are_counted_and_the_estimates_recover(log_dir: Path) -> None:
         probe.spin_until(lambda: encoder.get_subscription_count() > 0
                          and mocap.get_subscription_count() > 0 and means.matched > 0
                          and cycles.matched > 0, 30, 'the estimator')
+        yield probe, estimator, encoder, mocap, means, cycles, diagnostics
+
+
+def test_faults_are_counted_and_the_estimates_recover(log_dir: Path) -> None:
+    model = 'A'
+    data = _recording(model)
+    frame_visible = data['visible'].copy()
+    occluded = (data['frame_time'] >= OCCLUDED[0]) & (data['frame_time'] < OCCLUDED[1])
+    frame_visible[np.ix_(occluded, [2, 3])] = False
+    stopped = lambda t: STOPPED[0] <= t < STOPPED[1]  # noqa: E731
+
+    # Stale after 0.5 s, well inside the 2 s stop (the node's default, 2 s, is sized for
+    # streams lagging on a loaded machine).
+    with _estimator_fed_by_probe(log_dir, model, staleness_timeout=0.5) as (
+            probe, estimator, encoder, mocap, means, cycles, diagnostics):
         origin_ns = time.time_ns()
         k = j = 0
         nan_left = 5
@@ -179,17 +192,8 @@ def test_a_clock_that_goes_back_restarts_the_estimator(log_dir: Path) -> None:
     steady cycles and means stamped on it."""
     data = _recording('A')
     jump_at, jump = 8.0, 60.0   # s of data; s back
-    with GraphProbe() as probe, ManagedProcess(
-            node_command('estimator', {'setup': 'oscillatory', 'robot_model': 'A'}),
-            log_dir / 'estimator.log') as estimator:
-        encoder = probe.node.create_publisher(JointState, '/pendulum/joint_states', SENSOR_QOS)
-        mocap = probe.node.create_publisher(MarkerFrame, '/mocap/markers', SENSOR_QOS)
-        means = probe.subscribe('/estimator/mean_thrust', MeanThrust)
-        cycles = probe.subscribe('/estimator/cycles', CycleKinematics)
-        diagnostics = probe.subscribe('/diagnostics', DiagnosticArray)
-        probe.spin_until(lambda: encoder.get_subscription_count() > 0
-                         and mocap.get_subscription_count() > 0 and means.matched > 0
-                         and cycles.matched > 0, 30, 'the estimator')
+    with _estimator_fed_by_probe(log_dir, 'A') as (
+            probe, estimator, encoder, mocap, means, cycles, diagnostics):
         origin_ns = time.time_ns()
         back = lambda t: t - jump if t >= jump_at else t  # noqa: E731
         k = j = 0
