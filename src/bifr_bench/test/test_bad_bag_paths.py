@@ -87,11 +87,34 @@ def _verbs(bag: Path, tmp: Path) -> dict[str, list[str]]:
 VERBS = ('play', 'report', 'fit')
 
 
+@pytest.fixture(scope='module')
+def intact_fit(tmp_path_factory: pytest.TempPathFactory) -> tuple[str, str]:
+    """What ``bifr fit`` writes from the intact bag: (parameters YAML, fit CSV)."""
+    tmp = tmp_path_factory.mktemp('intact')
+    status, err = bifr(*_verbs(SOURCE, tmp)['fit'])
+    assert status == 0, err
+    return _fitted(tmp / 'fit')
+
+
+def _fitted(output: Path) -> tuple[str, str]:
+    """The numbers ``bifr fit`` wrote (its YAML without the comments naming paths)."""
+    parameters = (output / 'model_parameters.yaml').read_text().splitlines()
+    return ('\n'.join(line for line in parameters if not line.startswith('#')),
+            (output / 'fit.csv').read_text())
+
+
 @pytest.mark.parametrize('verb', VERBS)
 @pytest.mark.parametrize('why', DAMAGED + NOT_BAGS)
-def test_reading_a_bad_bag_fails_in_one_line(why: str, verb: str, tmp_path: Path) -> None:
+def test_reading_a_bad_bag_fails_in_one_line(why: str, verb: str, tmp_path: Path,
+                                             intact_fit: tuple[str, str]) -> None:
     bag = tmp_path / why if why == 'missing' else broken_bag(tmp_path, why)
     status, err = bifr(*_verbs(bag, tmp_path)[verb])
+    if status == 0 and verb == 'fit' and why.startswith('rot-'):
+        # The rot missed every chunk fit reads (it reads the estimator's cycles, not the
+        # sensors' streams, which fill the long tare windows): then its result is the
+        # intact bag's, to the byte — damage is never read silently.
+        assert _fitted(tmp_path / 'fit') == intact_fit
+        return
     assert status == 1, err
     assert_one_line(err, str(bag))
     if why in ('not-a-bag', 'empty-directory'):
