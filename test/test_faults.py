@@ -29,7 +29,9 @@ def _estimator_reports(messages: list[DiagnosticArray]) -> list[dict[str, str]]:
 
 @contextlib.contextmanager
 def _oscillatory_graph(log_dir: Path) -> Iterator[dict[str, ManagedProcess]]:
-    params = {'bench_sim': {'setup': 'oscillatory', 'start_delay': 0.0},
+    # The rigid pendulum, as the experiments run by default (docs/bench.md: on the compliant
+    # mount the estimator does not yet measure the robot's vibration).
+    params = {'bench_sim': {'setup': 'oscillatory', 'start_delay': 0.0, 'mount': 'rigid'},
               'estimator': {'setup': 'oscillatory'}}
     with contextlib.ExitStack() as stack:
         yield {name: stack.enter_context(ManagedProcess(
@@ -99,6 +101,10 @@ def test_a_sensor_killed_and_restarted_is_a_reported_gap(log_dir: Path) -> None:
                              'a steady cycle after the restart')
             before = len(means.messages)
             probe.spin_until(lambda: len(means.messages) > before + 2, 30, 'means after it')
+            # A status published after those (its diagnostics come once a second).
+            seen = len(_estimator_reports(diagnostics.messages))
+            probe.spin_until(lambda: len(_estimator_reports(diagnostics.messages)) > seen + 1,
+                             20, "the estimator's diagnostics after them")
             assert nodes['estimator'].poll() is None, nodes['estimator'].output()[-3000:]
     report = _estimator_reports(diagnostics.messages)[-1]
     assert int(report['encoder.gaps']) >= 1, report
