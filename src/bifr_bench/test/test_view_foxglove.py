@@ -13,9 +13,11 @@ schemaEncoding}]}`, client `subscribe {subscriptions: [{id, channelId}]}`, binar
 from __future__ import annotations
 
 import json
+import math
 import re
 import struct
 import subprocess
+import time
 from pathlib import Path
 
 from rosbags.typesys import Stores, get_typestore, get_types_from_msg
@@ -56,10 +58,22 @@ def test_a_websocket_client_gets_the_topic_as_echo_shows_it(log_dir: Path) -> No
             channel = channels[TOPIC]
             assert (channel['encoding'], channel['schemaName'], channel['schemaEncoding']) == \
                 ('cdr', TYPE, 'ros2msg')
-            client.send(json.dumps({'op': 'subscribe',
-                                    'subscriptions': [{'id': 3, 'channelId': channel['id']}]}))
-            while not isinstance(frame := client.recv(timeout=60), bytes):
-                pass
+            # A subscription sent right after the advertisement can reach the SDK's server
+            # before it knows the channel ("attempted to subscribe to unknown channel", seen
+            # once in a loaded run): subscribe again, as a client would, until data comes.
+            deadline, subscribed = time.monotonic() + 60, -math.inf
+            while True:
+                assert time.monotonic() < deadline, 'no message on the subscribed channel'
+                if time.monotonic() - subscribed > 5:
+                    client.send(json.dumps({'op': 'subscribe', 'subscriptions': [
+                        {'id': 3, 'channelId': channel['id']}]}))
+                    subscribed = time.monotonic()
+                try:
+                    frame = client.recv(timeout=1)
+                except TimeoutError:
+                    continue
+                if isinstance(frame, bytes):
+                    break
         opcode, subscription, log_time = struct.unpack_from('<BIQ', frame)
         assert (opcode, subscription) == (0x01, 3) and log_time > 0
         # decode with the schema the server advertised, in a store that starts without it
