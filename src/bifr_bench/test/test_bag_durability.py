@@ -79,6 +79,49 @@ def test_sigterm_ends_the_recording_with_a_complete_bag(tmp_path: Path, log_dir:
         assert _by_topic(tmp_path / storage) == sent
 
 
+def test_sigterm_ends_the_recording_at_the_signal_while_publishers_go_on(
+        tmp_path: Path, log_dir: Path) -> None:
+    """The bag ends at the signal, not when the publishers fall quiet, and loses nothing.
+
+    A publisher goes on at about 500 Hz through the signal; every message carries its index
+    and the wall time it was published. The recording must hold the run from its first
+    message without a hole, end by the signal (give or take a loaded machine's scheduling)
+    and the recorder exit cleanly — it used to go on taking data until its 5 s drain limit.
+    """
+    with GraphProbe() as probe, _recorders(tmp_path, log_dir) as recorders:
+        wrench = probe.node.create_publisher(WrenchStamped, TOPICS[0], reliable_qos())
+        probe.spin_until(lambda: wrench.get_subscription_count() >= len(recorders),
+                         timeout=20, what='the recorders subscribing')
+        published = 0
+
+        def publish() -> None:
+            nonlocal published
+            message = WrenchStamped()
+            now = time.time_ns()
+            message.header.stamp.sec, message.header.stamp.nanosec = divmod(now, 10**9)
+            message.wrench.force.z = float(published)
+            wrench.publish(message)
+            published += 1
+
+        timer = probe.node.create_timer(0.002, publish)
+        probe.spin_until(lambda: published >= 1000, timeout=60, what='1000 messages')
+        signalled = time.time_ns()
+        for recorder in recorders:
+            recorder.signal(signal.SIGTERM)
+        probe.spin_until(lambda: all(r.poll() is not None for r in recorders), timeout=30,
+                         what='the recorders ending')
+        timer.cancel()
+        for recorder in recorders:
+            assert recorder.wait(timeout=5) == 0, recorder.output()
+    for storage in STORAGES:
+        messages = _by_topic(tmp_path / storage)[TOPICS[0]]
+        indices = [int(m.wrench.force.z) for m in messages]  # type: ignore[attr-defined]
+        assert indices == list(range(len(indices))), storage
+        last = messages[-1].header.stamp  # type: ignore[attr-defined]
+        last_ns = last.sec * 10**9 + last.nanosec
+        assert -3.0 < (last_ns - signalled) / 1e9 < 2.0, (storage, last_ns - signalled)
+
+
 def test_sigkill_leaves_every_flushed_message_recoverable(tmp_path: Path,
                                                           log_dir: Path) -> None:
     with GraphProbe() as probe, _recorders(tmp_path, log_dir, '--flush-interval',

@@ -12,6 +12,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any, Protocol
 
+from rclpy.executors import Executor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
 from rclpy.subscription import Subscription
@@ -82,6 +83,11 @@ class Recorder:
         self.error: BagError | None = None
         self._subscriptions: dict[str, Subscription] = {}
         self._skipped: set[str] = set()
+        # After stop(): the moment (receive clock, ns) and the topics that have delivered a
+        # message received later, i.e. whose queue holds nothing from before the stop.
+        self._stopped_at: int | None = None
+        self._caught_up: set[str] = set()
+        self._taken = 0
         self._logger = node.get_logger()
         self.discover()
         self._discovery_timer = node.create_timer(discovery_period, self.discover)
@@ -126,21 +132,30 @@ class Recorder:
         write = self.writer.write
         taken: list[Subscription] = []
 
+        def keep(data: bytes, info: dict[str, Any]) -> bool:
+            """Write one message unless it arrived after stop(); whether to take more."""
+            received = info.get('received_timestamp') or time.time_ns()
+            if self._stopped_at is not None and received > self._stopped_at:
+                self._caught_up.add(topic)
+                return False
+            write(connection, received, data)
+            self._taken += 1
+            return True
+
         def on_message(data: bytes, info: dict[str, Any]) -> None:
-            if self.error is not None:
+            if self.error is not None or topic in self._caught_up:
                 return
             try:
-                write(connection, info.get('received_timestamp') or time.time_ns(), data)
+                if not keep(data, info):
+                    return
                 # Take what else is waiting in the same callback: one executor round per
                 # burst instead of per message, which is most of a message's cost in rclpy.
                 handle = taken[0].handle
                 for _ in range(_MAX_TAKES_PER_CALLBACK):
                     with handle:
                         more = handle.take_message(message_class, True)
-                    if more is None:
+                    if more is None or not keep(*more):
                         break
-                    write(connection, more[1].get('received_timestamp') or time.time_ns(),
-                          more[0])
             except BagError as error:
                 self._fail(error)
 
@@ -163,6 +178,32 @@ class Recorder:
         self.error = error
 
     def stop(self) -> None:
-        """Stop discovering and flushing (the caller then drains and closes the writer)."""
+        """Stop discovering and flushing; from now on only what was received before this
+        moment is written (the caller then drains and closes the writer)."""
         self._discovery_timer.cancel()
         self._flush_timer.cancel()
+        self._stopped_at = time.time_ns()
+
+    def drain(self, executor: Executor, limit: float = 5.0) -> None:
+        """Write what the subscriptions had received before stop(), and nothing after.
+
+        Nothing received is lost, yet the recording ends at the stop even while the
+        publishers go on (``ros2 bag record`` likewise ends at the signal): a topic is done
+        at its first message received after the stop, and its subscription is destroyed so
+        that it stops waking the executor; the drain ends when no subscription holds
+        anything, or after ``limit`` s.
+
+        Args:
+            executor: the executor that spins the recorder's node.
+            limit: s, the longest the drain may take.
+        """
+        if self._stopped_at is None:
+            raise RuntimeError('drain() before stop()')
+        deadline = time.monotonic() + limit
+        quiet = 0
+        while quiet < 2 and self.error is None and time.monotonic() < deadline:
+            before = (self._taken, len(self._caught_up))
+            executor.spin_once(timeout_sec=0.05)
+            for topic in self._caught_up & self._subscriptions.keys():
+                self.node.destroy_subscription(self._subscriptions.pop(topic))
+            quiet = quiet + 1 if (self._taken, len(self._caught_up)) == before else 0

@@ -131,8 +131,7 @@ def run_record(args: argparse.Namespace) -> int:
             while not stop.requested and recorder.error is None:
                 executor.spin_once(timeout_sec=0.1)
             recorder.stop()
-            if recorder.error is None:
-                _drain(executor, writer)
+            recorder.drain(executor)
             if recorder.error is not None:
                 failure = (f'recording stopped: {recorder.error}; the bag keeps the messages '
                            'written before')
@@ -150,16 +149,6 @@ def run_record(args: argparse.Namespace) -> int:
     print(f'Recorded {writer.message_count} messages on {len(writer.counts)} topics to '
           f'{path}{why}', file=sys.stderr, flush=True)
     return 0
-
-
-def _drain(executor: SingleThreadedExecutor, writer: BagWriter, limit: float = 5.0) -> None:
-    """Take what the subscriptions hold already, until they stay quiet for a moment."""
-    deadline = time.monotonic() + limit
-    quiet = 0
-    while quiet < 2 and time.monotonic() < deadline:
-        before = writer.message_count
-        executor.spin_once(timeout_sec=0.05)
-        quiet = quiet + 1 if writer.message_count == before else 0
 
 
 def _remappings(rules: list[str]) -> tuple[tuple[str, str], ...]:
