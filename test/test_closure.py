@@ -2,9 +2,19 @@
 
 Models A and B, fixed and oscillatory, at 5, 6 and 7 Hz, each run with its own seed, run by
 the series as `bifr experiments` runs them (tare protocol included) and recorded. Truth: the
-/bench/state thrust integrated over exactly the cycles the estimate used. Every run must
-close within 3 u_c, and every robot and frequency's measured change must agree with the
-model-predicted change within 3 u of their difference. The pendulum is the rigid one
+/bench/state thrust integrated over exactly the cycles the estimate used.
+
+The runs are real time, so which samples and cycles each estimate uses changes with the
+machine's load: the normalized errors z = error/u are random draws, not fixed numbers. A
+fixed 3 u bound on each of 18 of them would fail about one suite run in twenty with a budget
+that is exactly right. So the bounds are those of a family of checks with a stated false
+alarm rate (FALSE_ALARM per kind of check and suite run, Gaussian z): each |z| within
+K_EACH (4.5 u for 18 checks); for the closures, which are independent runs, also their mean
+within K_EACH/√n (a bias common to the runs) and their RMS inside the chi-square interval (a
+budget too small or too large for the live chain). The changes' agreements share the
+model's uncertainty, so they are not independent draws and only the first applies. The budget's
+calibration itself is proven on 100 seeded runs of the pure cores
+(src/bifr_bench/test/estimation/test_estimation_budget.py). The pendulum is the rigid one
 (`mount:=rigid`): on the compliant mount the paper's formula reads the mount's static
 deflection as a 2 % bias that the estimator does not correct yet (docs/bench.md).
 """
@@ -15,6 +25,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from scipy import stats
 
 from bifr_bench.bag.reader import read_messages
 from bifr_bench.estimation.signals import interval_mean
@@ -26,6 +37,26 @@ pytestmark = pytest.mark.slow
 
 CYCLES = 12
 FREQUENCIES = (5.0, 6.0, 7.0)
+RUNS = 2 * 2 * len(FREQUENCIES)          # robots × setups × frequencies
+CHECKS = RUNS + 2 * len(FREQUENCIES)     # every run's closure + every change's agreement
+FALSE_ALARM = 1e-4                       # per kind of check and suite run, right budget
+K_EACH = float(stats.norm.isf(FALSE_ALARM / (2 * CHECKS)))
+
+
+def rms_interval(count: int) -> tuple[float, float]:
+    """The range of RMS(z) over ``count`` standard normal draws, at FALSE_ALARM overall."""
+    chi2 = stats.chi2(count)
+    return (float(np.sqrt(chi2.ppf(FALSE_ALARM / 2) / count)),
+            float(np.sqrt(chi2.isf(FALSE_ALARM / 2) / count)))
+
+
+def assert_family_within(z: np.ndarray, what: str) -> None:
+    """Each |z| ≤ K_EACH, |mean z| ≤ K_EACH/√n and RMS(z) inside its chi-square interval."""
+    low, high = rms_interval(len(z))
+    rms = float(np.sqrt(np.mean(z ** 2)))
+    assert np.all(np.abs(z) <= K_EACH), (what, z)
+    assert abs(float(np.mean(z))) <= K_EACH / np.sqrt(len(z)), (what, 'bias', z)
+    assert low <= rms <= high, (what, 'rms', rms, (low, high), z)
 
 
 def truth(result: ExperimentResult) -> float:
@@ -70,20 +101,27 @@ def test_every_run_closes_within_3_u(tmp_path: Path) -> None:
                      f'{result.thrust_uncertainty:.2e} N, {result.cycle_count} cycles'
                      f'{", drift corrected" if result.drift_corrected else ""})')
     print('\n'.join(lines))
-    assert len({r.seed for r in results.values()}) == len(results)   # independent runs
+    assert len({r.seed for r in results.values()}) == len(results) == RUNS  # independent
+    closure = np.array([(r.thrust - truth(r)) / r.thrust_uncertainty
+                        for r in results.values()])
+    print(f'closure: RMS z = {np.sqrt(np.mean(closure ** 2)):.2f} (allowed '
+          f'{rms_interval(RUNS)[0]:.2f}..{rms_interval(RUNS)[1]:.2f}), mean z = '
+          f'{np.mean(closure):+.2f}, each within {K_EACH:.2f} u')
+    assert_family_within(closure, 'closure')
     for (model, setup, frequency), result in results.items():
-        error = result.thrust - truth(result)
-        assert abs(error) <= 3 * result.thrust_uncertainty, (model, setup, frequency, error)
         # (A loaded machine may drop samples: the mean then restarts after the gap, which
         # gap_restarts reports, and the truth is taken over the cycles after it.)
         if setup == 'fixed':
             assert result.drift_corrected
+    agreement = []
     for model in ('A', 'B'):
         for frequency in FREQUENCIES:
             row = ModelComparison(model, results[model, 'fixed', frequency],
                                   results[model, 'oscillatory', frequency])
+            agreement.append(row.difference / row.difference_uncertainty)
             print(f'{model} {frequency:g} Hz: measured {100 * row.measured_change:+.3f} ± '
                   f'{100 * row.measured_change_uncertainty:.3f} %, predicted '
                   f'{100 * row.modelled_change:+.3f} ± {100 * row.modelled_change_uncertainty:.3f}'
                   f' %, difference {row.difference / row.difference_uncertainty:+.2f} u')
-            assert abs(row.difference) <= 3 * row.difference_uncertainty
+    agreement_z = np.array(agreement)
+    assert np.all(np.abs(agreement_z) <= K_EACH), ('measured vs predicted change', agreement_z)
