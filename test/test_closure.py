@@ -10,9 +10,13 @@ fixed 3 u bound on each of 18 of them would fail about one suite run in twenty w
 that is exactly right. So the bounds are those of a family of checks with a stated false
 alarm rate (FALSE_ALARM per kind of check and suite run, Gaussian z): each |z| within
 K_EACH (4.5 u for 18 checks); for the closures, which are independent runs, also their mean
-within K_EACH/√n (a bias common to the runs) and their RMS inside the chi-square interval (a
-budget too small or too large for the live chain). The changes' agreements share the
-model's uncertainty, so they are not independent draws and only the first applies. The budget's
+within K_EACH/√n (a bias common to the runs) and their RMS below the chi-square bound (a
+budget too small for the live chain). Not a lower bound: the virtual bench runs with the
+configured constants exactly (robot and rod mass, g, the encoder's zero), so their terms of
+the budget, which dominate the oscillatory u, never show here (measured: RMS z 0.35, the
+oscillatory runs at about 0.1 u); that the budget is not too large is proven where those
+constants are drawn from their uncertainties. The changes' agreements share the model's
+uncertainty, so they are not independent draws and only the first check applies. The budget's
 calibration itself is proven on 100 seeded runs of the pure cores
 (src/bifr_bench/test/estimation/test_estimation_budget.py). The pendulum is the rigid one
 (`mount:=rigid`): on the compliant mount the paper's formula reads the mount's static
@@ -43,20 +47,17 @@ FALSE_ALARM = 1e-4                       # per kind of check and suite run, righ
 K_EACH = float(stats.norm.isf(FALSE_ALARM / (2 * CHECKS)))
 
 
-def rms_interval(count: int) -> tuple[float, float]:
-    """The range of RMS(z) over ``count`` standard normal draws, at FALSE_ALARM overall."""
-    chi2 = stats.chi2(count)
-    return (float(np.sqrt(chi2.ppf(FALSE_ALARM / 2) / count)),
-            float(np.sqrt(chi2.isf(FALSE_ALARM / 2) / count)))
+def rms_bound(count: int) -> float:
+    """The largest RMS(z) of ``count`` standard normal draws, at FALSE_ALARM."""
+    return float(np.sqrt(stats.chi2(count).isf(FALSE_ALARM) / count))
 
 
 def assert_family_within(z: np.ndarray, what: str) -> None:
-    """Each |z| ≤ K_EACH, |mean z| ≤ K_EACH/√n and RMS(z) inside its chi-square interval."""
-    low, high = rms_interval(len(z))
+    """Each |z| ≤ K_EACH, |mean z| ≤ K_EACH/√n and RMS(z) ≤ its chi-square bound."""
     rms = float(np.sqrt(np.mean(z ** 2)))
     assert np.all(np.abs(z) <= K_EACH), (what, z)
     assert abs(float(np.mean(z))) <= K_EACH / np.sqrt(len(z)), (what, 'bias', z)
-    assert low <= rms <= high, (what, 'rms', rms, (low, high), z)
+    assert rms <= rms_bound(len(z)), (what, 'rms', rms, rms_bound(len(z)), z)
 
 
 def truth(result: ExperimentResult) -> float:
@@ -104,8 +105,8 @@ def test_every_run_closes_within_3_u(tmp_path: Path) -> None:
     assert len({r.seed for r in results.values()}) == len(results) == RUNS  # independent
     closure = np.array([(r.thrust - truth(r)) / r.thrust_uncertainty
                         for r in results.values()])
-    print(f'closure: RMS z = {np.sqrt(np.mean(closure ** 2)):.2f} (allowed '
-          f'{rms_interval(RUNS)[0]:.2f}..{rms_interval(RUNS)[1]:.2f}), mean z = '
+    print(f'closure: RMS z = {np.sqrt(np.mean(closure ** 2)):.2f} (at most '
+          f'{rms_bound(RUNS):.2f}), mean z = '
           f'{np.mean(closure):+.2f}, each within {K_EACH:.2f} u')
     assert_family_within(closure, 'closure')
     for (model, setup, frequency), result in results.items():
