@@ -74,12 +74,20 @@ aerodynamics:
     B23: 0.0
   translational_coefficient: 1.2   # C_t  ASSUMPTION (Berman & Wang 2007 use ~1.2–1.8)
   rotational_coefficient: 3.14     # C_R  ASSUMPTION (π, Berman & Wang 2007)
+                                   # π: thin-airfoil value for a pivot at the quarter chord;
+                                   # 3π/2 for the leading edge, bifr's pitch axis (docs/model.md)
   fling_coefficient: 0.0           # C_F, four-wing model only
   interaction: false               # two wings: no clap-and-peel
   interaction_angle_deg: 0.0
   peel_chord_fraction: 0.0
   fling_transition_deg: 0.0
   blade_elements: 50
+  # Model options beyond the paper (docs/model.md, "Beyond the paper"); the first value of
+  # each is the paper's model. `bifr_model variants` prints what each changes.
+  added_mass: paper                # paper | potential_flow (Kirchhoff −d(P·e)/dt)
+  added_mass_reference: leading_edge   # leading_edge | mid_chord
+  inflow: none                     # none | momentum (actuator-disc induced inflow)
+  rotational_force: kutta_joukowski    # kutta_joukowski | plate_normal
 uncertainty:                    # standard uncertainties u (k = 1) of the measured constants
                                 # (the estimator's budget, docs/estimator.md); replace with the lab's
   robot_mass: 1.0e-5            # u(m) [kg]: lab balance, 0.01 g  ASSUMPTION

@@ -30,6 +30,7 @@ Total thrust = N × the spanwise integral.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -38,7 +39,7 @@ from numpy.typing import ArrayLike, NDArray
 from .config import AerodynamicsConfig, RobotConfig
 from .geometry import BladeElements
 from .interaction import clap_and_peel
-from .kinematics import pitch_angle
+from .kinematics import pitch_angle, pitch_basis, pitch_matrix
 
 Array = NDArray[np.float64]
 
@@ -54,10 +55,14 @@ class SectionLoads:
         speed: w = rφ̇ (m/s).
         p: −ρC_t c sin²η (N·s²/m³), multiplies |v|·Δv.
         q: −ρC_t c sin η cos η · w (N·s/m²), multiplies |v|.
-        rotational: ρΓ_rot w, Γ_rot = ½C_R c²η̇ (or ½C_F c²η̇_fling) (N/m).
+        rotational: thrust of the rotational circulation at Δv = 0: ρΓ_rot w,
+            Γ_rot = ½C_R c²η̇ (or ½C_F c²η̇_fling) (N/m); ρΓ_rot w sin²η with
+            ``rotational_force: plate_normal``.
         am_rest: added-mass thrust with Δv = Δv̇ = 0 (N/m).
         am_dv: coefficient of Δv in the added-mass thrust (N·s/m²).
         am_dvdot: coefficient of Δv̇, −(m11 cos²η + m22 sin²η) (kg/m).
+        rotational_dv: coefficient of Δv in the rotational thrust, −ρΓ_rot sin η cos η
+            (N·s/m²), with ``rotational_force: plate_normal``; None (zero) otherwise.
     """
 
     speed: Array
@@ -67,14 +72,18 @@ class SectionLoads:
     am_rest: Array
     am_dv: Array
     am_dvdot: Array
+    rotational_dv: Array | None = None
 
     def thrust_per_span(self, delta_v: ArrayLike = 0.0, delta_v_rate: ArrayLike = 0.0
                         ) -> Array:
         """T′ (N/m), shape (n_r, n_t), for Δv (m/s) and Δv̇ (m/s²) of shape () or (n_t,)."""
         dv = np.asarray(delta_v, dtype=float)
         speed = np.sqrt(dv * dv + self.speed * self.speed)
-        return (speed * (self.p * dv + self.q) + self.rotational
-                + self.added_mass_per_span(dv, delta_v_rate))
+        total = (speed * (self.p * dv + self.q) + self.rotational
+                 + self.added_mass_per_span(dv, delta_v_rate))
+        if self.rotational_dv is not None:
+            total += self.rotational_dv * dv
+        return total
 
     def added_mass_per_span(self, delta_v: ArrayLike = 0.0, delta_v_rate: ArrayLike = 0.0
                             ) -> Array:
@@ -92,8 +101,12 @@ class ThrustTerms:
         p: N·dr·p per element, shape (n_r, n_t).
         q: N·dr·q per element, shape (n_r, n_t).
         offset: A (N), shape (n_t,): rotational and added-mass thrust at Δv = Δv̇ = 0.
-        slope: B (N·s/m), shape (n_t,): added-mass thrust per unit Δv.
+        slope: B (N·s/m), shape (n_t,): added-mass (and plate-normal rotational) thrust per
+            unit Δv.
         added_mass: M_a (kg), shape (n_t,), ≤ 0: thrust per unit Δv̇.
+        inflow: induced inflow v_i (m/s), shape (n_t,), added to Δv (:mod:`bifr_model.inflow`);
+            None: still air (the paper).
+        inflow_rate: v̇_i (m/s²), shape (n_t,), with ``inflow``.
     """
 
     speed: Array
@@ -102,10 +115,29 @@ class ThrustTerms:
     offset: Array
     slope: Array
     added_mass: Array
+    inflow: Array | None = None
+    inflow_rate: Array | None = None
+
+    def with_inflow(self, velocity: ArrayLike, rate: ArrayLike = 0.0) -> ThrustTerms:
+        """The same terms in an induced inflow v_i (m/s) along −e, v̇_i (m/s²): every
+        section's velocity along the thrust axis becomes Δv + v_i (and Δv̇ + v̇_i)."""
+        shape = self.offset.shape
+        return dataclasses.replace(
+            self, inflow=np.broadcast_to(np.asarray(velocity, dtype=float), shape),
+            inflow_rate=np.broadcast_to(np.asarray(rate, dtype=float), shape))
 
     def rest(self, delta_v: ArrayLike = 0.0) -> Array:
         """T_rest(t, Δv) = T − M_aΔv̇ (N), shape (n_t,)."""
         dv = np.asarray(delta_v, dtype=float)
+        if self.inflow is not None:
+            # the air moves at v_i against the thrust: the section's velocity through it
+            # along e is Δv + v_i; M_a·v̇_i is known, not part of the state's Δv̇
+            assert self.inflow_rate is not None
+            return (self._rest(dv + self.inflow)
+                    + self.added_mass * self.inflow_rate)
+        return self._rest(dv)
+
+    def _rest(self, dv: Array) -> Array:
         if not np.any(dv):
             circulatory = np.einsum('rt,rt->t', np.abs(self.speed), self.q)
         else:
@@ -122,7 +154,7 @@ def section_loads(robot: RobotConfig, aerodynamics: AerodynamicsConfig,
                   elements: BladeElements, air_density: float,
                   flapping_angle: ArrayLike, flapping_rate: ArrayLike,
                   flapping_accel: ArrayLike, phase_angle: ArrayLike,
-                  phase_rate: ArrayLike) -> SectionLoads:
+                  phase_rate: ArrayLike, phase_accel: ArrayLike = 0.0) -> SectionLoads:
     """Per-span load terms of every element along a time history.
 
     Args:
@@ -135,7 +167,14 @@ def section_loads(robot: RobotConfig, aerodynamics: AerodynamicsConfig,
         flapping_accel: φ̈ (rad/s²), shape (n_t,).
         phase_angle: θ = 2πft (rad), shape (n_t,), the argument of the pitch series.
         phase_rate: θ̇ = 2πf (rad/s), scalar or shape (n_t,).
+        phase_accel: θ̈ (rad/s²), scalar or shape (n_t,), 0 in steady flapping (used for η̈
+            by ``added_mass_reference: mid_chord`` only).
     """
+    if (aerodynamics.added_mass, aerodynamics.added_mass_reference,
+            aerodynamics.rotational_force) != ('paper', 'leading_edge', 'kutta_joukowski'):
+        return _option_loads(robot, aerodynamics, elements, air_density, flapping_angle,
+                             flapping_rate, flapping_accel, phase_angle, phase_rate,
+                             phase_accel)
     rho = air_density
     r = elements.radius[:, None]
     c = elements.chord[:, None]
@@ -184,21 +223,112 @@ def section_loads(robot: RobotConfig, aerodynamics: AerodynamicsConfig,
         am_dvdot=np.negative(inertia, out=inertia))
 
 
+def _option_loads(robot: RobotConfig, aerodynamics: AerodynamicsConfig,
+                  elements: BladeElements, rho: float, flapping_angle: ArrayLike,
+                  flapping_rate: ArrayLike, flapping_accel: ArrayLike,
+                  phase_angle: ArrayLike, phase_rate: ArrayLike,
+                  phase_accel: ArrayLike) -> SectionLoads:
+    """:func:`section_loads` with the model options (docs/model.md, "Beyond the paper").
+
+    With w = rφ̇, sη = sin η, cη = cos η, the chord carrying added mass c_m (c, or c_eff of
+    the four-wing model), m22 = ¼πρc_m², Δm = m22 − m11, I = m11cη² + m22sη² and
+    h = c_m/2 for ``added_mass_reference: mid_chord`` (0 at the leading edge; the section's
+    mid-chord point lies at −h along x, so its normal velocity is v_y − hη̇):
+
+    * ``added_mass: paper``: T′_am = −m11 a_x cη + m22 a_y sη with the component
+      derivatives a = d/dt(v_x, v_y − hη̇) (the paper's form; extra −m22 sη(ḣη̇ + hη̈));
+    * ``added_mass: potential_flow``: T′_am = −d(P·e)/dt with the added-mass momentum
+      P = m11 v_x x̂ + m22 (v_y − hη̇) ŷ (Kirchhoff; the frame turns at η̇, dx̂/dt = η̇ŷ,
+      dŷ/dt = −η̇x̂), P·e = Δv·I + w sη cη Δm + m22 h η̇ sη:
+      T′_am = −Δv̇ I − Δv(2Δm sη cη η̇ + ṁ22 sη²) − ẇ sη cη Δm
+              − w((cη² − sη²)η̇Δm + sη cη ṁ22) − (ṁ22 h + m22 ḣ)η̇ sη − m22 h(η̈ sη + η̇² cη);
+    * ``rotational_force: plate_normal``: the rotational (and fling) circulation's force
+      keeps only its plate-normal part ρΓ_rot v_x ŷ: T′_rot = ρΓ_rot(w sη² − Δv sη cη).
+    """
+    r = elements.radius[:, None]
+    c = elements.chord[:, None]
+    eta, eta_rate = pitch_angle(aerodynamics.pitch, elements.radius, phase_angle, phase_rate)
+    sin, cos = np.sin(eta), np.cos(eta)
+    speed = r * np.asarray(flapping_rate, dtype=float)
+    speed_rate = r * np.asarray(flapping_accel, dtype=float)
+    m11 = 0.25 * np.pi * rho * robot.section_thickness**2
+    rotation = aerodynamics.rotational_coefficient * eta_rate
+    chord = c * np.ones_like(eta)
+    chord_rate = np.zeros_like(eta)
+    if aerodynamics.interaction:
+        peel = clap_and_peel(flapping_angle, flapping_rate, aerodynamics.interaction_angle,
+                             aerodynamics.peel_chord_fraction, aerodynamics.fling_transition)
+        weight = peel.fling_weight
+        rotation = ((1.0 - weight) * rotation
+                    + weight * (aerodynamics.fling_coefficient * peel.fling_rate))
+        chord = c * peel.chord_factor
+        chord_rate = c * peel.chord_factor_rate
+    m22 = 0.25 * np.pi * rho * chord * chord
+    m22_rate = 0.5 * np.pi * rho * chord * chord_rate
+    gap = m22 - m11
+    sin2, sincos = sin * sin, sin * cos
+    inertia = m11 + gap * sin2
+    lift = -rho * aerodynamics.translational_coefficient * c
+    rho_gamma = 0.5 * rho * c * c * rotation            # ρΓ_rot (full chord, as the paper)
+    if aerodynamics.rotational_force == 'plate_normal':
+        rotational = rho_gamma * speed * sin2
+        rotational_dv: Array | None = -rho_gamma * sincos
+    else:
+        rotational, rotational_dv = rho_gamma * speed, None
+    if aerodynamics.added_mass_reference == 'mid_chord':
+        arm, arm_rate = 0.5 * chord, 0.5 * chord_rate
+        eta_accel = _pitch_accel(aerodynamics, elements, phase_angle, phase_rate, phase_accel)
+    else:
+        arm = arm_rate = eta_accel = np.zeros_like(eta)
+    if aerodynamics.added_mass == 'potential_flow':
+        am_dv = -(2.0 * gap * sincos * eta_rate + m22_rate * sin2)
+        am_rest = (-speed_rate * sincos * gap
+                   - speed * ((cos * cos - sin2) * eta_rate * gap + sincos * m22_rate)
+                   - (m22_rate * arm + m22 * arm_rate) * eta_rate * sin
+                   - m22 * arm * (eta_accel * sin + eta_rate * eta_rate * cos))
+    else:
+        am_dv = -gap * sincos * eta_rate
+        am_rest = (-speed_rate * sincos * gap + speed * eta_rate * inertia
+                   - m22 * sin * (arm_rate * eta_rate + arm * eta_accel))
+    return SectionLoads(
+        speed=np.broadcast_to(speed, eta.shape), p=lift * sin2, q=lift * sincos * speed,
+        rotational=rotational, am_rest=am_rest, am_dv=am_dv, am_dvdot=-inertia,
+        rotational_dv=rotational_dv)
+
+
+def _pitch_accel(aerodynamics: AerodynamicsConfig, elements: BladeElements,
+                 phase_angle: ArrayLike, phase_rate: ArrayLike, phase_accel: ArrayLike
+                 ) -> Array:
+    """η̈ = ∂²η/∂θ²·θ̇² + ∂η/∂θ·θ̈ (rad/s²), shape (n_r, n_t)."""
+    r = elements.radius
+    coefficients = np.stack([r, r * r, r * r * r], axis=1) @ pitch_matrix(aerodynamics.pitch)
+    basis, slope = pitch_basis(phase_angle)
+    curvature = -basis * np.array([0.0, 1.0, 1.0, 4.0, 4.0])[:, None]
+    omega = np.asarray(phase_rate, dtype=float)
+    accel: Array = ((coefficients @ curvature) * (omega * omega)
+                    + (coefficients @ slope) * np.asarray(phase_accel, dtype=float))
+    return accel
+
+
 def thrust_terms(robot: RobotConfig, aerodynamics: AerodynamicsConfig,
                  elements: BladeElements, air_density: float,
                  flapping_angle: ArrayLike, flapping_rate: ArrayLike,
                  flapping_accel: ArrayLike, phase_angle: ArrayLike,
-                 phase_rate: ArrayLike) -> ThrustTerms:
+                 phase_rate: ArrayLike, phase_accel: ArrayLike = 0.0) -> ThrustTerms:
     """Spanwise-integrated thrust terms of the whole robot (N wings); arguments as
-    :func:`section_loads`."""
+    :func:`section_loads`. The induced inflow (``inflow: momentum``) needs a whole cycle and
+    is added by the callers (:mod:`bifr_model.inflow`)."""
     loads = section_loads(robot, aerodynamics, elements, air_density, flapping_angle,
-                          flapping_rate, flapping_accel, phase_angle, phase_rate)
+                          flapping_rate, flapping_accel, phase_angle, phase_rate, phase_accel)
     weight = robot.wing_count * elements.width
     column = weight[:, None]
+    slope = weight @ loads.am_dv
+    if loads.rotational_dv is not None:
+        slope += weight @ loads.rotational_dv
     return ThrustTerms(
         speed=loads.speed,
         p=loads.p * column,
         q=loads.q * column,
         offset=weight @ (loads.rotational + loads.am_rest),
-        slope=weight @ loads.am_dv,
+        slope=slope,
         added_mass=weight @ loads.am_dvdot)

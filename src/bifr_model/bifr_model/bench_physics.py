@@ -50,6 +50,7 @@ from .config import MOUNT_KINDS, BenchModelConfig
 from .cycles import fourier_shift
 from .errors import InputError
 from .geometry import BladeElements, blade_elements
+from .inflow import disc_area, momentum_inflow
 from .kinematics import FourierProfile, SpinUp, flapping_profile, flapping_state
 from .mount import mount_mechanics, mount_modes
 from .wing_inertia import wing_kinematics, wing_reaction
@@ -111,6 +112,7 @@ class _Block:
     wing_force: list[float]     # F·t̂ of the wings (N)
     wing_moment: list[float]    # −M_y of the wings about the swing axis (N·m)
     wing_thrust: list[float]    # F·e_T of the wings (N)
+    inflow: list[float] | None = None   # v_i (m/s) added to Δv (aerodynamics.inflow)
 
 
 class Bench:
@@ -165,6 +167,7 @@ class Bench:
         self._profile = flapping_profile(config.robot)
         self._elements = blade_elements(config.robot, count)
         self._block_steps = block_steps
+        self._inflow = steady_inflow(config, f, count)
         self._block: _Block | None = None
         self._cache = block_cache
         mech = self.mechanics
@@ -232,7 +235,7 @@ class Bench:
         half = np.arange(2 * first, 2 * (first + self._block_steps) + 1)
         time = half * (0.5 * self.dt)
         phi, phi_rate, terms = _terms_at(self.config, self._profile, self._elements,
-                                         self.clock, time)
+                                         self.clock, time, self._inflow)
         mech = self.mechanics
         # the wings' reaction moves the pendulum only (the load cell's history stays T)
         if self.config.robot.wing_areal_density > 0.0 and self.setup == 'oscillatory':
@@ -245,12 +248,18 @@ class Bench:
             along_thrust = thrust_part
         else:
             tangent = moment = along_thrust = np.zeros(time.size)
+        offset = terms.offset
+        inflow = None
+        if terms.inflow is not None and terms.inflow_rate is not None:
+            offset = offset + terms.added_mass * terms.inflow_rate
+            inflow = terms.inflow.tolist()
         return _Block(first, phi.tolist(), phi_rate.tolist(),
                       np.ascontiguousarray((terms.speed * terms.speed).T),
                       np.ascontiguousarray(np.stack([terms.p, terms.q]).transpose(2, 0, 1)),
-                      terms.offset.tolist(), terms.slope.tolist(), terms.added_mass.tolist(),
+                      offset.tolist(), terms.slope.tolist(), terms.added_mass.tolist(),
                       terms.rest().tolist(), tangent.tolist(),
-                      (mech.length * tangent + moment).tolist(), along_thrust.tolist())
+                      (mech.length * tangent + moment).tolist(), along_thrust.tolist(),
+                      inflow)
 
     def _cached_block(self, index: int) -> _Block:
         if self._cache is None:
@@ -263,6 +272,9 @@ class Bench:
     def _rest(self, block: _Block, j: int, delta_v: float) -> float:
         """T_rest (N) at half-step j of the block for the velocity Δv (m/s)."""
         # Σ|v|(PΔv + Q) as one product of the (2, n_r) rows P, Q with |v| = √(Δv² + w²)
+        if block.inflow is not None:
+            # the section's velocity through the jet along e (M_a·v̇_i is in the offset)
+            delta_v = delta_v + block.inflow[j]
         along, rest0 = (block.pq[j] @ np.sqrt(block.speed_sq[j] + delta_v * delta_v)).tolist()
         return along * delta_v + rest0 + block.offset[j] + block.slope[j] * delta_v
 
@@ -368,12 +380,40 @@ class Bench:
         return BenchSamples(*out.T.copy())
 
 
+def steady_inflow(config: BenchModelConfig, frequency: float, elements: int | None = None,
+                  samples: int = 256) -> float | None:
+    """The bench's induced inflow v_i (m/s) in steady flapping at f, None for ``inflow: none``.
+
+    ASSUMPTION: the bench holds the inflow of the steady, still-mounted robot (Δv = 0,
+    :func:`bifr_model.inflow.momentum_inflow` on ``samples`` phase samples): the wake does
+    not follow the vibration (the pendulum's Δv has zero mean; its effect on the mean
+    thrust, a few %, would change v_i by half that). During the spin-up every velocity of
+    the quasi-steady model scales with θ̇, so v_i(t) = v_i·θ̇/(2πf).
+    """
+    if config.aerodynamics.inflow == 'none':
+        return None
+    count = config.aerodynamics.blade_elements if elements is None else elements
+    grid = np.arange(samples) / samples
+    omega = 2.0 * np.pi * frequency
+    theta = 2.0 * np.pi * grid
+    phi, rate, accel = flapping_state(flapping_profile(config.robot), theta, omega)
+    terms = thrust_terms(config.robot, config.aerodynamics,
+                         blade_elements(config.robot, count), config.bench.air_density,
+                         phi, rate, accel, theta, omega)
+    return momentum_inflow(terms, config.bench.air_density, disc_area(config.robot)).velocity
+
+
 def _terms_at(config: BenchModelConfig, profile: FourierProfile, elements: BladeElements,
-              clock: SpinUp, time: Array) -> tuple[Array, Array, ThrustTerms]:
+              clock: SpinUp, time: Array, inflow: float | None = None
+              ) -> tuple[Array, Array, ThrustTerms]:
     theta, omega, omega_rate = clock.evaluate(time)
     phi, phi_rate, phi_accel = flapping_state(profile, theta, omega, omega_rate)
     terms = thrust_terms(config.robot, config.aerodynamics, elements,
-                         config.bench.air_density, phi, phi_rate, phi_accel, theta, omega)
+                         config.bench.air_density, phi, phi_rate, phi_accel, theta, omega,
+                         omega_rate)
+    if inflow is not None:
+        scale = inflow / (2.0 * np.pi * clock.frequency)
+        terms = terms.with_inflow(scale * omega, scale * omega_rate)
     return phi, phi_rate, terms
 
 
@@ -390,7 +430,8 @@ def bench_thrust_terms(config: BenchModelConfig, time: ArrayLike,
     spin = config.bench.spin_up_time if spin_up_time is None else float(spin_up_time)
     t = np.atleast_1d(np.asarray(time, dtype=float))
     elements = blade_elements(config.robot, config.aerodynamics.blade_elements)
-    return _terms_at(config, flapping_profile(config.robot), elements, SpinUp(f, spin), t)[2]
+    return _terms_at(config, flapping_profile(config.robot), elements, SpinUp(f, spin), t,
+                     steady_inflow(config, f))[2]
 
 
 def fixed_mount_thrust(config: BenchModelConfig, time: ArrayLike,

@@ -3,6 +3,8 @@
     bifr_model evaluate [CONFIG | --model A|B] [--delta-v CSV] [--frequency F] [--samples N]
     bifr_model fit CONFIG THRUST_CSV --output OUT.yaml [--frequency F] [--starts K]
     bifr_model default A|B            (print the shipped configuration with its comments)
+    bifr_model variants [--model A B] [--variant NAME ...] [--samples N]
+                                      (C̄_T0 and the vibration change of the model variants)
 
 Every user error (bad configuration, bad CSV) prints one line ``error: …`` and exits 2.
 """
@@ -10,6 +12,7 @@ Every user error (bad configuration, bad CSV) prints one line ``error: …`` and
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 import time
 from collections.abc import Sequence
@@ -17,20 +20,55 @@ from collections.abc import Sequence
 import numpy as np
 
 from .bench_physics import pendulum_cycle
-from .mount import compliant_frequency
-from .config import (MODELS, BenchModelConfig, default_config, default_config_path,
-                     extra_sections, load_config, save_config)
+from .config import (
+    MODELS,
+    BenchModelConfig,
+    default_config,
+    default_config_path,
+    extra_sections,
+    load_config,
+    save_config,
+)
 from .csvio import read_columns, write_columns
 from .cycles import phase_average, resample_cycle
 from .errors import BifrModelError
 from .fit import fit_thrust
+from .mount import compliant_frequency
 from .prediction import model_cycle, uniform_phase
+from .variants import VARIANTS, VariantEffect, variant_config, variant_effects
 
 
 def _config(args: argparse.Namespace) -> BenchModelConfig:
-    if args.config is not None:
-        return load_config(args.config)
-    return default_config(args.model)
+    config = load_config(args.config) if args.config is not None else default_config(args.model)
+    return variant_config(config, args.variant) if args.variant else config
+
+
+def _variants(args: argparse.Namespace) -> int:
+    names = args.variant or list(VARIANTS)
+    for name in names:
+        variant_config(default_config('A'), name)      # an unknown name fails before the work
+    print('bifr_model variants: each variant on the shipped configuration and its mount; '
+          f'{args.samples} phase samples')
+    print('reproduce: python -m bifr_model variants --model ' + ' '.join(args.model)
+          + ''.join(f' --variant {n}' for n in args.variant or []))
+    for model in args.model:
+        config = default_config(model)
+        print(f'\nModel {model} ({config.bench.mount} mount, f = '
+              f'{config.bench.flapping_frequency:g} Hz)')
+        print(f'  {"variant":26s} {"mean C_T0":>10s} {"vs paper":>9s} {"v_i m/s":>8s} '
+              f'{"dv amp m/s":>10s} {"gamma0 deg":>10s} {"(C_Tv-C_T0)/C_T0":>17s}')
+
+        def line(e: VariantEffect) -> None:
+            print(f'  {e.name:26s} {e.mean_ct0:10.6f} {100 * e.ct0_change:+8.2f}% '
+                  f'{e.inflow:8.3f} {e.delta_v_amplitude:10.4f} '
+                  f'{math.degrees(e.mean_angle):10.3f} {100 * e.relative_change:+16.2f}%',
+                  flush=True)
+
+        variant_effects(config, names, args.samples, progress=line)
+    print()
+    for name in names:
+        print(f'  {name}: {VARIANTS[name][1]}')
+    return 0
 
 
 def _delta_v_cycle(path: str, period: float, samples: int) -> np.ndarray:
@@ -64,6 +102,9 @@ def _evaluate(args: argparse.Namespace) -> int:
     print(f'model {config.robot.model}, f = {frequency:g} Hz, {args.samples} phase samples, '
           f'{config.aerodynamics.blade_elements} blade elements')
     print(source)
+    if config.aerodynamics.inflow != 'none':
+        print(f'induced inflow v_i = {prediction.inflow0:.4f} m/s (with the vibration '
+              f'{prediction.inflowv:.4f} m/s; {prediction.inflow_iterations} evaluations)')
     print(f'mean C_T0 = {prediction.mean_ct0:.6f}   (mean thrust {prediction.thrust0.mean():.6g} N)')
     print(f'mean C_Tv = {prediction.mean_ctv:.6f}   (mean thrust {prediction.thrustv.mean():.6g} N)')
     print(f'change (C_Tv - C_T0)/C_T0 = {100.0 * prediction.relative_change:+.4f} %')
@@ -124,6 +165,8 @@ def _parser() -> argparse.ArgumentParser:
     evaluate.add_argument('--frequency', type=float, help='flapping frequency f (Hz)')
     evaluate.add_argument('--samples', type=int, default=256, help='phase samples per cycle')
     evaluate.add_argument('--output', metavar='CSV', help='write phase, delta_v, ct0, ctv')
+    evaluate.add_argument('--variant', choices=list(VARIANTS),
+                          help='a model variant beyond the paper (bifr_model variants)')
     evaluate.set_defaults(run=_evaluate)
 
     fit = commands.add_parser('fit', help='fit the coefficients to a thrust history')
@@ -139,6 +182,14 @@ def _parser() -> argparse.ArgumentParser:
     fit.add_argument('--no-peel', action='store_true',
                      help='keep φ_int and κ fixed (Model B)')
     fit.set_defaults(run=_fit)
+
+    variants = commands.add_parser('variants', help='C_T0 and the vibration change of the '
+                                                    'model variants beyond the paper')
+    variants.add_argument('--model', choices=MODELS, nargs='+', default=list(MODELS))
+    variants.add_argument('--variant', choices=list(VARIANTS), action='append',
+                          help='only these variants (repeatable); default all')
+    variants.add_argument('--samples', type=int, default=256, help='phase samples per cycle')
+    variants.set_defaults(run=_variants)
 
     default = commands.add_parser('default', help='print a shipped configuration')
     default.add_argument('model', choices=MODELS)

@@ -171,6 +171,16 @@ class BenchConfig:
         return math.radians(self.stroke_plane_angle_deg)
 
 
+# The named model options of the aerodynamics section (docs/model.md, "Beyond the paper"):
+# key -> allowed values, the paper's model first (the default).
+MODEL_OPTIONS: dict[str, tuple[str, ...]] = {
+    'added_mass': ('paper', 'potential_flow'),
+    'added_mass_reference': ('leading_edge', 'mid_chord'),
+    'inflow': ('none', 'momentum'),
+    'rotational_force': ('kutta_joukowski', 'plate_normal'),
+}
+
+
 @dataclass(frozen=True)
 class AerodynamicsConfig:
     """Coefficients of the quasi-steady blade-element model.
@@ -190,6 +200,18 @@ class AerodynamicsConfig:
         fling_transition_deg: δ (deg), opening angle over which the fling circulation is
             blended in and out at both ends of the zone (0: the paper's sharp switch).
         blade_elements: number of spanwise blade elements.
+        added_mass: ``paper`` (the paper's form: component derivatives in the rotating
+            section frame) or ``potential_flow`` (Kirchhoff: −d(P·e)/dt of the section's
+            added-mass momentum P, with the ω×P terms and ṁ22 of a varying c_eff).
+        added_mass_reference: point of the section whose velocity the added-mass momentum
+            uses: ``leading_edge`` (the paper) or ``mid_chord`` (the flat plate's centre,
+            where m11 and m22 are the added masses of a translating plate).
+        inflow: ``none`` (the paper: still air) or ``momentum`` (the mean induced velocity of
+            an actuator disc of the swept area, T̄ = 2ρA_d v_i(v_i + Δv̄), added to Δv).
+        rotational_force: direction of the force of the rotational and fling circulation:
+            ``kutta_joukowski`` (the paper: ρv×Γ, perpendicular to v, its thrust ρΓ·rφ̇
+            whatever Δv is) or ``plate_normal`` (Sane & Dickinson 2002: magnitude ρΓ|v|,
+            normal to the plate).
     """
 
     pitch: Mapping[str, float]
@@ -201,6 +223,15 @@ class AerodynamicsConfig:
     peel_chord_fraction: float = 0.0
     fling_transition_deg: float = 0.0
     blade_elements: int = 50
+    added_mass: str = 'paper'
+    added_mass_reference: str = 'leading_edge'
+    inflow: str = 'none'
+    rotational_force: str = 'kutta_joukowski'
+
+    @property
+    def is_paper_model(self) -> bool:
+        """Whether every model option is the paper's (:data:`MODEL_OPTIONS`, first value)."""
+        return all(getattr(self, key) == values[0] for key, values in MODEL_OPTIONS.items())
 
     @property
     def interaction_angle(self) -> float:
@@ -429,7 +460,8 @@ def _bench(data: Any) -> BenchConfig:
 def _aerodynamics(data: Any, model: str) -> AerodynamicsConfig:
     keys = ('pitch', 'translational_coefficient', 'rotational_coefficient',
             'fling_coefficient', 'interaction', 'interaction_angle_deg',
-            'peel_chord_fraction', 'fling_transition_deg', 'blade_elements')
+            'peel_chord_fraction', 'fling_transition_deg', 'blade_elements',
+            *MODEL_OPTIONS)
     data = _mapping('aerodynamics', data, keys)
     if 'pitch' not in data:
         raise ConfigError('aerodynamics.pitch is missing (required keys: '
@@ -463,7 +495,9 @@ def _aerodynamics(data: Any, model: str) -> AerodynamicsConfig:
         peel_chord_fraction=_float('aerodynamics', data, 'peel_chord_fraction',
                                    _Range(0.0, 1.0), default=0.0),
         fling_transition_deg=transition,
-        blade_elements=elements)
+        blade_elements=elements,
+        **{key: _choice('aerodynamics', data, key, values, default=values[0])
+           for key, values in MODEL_OPTIONS.items()})
 
 
 def config_from_dict(data: Mapping[str, Any]) -> BenchModelConfig:

@@ -21,3 +21,7 @@ class InputError(BifrModelError, ValueError):
 
 class FitError(BifrModelError, RuntimeError):
     """The parameter identification could not produce a result."""
+
+
+class ConvergenceError(BifrModelError, RuntimeError):
+    """An iterative solution of the model (e.g. the induced inflow) did not converge."""

@@ -21,6 +21,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -28,7 +29,7 @@ from scipy.optimize import least_squares
 from scipy.stats import qmc
 
 from .aerodynamics import section_loads
-from .config import PITCH_KEYS, AerodynamicsConfig, BenchModelConfig
+from .config import MODEL_OPTIONS, PITCH_KEYS, AerodynamicsConfig, BenchModelConfig
 from .errors import FitError, InputError
 from .geometry import blade_elements
 from .interaction import clap_and_peel
@@ -129,7 +130,7 @@ class _Problem:
     def aerodynamics(self, x: Array) -> AerodynamicsConfig:
         pitch = dict(zip(PITCH_KEYS, (x[:15] / self.pitch_scale).tolist()))
         aero = self.config.aerodynamics
-        changes: dict[str, object] = {'pitch': pitch, 'translational_coefficient': float(x[15]),
+        changes: dict[str, Any] = {'pitch': pitch, 'translational_coefficient': float(x[15]),
                                       'rotational_coefficient': float(x[16])}
         if self.interaction:
             changes['fling_coefficient'] = float(x[17])
@@ -266,6 +267,13 @@ def fit_thrust(config: BenchModelConfig, phase: ArrayLike, flapping_angle: Array
     Raises:
         InputError: malformed arrays. FitError: no start converged to a finite result.
     """
+    aero = config.aerodynamics
+    if not aero.is_paper_model:
+        changed = ', '.join(f'{key} = {getattr(aero, key)}' for key, values
+                            in MODEL_OPTIONS.items() if getattr(aero, key) != values[0])
+        paper = ', '.join(f'{key} = {values[0]}' for key, values in MODEL_OPTIONS.items())
+        raise InputError(f'aerodynamics: {changed} cannot be fitted (the fit\'s analytic '
+                         f'Jacobian is the paper model\'s; allowed: {paper})')
     grid = check_phase(phase)
     measured = check_samples(thrust, 'thrust', grid.size)
     if isinstance(starts, bool) or not isinstance(starts, int) or starts < 1:

@@ -49,11 +49,14 @@ class PeelState:
         fling_weight: χ, the share of the fling circulation, shape (n_t,), 0 wherever
             η̇_fling ≤ 0.
         chord_factor: c_eff / c, shape (n_t,), in [1 − κ, 1].
+        chord_factor_rate: d(c_eff/c)/dt = κφ̇/φ_int inside 0 < φ < φ_int, else 0 (1/s),
+            shape (n_t,) (the ṁ22 of the potential-flow added mass).
     """
 
     fling_rate: Array
     fling_weight: Array
     chord_factor: Array
+    chord_factor_rate: Array
 
 
 def _smootherstep(x: Array) -> Array:
@@ -87,6 +90,10 @@ def clap_and_peel(flapping_angle: ArrayLike, flapping_rate: ArrayLike,
         weight = flinging.astype(float)
     if interaction_angle > 0.0:
         opening = np.clip(phi / interaction_angle, 0.0, 1.0)
+        opening_rate = np.where((phi > 0.0) & (phi < interaction_angle),
+                                rate / interaction_angle, 0.0)
     else:
         opening = np.ones_like(phi)
-    return PeelState(fling_rate, weight, 1.0 - peel_chord_fraction * (1.0 - opening))
+        opening_rate = np.zeros_like(phi)
+    return PeelState(fling_rate, weight, 1.0 - peel_chord_fraction * (1.0 - opening),
+                     peel_chord_fraction * opening_rate)

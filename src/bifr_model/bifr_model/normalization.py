@@ -15,7 +15,13 @@ from .errors import InputError
 
 
 def reference_speed(robot: RobotConfig, frequency: float) -> float:
-    """V_ref = 2πfRΦ (m/s), the largest wing-tip speed of a sinusoidal stroke."""
+    """V_ref = 2πfRΦ (m/s), the paper's reference speed of the normalisation.
+
+    It is not the largest wing-tip speed: with the stroke Φ (peak to peak) the tip speed is
+    R·(Φ/2)·|p′(θ)|·2πf, at most 0.5·V_ref for the sinusoid (max |p′| = 1) and 0.572·V_ref
+    for the shipped crank-rocker 1 : 4 : 2.5 : 4 (max |p′| = 1.145). V_ref = 2πfRΦ is kept
+    because the paper normalises with it.
+    """
     return 2.0 * np.pi * frequency * robot.wing_length * robot.stroke_amplitude
 
 

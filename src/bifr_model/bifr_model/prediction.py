@@ -17,6 +17,7 @@ from .aerodynamics import ThrustTerms, thrust_terms
 from .config import BenchModelConfig
 from .errors import InputError
 from .geometry import BladeElements, blade_elements
+from .inflow import disc_area, momentum_inflow
 from .kinematics import flapping_profile, flapping_state, periodic_derivatives
 from .normalization import cycle_mean, relative_change, thrust_scale
 
@@ -36,6 +37,9 @@ class CyclePrediction:
         relative_change: (C̄_Tv − C̄_T0)/C̄_T0 (fraction).
         thrust0: T0 (N), shape (n,).
         thrustv: Tv (N), shape (n,).
+        inflow0: induced inflow v_i without vibration (m/s), 0 unless ``inflow: momentum``.
+        inflowv: v_i with the vibration Δv (m/s).
+        inflow_iterations: evaluations of the cycle thrust of the two inflow solutions.
     """
 
     phase: Array
@@ -46,6 +50,9 @@ class CyclePrediction:
     relative_change: float
     thrust0: Array
     thrustv: Array
+    inflow0: float = 0.0
+    inflowv: float = 0.0
+    inflow_iterations: int = 0
 
 
 def uniform_phase(samples: int) -> Array:
@@ -109,13 +116,23 @@ def _delta_v(delta_v: ArrayLike | None, size: int, period: float,
 
 def _prediction(config: BenchModelConfig, phase: Array, terms: ThrustTerms, period: float,
                 delta_v: Array, delta_v_rate: Array) -> CyclePrediction:
-    scale = thrust_scale(config.robot, config.bench.air_density, 1.0 / period)
-    thrust0 = terms.thrust()
-    thrustv = terms.thrust(delta_v, delta_v_rate)
+    rho = config.bench.air_density
+    scale = thrust_scale(config.robot, rho, 1.0 / period)
+    if config.aerodynamics.inflow == 'momentum':
+        area = disc_area(config.robot)
+        still = momentum_inflow(terms, rho, area)
+        moving = momentum_inflow(terms, rho, area, delta_v, delta_v_rate)
+        thrust0 = terms.with_inflow(still.velocity).thrust()
+        thrustv = terms.with_inflow(moving.velocity).thrust(delta_v, delta_v_rate)
+        inflow = (still.velocity, moving.velocity, still.iterations + moving.iterations)
+    else:
+        thrust0 = terms.thrust()
+        thrustv = terms.thrust(delta_v, delta_v_rate)
+        inflow = (0.0, 0.0, 0)
     ct0, ctv = thrust0 / scale, thrustv / scale
     mean0, meanv = cycle_mean(ct0), cycle_mean(ctv)
     return CyclePrediction(phase, ct0, ctv, mean0, meanv, relative_change(meanv, mean0),
-                           thrust0, thrustv)
+                           thrust0, thrustv, *inflow)
 
 
 def predict_cycle(config: BenchModelConfig, phase: ArrayLike, flapping_angle: ArrayLike,
