@@ -137,6 +137,16 @@ class ThrustTerms:
                     + self.added_mass * self.inflow_rate)
         return self._rest(dv)
 
+    def rest_slope(self, delta_v: ArrayLike = 0.0) -> Array:
+        """∂T_rest/∂Δv (N·s/m), shape (n_t,), of the terms without inflow at Δv (m/s)."""
+        u = np.broadcast_to(np.asarray(delta_v, dtype=float), self.offset.shape)
+        speed = np.sqrt(u * u + self.speed * self.speed)
+        # ∂|v|/∂Δv = Δv/|v|, 0 where the section is at rest (Δv = w = 0)
+        ratio = np.divide(u, speed, out=np.zeros_like(speed), where=speed > 0.0)
+        slope: Array = (np.einsum('rt,rt->t', ratio, self.p * u + self.q)
+                        + np.einsum('rt,rt->t', speed, self.p) + self.slope)
+        return slope
+
     def _rest(self, dv: Array) -> Array:
         if not np.any(dv):
             circulatory = np.einsum('rt,rt->t', np.abs(self.speed), self.q)

@@ -50,7 +50,7 @@ from .config import MOUNT_KINDS, BenchModelConfig
 from .cycles import fourier_shift
 from .errors import InputError
 from .geometry import BladeElements, blade_elements
-from .inflow import disc_area, momentum_inflow
+from .inflow import apparent_mass, disc_area, dynamic_inflow, momentum_inflow
 from .kinematics import FourierProfile, SpinUp, flapping_profile, flapping_state
 from .mount import mount_mechanics, mount_modes
 from .wing_inertia import wing_kinematics, wing_reaction
@@ -381,30 +381,41 @@ class Bench:
 
 
 def steady_inflow(config: BenchModelConfig, frequency: float, elements: int | None = None,
-                  samples: int = 256) -> float | None:
-    """The bench's induced inflow v_i (m/s) in steady flapping at f, None for ``inflow: none``.
+                  samples: int = 256) -> FourierProfile | None:
+    """The bench's induced inflow v_i(θ) (m/s) in steady flapping at f; None for ``inflow: none``.
 
-    ASSUMPTION: the bench holds the inflow of the steady, still-mounted robot (Δv = 0,
-    :func:`bifr_model.inflow.momentum_inflow` on ``samples`` phase samples): the wake does
-    not follow the vibration (the pendulum's Δv has zero mean; its effect on the mean
-    thrust, a few %, would change v_i by half that). During the spin-up every velocity of
-    the quasi-steady model scales with θ̇, so v_i(t) = v_i·θ̇/(2πf).
+    ASSUMPTION: the bench holds the inflow of the steadily flapping robot on the fixed mount
+    (Δv = 0; :mod:`bifr_model.inflow` on ``samples`` phase samples): constant for
+    ``momentum``, the periodic solution for ``dynamic``, a function of the phase θ. The wake
+    does not follow the vibration (the pendulum's Δv has zero mean; its effect on the mean
+    thrust, a few %, would change v_i by half that); the cycle predictions solve the inflow
+    with the vibration. During the spin-up every velocity of the quasi-steady model (and of
+    the inflow equations) scales with θ̇, so v_i(t) = v_i(θ)·θ̇/(2πf).
     """
-    if config.aerodynamics.inflow == 'none':
+    kind = config.aerodynamics.inflow
+    if kind == 'none':
         return None
     count = config.aerodynamics.blade_elements if elements is None else elements
-    grid = np.arange(samples) / samples
     omega = 2.0 * np.pi * frequency
-    theta = 2.0 * np.pi * grid
+    theta = 2.0 * np.pi * np.arange(samples) / samples
     phi, rate, accel = flapping_state(flapping_profile(config.robot), theta, omega)
+    rho = config.bench.air_density
     terms = thrust_terms(config.robot, config.aerodynamics,
-                         blade_elements(config.robot, count), config.bench.air_density,
-                         phi, rate, accel, theta, omega)
-    return momentum_inflow(terms, config.bench.air_density, disc_area(config.robot)).velocity
+                         blade_elements(config.robot, count), rho, phi, rate, accel, theta,
+                         omega)
+    area = disc_area(config.robot)
+    if kind == 'momentum':
+        velocity = momentum_inflow(terms, rho, area).velocity
+        return FourierProfile(velocity, np.zeros(0), np.zeros(0))
+    cycle = dynamic_inflow(terms, rho, area, apparent_mass(config.robot, rho), 1.0 / frequency)
+    spectrum = np.fft.rfft(cycle.velocity) * (2.0 / samples)
+    harmonics = slice(1, (samples + 1) // 2)        # the Nyquist mode dropped
+    return FourierProfile(float(np.mean(cycle.velocity)), spectrum[harmonics].real.copy(),
+                          -spectrum[harmonics].imag.copy())
 
 
 def _terms_at(config: BenchModelConfig, profile: FourierProfile, elements: BladeElements,
-              clock: SpinUp, time: Array, inflow: float | None = None
+              clock: SpinUp, time: Array, inflow: FourierProfile | None = None
               ) -> tuple[Array, Array, ThrustTerms]:
     theta, omega, omega_rate = clock.evaluate(time)
     phi, phi_rate, phi_accel = flapping_state(profile, theta, omega, omega_rate)
@@ -412,8 +423,11 @@ def _terms_at(config: BenchModelConfig, profile: FourierProfile, elements: Blade
                          config.bench.air_density, phi, phi_rate, phi_accel, theta, omega,
                          omega_rate)
     if inflow is not None:
-        scale = inflow / (2.0 * np.pi * clock.frequency)
-        terms = terms.with_inflow(scale * omega, scale * omega_rate)
+        # v_i(t) = g(θ)·θ̇/(2πf), v̇_i = g′(θ)·θ̇²/(2πf) + g(θ)·θ̈/(2πf)
+        value, slope, _ = inflow.evaluate(theta)
+        scale = 1.0 / (2.0 * np.pi * clock.frequency)
+        terms = terms.with_inflow(value * omega * scale,
+                                  (slope * omega * omega + value * omega_rate) * scale)
     return phi, phi_rate, terms
 
 

@@ -176,7 +176,7 @@ class BenchConfig:
 MODEL_OPTIONS: dict[str, tuple[str, ...]] = {
     'added_mass': ('paper', 'potential_flow'),
     'added_mass_reference': ('leading_edge', 'mid_chord'),
-    'inflow': ('none', 'momentum'),
+    'inflow': ('none', 'momentum', 'dynamic'),
     'rotational_force': ('kutta_joukowski', 'plate_normal'),
 }
 
@@ -206,8 +206,10 @@ class AerodynamicsConfig:
         added_mass_reference: point of the section whose velocity the added-mass momentum
             uses: ``leading_edge`` (the paper) or ``mid_chord`` (the flat plate's centre,
             where m11 and m22 are the added masses of a translating plate).
-        inflow: ``none`` (the paper: still air) or ``momentum`` (the mean induced velocity of
-            an actuator disc of the swept area, T̄ = 2ρA_d v_i(v_i + Δv̄), added to Δv).
+        inflow: ``none`` (the paper: still air), ``momentum`` (the mean induced velocity of
+            an actuator disc of the swept area, T̄ = 2ρA_d v_i(v_i + Δv̄), added to Δv) or
+            ``dynamic`` (the same disc with its apparent mass m_d: m_d v̇_i = T(t) −
+            2ρA_d v_i|v_i + Δv|, periodic over the cycle).
         rotational_force: direction of the force of the rotational and fling circulation:
             ``kutta_joukowski`` (the paper: ρv×Γ, perpendicular to v, its thrust ρΓ·rφ̇
             whatever Δv is) or ``plate_normal`` (Sane & Dickinson 2002: magnitude ρΓ|v|,

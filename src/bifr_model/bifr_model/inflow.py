@@ -22,7 +22,21 @@ partial disc of a flapping stroke (Ellington's κ ≈ 1.1–1.2 is not applied);
 momentum balance holds for climb and weak descent (V̄ > −v_i), not in the vortex-ring
 state; a disc with T̄ ≤ 0 at v_i = 0 has no wake (v_i = 0).
 
-The coupled equations are solved per cycle by Brent's method on
+``inflow: dynamic`` gives the disc the apparent mass of the air it accelerates, as the
+uniform mode of the dynamic-inflow models of rotors (Pitt & Peters 1981; Peters, Boyd &
+He 1989): m_d·v̇_i = T(t) − 2ρA_d·v_i·|v_i + Δv(t)|, m_d = (8/3)ρR_d³ the apparent mass of
+an impermeable circular disc of the same area (R_d = √(A_d/π); ASSUMPTION: the flapping
+disc, sectors of a circle, acts as that circle). Linearised about the steady inflow v̄ at
+a fixed thrust, the inflow follows a step of thrust with the time constant
+τ_i = m_d/(4ρA_d v̄) (:func:`time_constant`; ≈ 0.04 s for both robots, a quarter of a
+6 Hz cycle), so it follows the periodic thrust in part and the body's motion through the
+momentum flux. The periodic solution over a cycle on the uniform grid (spectral time
+derivative) is found by Newton's method from the momentum solution; every iteration
+reports, and no convergence in 50 iterations raises
+:class:`~bifr_model.errors.ConvergenceError`. The thrust includes the wings' added mass
+M_a·(Δv̇ + v̇_i).
+
+The momentum equations are solved per cycle by Brent's method on
 g(v) = T̄(v) − 2ρA_d·v(v + V̄), bracketed by v = 0 (g = T̄(0) > 0) and the momentum
 inflow of the still-air thrust (where g ≤ 0 as the thrust falls with inflow; the bracket
 is widened if not); the iterations are reported, and a failure raises
@@ -35,7 +49,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import brentq
 
 from .aerodynamics import ThrustTerms
@@ -116,3 +130,92 @@ def momentum_inflow(terms: ThrustTerms, air_density: float, area: float,
     velocity = float(root)
     return InflowSolution(velocity, mean_thrust(velocity), climb, area,
                           evaluations + int(result.function_calls))
+
+
+def apparent_mass(robot: RobotConfig, air_density: float) -> float:
+    """m_d = (8/3)ρR_d³ (kg), R_d = √(A_d/π): apparent mass of the flapping disc."""
+    radius = math.sqrt(disc_area(robot) / math.pi)
+    return 8.0 / 3.0 * air_density * radius ** 3
+
+
+def time_constant(velocity: float, air_density: float, area: float, mass: float) -> float:
+    """τ_i = m_d/(4ρA_d v̄) (s): the inflow's response to a small step of thrust at v̄ > 0."""
+    return mass / (4.0 * air_density * area * velocity)
+
+
+@dataclass(frozen=True)
+class DynamicInflow:
+    """The periodic dynamic inflow of one cycle.
+
+    Attributes:
+        velocity: v_i(t) (m/s) on the cycle's grid, shape (n,).
+        rate: v̇_i(t) (m/s²), shape (n,) (spectral derivative).
+        mean: the cycle mean of v_i (m/s).
+        time_constant: τ_i at the mean inflow (s); inf without inflow.
+        apparent_mass: m_d (kg).
+        iterations: Newton iterations.
+    """
+
+    velocity: NDArray[np.float64]
+    rate: NDArray[np.float64]
+    mean: float
+    time_constant: float
+    apparent_mass: float
+    iterations: int
+
+
+def derivative_matrix(samples: int, period: float) -> NDArray[np.float64]:
+    """D (1/s), shape (n, n): the spectral time derivative of one period of n samples, as
+    :func:`~bifr_model.kinematics.periodic_derivatives` (the Nyquist mode dropped)."""
+    spectrum = np.fft.rfft(np.eye(samples), axis=0)
+    harmonic = np.arange(spectrum.shape[0])
+    factor = 2j * np.pi * harmonic / period
+    if samples % 2 == 0:
+        factor[-1] = 0.0
+    matrix: NDArray[np.float64] = np.fft.irfft(spectrum * factor[:, None], samples, axis=0)
+    return matrix
+
+
+def dynamic_inflow(terms: ThrustTerms, air_density: float, area: float, mass: float,
+                   period: float, delta_v: ArrayLike = 0.0, delta_v_rate: ArrayLike = 0.0,
+                   tolerance: float = 1e-12, max_iterations: int = 50) -> DynamicInflow:
+    """Solve m_d v̇_i = T(t, Δv + v_i) − 2ρA_d v_i|v_i + Δv| periodically over one cycle.
+
+    Args:
+        terms: the cycle's thrust terms in still air, on the uniform grid t/τ = k/n.
+        air_density: ρ (kg/m³); area: A_d (m²); mass: m_d (kg); period: τ (s).
+        delta_v: Δv (m/s), shape () or (n,); delta_v_rate: Δv̇ (m/s²).
+        tolerance: the largest Newton step (m/s) at convergence.
+        max_iterations: Newton iterations allowed.
+
+    Raises:
+        ConvergenceError: Newton did not converge.
+    """
+    n = terms.offset.size
+    dv = np.broadcast_to(np.asarray(delta_v, dtype=float), (n,))
+    dv_rate = np.broadcast_to(np.asarray(delta_v_rate, dtype=float), (n,))
+    start = momentum_inflow(terms, air_density, area, dv, dv_rate)
+    if start.velocity == 0.0:
+        zero = np.zeros(n)
+        return DynamicInflow(zero, zero, 0.0, math.inf, mass, 0)
+    derivative = derivative_matrix(n, period)
+    flux = 2.0 * air_density * area
+    velocity = np.full(n, start.velocity)
+    for iteration in range(1, max_iterations + 1):
+        rate = derivative @ velocity
+        flow = velocity + dv
+        thrust = terms.rest(flow) + terms.added_mass * (rate + dv_rate)
+        residual = mass * rate - thrust + flux * velocity * np.abs(flow)
+        jacobian = (mass - terms.added_mass)[:, None] * derivative
+        jacobian[np.diag_indices(n)] += (flux * (np.abs(flow) + velocity * np.sign(flow))
+                                         - terms.rest_slope(flow))
+        step = np.linalg.solve(jacobian, -residual)
+        velocity += step
+        if not np.all(np.isfinite(velocity)):
+            break
+        if float(np.max(np.abs(step))) <= tolerance:
+            mean = float(np.mean(velocity))
+            return DynamicInflow(velocity, derivative @ velocity, mean,
+                                 time_constant(mean, air_density, area, mass), mass, iteration)
+    raise ConvergenceError(f'dynamic inflow: Newton did not converge in {max_iterations} '
+                           f'iterations (last step {float(np.max(np.abs(step))):.3g} m/s)')

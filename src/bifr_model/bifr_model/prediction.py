@@ -17,7 +17,7 @@ from .aerodynamics import ThrustTerms, thrust_terms
 from .config import BenchModelConfig
 from .errors import InputError
 from .geometry import BladeElements, blade_elements
-from .inflow import disc_area, momentum_inflow
+from .inflow import apparent_mass, disc_area, dynamic_inflow, momentum_inflow
 from .kinematics import flapping_profile, flapping_state, periodic_derivatives
 from .normalization import cycle_mean, relative_change, thrust_scale
 
@@ -37,9 +37,11 @@ class CyclePrediction:
         relative_change: (C̄_Tv − C̄_T0)/C̄_T0 (fraction).
         thrust0: T0 (N), shape (n,).
         thrustv: Tv (N), shape (n,).
-        inflow0: induced inflow v_i without vibration (m/s), 0 unless ``inflow: momentum``.
+        inflow0: induced inflow v_i without vibration (m/s; its cycle mean for ``inflow:
+            dynamic``), 0 for ``inflow: none``.
         inflowv: v_i with the vibration Δv (m/s).
-        inflow_iterations: evaluations of the cycle thrust of the two inflow solutions.
+        inflow_iterations: root-finder evaluations (momentum) or Newton iterations (dynamic)
+            of the two inflow solutions.
     """
 
     phase: Array
@@ -125,6 +127,14 @@ def _prediction(config: BenchModelConfig, phase: Array, terms: ThrustTerms, peri
         thrust0 = terms.with_inflow(still.velocity).thrust()
         thrustv = terms.with_inflow(moving.velocity).thrust(delta_v, delta_v_rate)
         inflow = (still.velocity, moving.velocity, still.iterations + moving.iterations)
+    elif config.aerodynamics.inflow == 'dynamic':
+        area, mass = disc_area(config.robot), apparent_mass(config.robot, rho)
+        lagging = dynamic_inflow(terms, rho, area, mass, period)
+        following = dynamic_inflow(terms, rho, area, mass, period, delta_v, delta_v_rate)
+        thrust0 = terms.with_inflow(lagging.velocity, lagging.rate).thrust()
+        thrustv = terms.with_inflow(following.velocity, following.rate).thrust(delta_v,
+                                                                               delta_v_rate)
+        inflow = (lagging.mean, following.mean, lagging.iterations + following.iterations)
     else:
         thrust0 = terms.thrust()
         thrustv = terms.thrust(delta_v, delta_v_rate)

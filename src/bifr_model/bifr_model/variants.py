@@ -31,6 +31,8 @@ VARIANTS: dict[str, tuple[Mapping[str, Any], str]] = {
     'mid_chord': ({'added_mass_reference': 'mid_chord'},
                   "the paper's added-mass form at the mid-chord"),
     'momentum_inflow': ({'inflow': 'momentum'}, 'actuator-disc induced inflow v_i'),
+    'dynamic_inflow': ({'inflow': 'dynamic'},
+                       'the same with the apparent mass of the disc (periodic v_i(t))'),
     'plate_normal': ({'rotational_force': 'plate_normal'},
                      'rotational and fling force normal to the plate, ρΓ v_x'),
     'leading_edge_pivot': ({'rotational_coefficient': 1.5 * math.pi},

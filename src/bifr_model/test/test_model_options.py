@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 import pytest
 import yaml
-from bifr_model.aerodynamics import _option_loads, section_loads, thrust_terms
+from bifr_model.aerodynamics import ThrustTerms, _option_loads, section_loads, thrust_terms
 from bifr_model.bench_physics import Bench, pendulum_cycle, steady_inflow
 from bifr_model.cli import main
 from bifr_model.config import (
@@ -29,7 +29,13 @@ from bifr_model.config import (
 from bifr_model.errors import ConfigError, InputError
 from bifr_model.fit import fit_thrust
 from bifr_model.geometry import blade_elements
-from bifr_model.inflow import disc_area, momentum_inflow
+from bifr_model.inflow import (
+    apparent_mass,
+    disc_area,
+    dynamic_inflow,
+    momentum_inflow,
+    time_constant,
+)
 from bifr_model.kinematics import flapping_profile, flapping_state, periodic_derivatives
 from bifr_model.prediction import model_cycle, uniform_phase
 from bifr_model.variants import VARIANTS, variant_config
@@ -356,7 +362,8 @@ def test_inflow_variant_on_the_bench_holds_the_steady_inflow(model: str) -> None
     f = config.bench.flapping_frequency
     prediction = model_cycle(config, 256)
     inflow = steady_inflow(config, f)
-    assert inflow == prediction.inflow0 and inflow > 0.3
+    assert inflow is not None
+    assert inflow.mean == prediction.inflow0 and inflow.mean > 0.3
     assert prediction.mean_ct0 < model_cycle(default_config(model), 256).mean_ct0
     # the fixed mount after the spin-up: mean thrust of whole cycles = the cycle's T̄0
     bench = Bench(config, 'fixed', dt=1.0 / (256 * f), spin_up_time=0.5)
@@ -379,3 +386,60 @@ def test_variants_change_the_pendulum_and_print_a_table(capsys: pytest.CaptureFi
     lines = [line.split() for line in out.splitlines()
              if line.startswith(('  paper ', '  leading_edge_pivot '))]
     assert len(lines) == 2 and lines[0][2] == '+0.00%' and float(lines[1][2][:-1]) > 1.0
+
+
+# ------------------------------------------------------------------ dynamic inflow
+
+def test_dynamic_inflow_follows_a_step_of_thrust_with_the_stated_time_constant() -> None:
+    # a prescribed thrust (no dependence on the inflow) stepping up by 0.1 % and back;
+    # the periodic solution after the step decays as exp(−t/τ_i), τ_i = m_d/(4ρA_d v̄)
+    rho, area, mass, thrust = 1.2, 0.03, 3.2e-3, 0.02
+    final = math.sqrt(thrust * 1.001 / (2 * rho * area))
+    tau = time_constant(final, rho, area, mass)
+    period, n = 30 * tau, 1024
+    t = period * np.arange(n) / n
+
+    def smooth_step(x: np.ndarray) -> np.ndarray:
+        return 0.5 * (1.0 + np.tanh(x))
+
+    width = 0.25 * tau
+    step = smooth_step((t - 0.25 * period) / width) - smooth_step((t - 0.75 * period) / width)
+    zeros = np.zeros((1, n))
+    terms = ThrustTerms(speed=zeros, p=zeros, q=zeros, offset=thrust * (1 + 1e-3 * step),
+                        slope=np.zeros(n), added_mass=np.zeros(n))
+    solution = dynamic_inflow(terms, rho, area, mass, period)
+    assert 1 <= solution.iterations <= 10
+    # the ODE holds: m_d v̇ = T − 2ρA v|v| (v̇ from the tests' own spectral derivative)
+    rate = periodic_derivatives(solution.velocity, period)[1]
+    balance = mass * rate - terms.offset + 2 * rho * area * solution.velocity ** 2
+    assert np.max(np.abs(balance)) <= 1e-9 * thrust
+    after = 0.25 * period
+    gap = final - np.interp([after + 2 * tau, after + 5 * tau], t, solution.velocity)
+    measured = 3 * tau / math.log(gap[0] / gap[1])
+    assert measured == pytest.approx(tau, rel=0.01)
+
+
+@pytest.mark.parametrize('model', ['A', 'B'])
+def test_dynamic_inflow_cycle_solves_its_equation_and_the_bench_holds_it(model: str) -> None:
+    config = _with(default_config(model), inflow='dynamic')
+    f, rho = config.bench.flapping_frequency, config.bench.air_density
+    terms = _cycle_terms(config, 128)
+    area, mass = disc_area(config.robot), apparent_mass(config.robot, rho)
+    solution = dynamic_inflow(terms, rho, area, mass, 1 / f)
+    rate = periodic_derivatives(solution.velocity, 1 / f)[1]
+    thrust = terms.with_inflow(solution.velocity, rate).thrust()
+    balance = (mass * rate - thrust
+               + 2 * rho * area * solution.velocity * np.abs(solution.velocity))
+    assert np.max(np.abs(balance)) <= 1e-9 * np.max(np.abs(thrust))
+    # the wake follows the periodic thrust in part: it varies, its mean near the momentum one
+    still = momentum_inflow(terms, rho, area).velocity
+    assert np.ptp(solution.velocity) > 0.01 * still
+    assert solution.mean == pytest.approx(still, rel=0.05)
+    assert solution.time_constant == pytest.approx(mass / (4 * rho * area * solution.mean))
+    # the fixed mount after the spin-up: mean thrust of whole cycles = the cycle's T̄0
+    prediction = model_cycle(config, 256)
+    bench = Bench(config, 'fixed', dt=1.0 / (256 * f), spin_up_time=0.5)
+    bench.advance(256 * 6)
+    run = bench.advance(256 * 2)
+    assert float(np.mean(run.thrust)) == pytest.approx(float(np.mean(prediction.thrust0)),
+                                                       rel=1e-9)
