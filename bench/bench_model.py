@@ -7,6 +7,9 @@ Run:  source tools/env.sh && python bench/bench_model.py
    and the cost in units of one ``numpy.sin`` pass over a (50, 256) array.
 2. The full fit on a 256-sample synthetic history (17 parameters for Model A, 20 for B).
 3. Peak memory of one evaluation (tracemalloc; numpy reports its buffers to it).
+4. The cost of each model option beyond the paper (docs/model.md): one thrust history with
+   Δv for the section options, ``model_cycle`` with Δv (C_T0 and C_Tv, two inflow
+   solutions) for the inflow options, against the paper's model in the same run.
 
 Times are CPU time of this process (the machine is shared; wall time is printed for the
 fit); ratios are measured in one run, with whatever OPENBLAS_CORETYPE is set.
@@ -14,6 +17,7 @@ fit); ratios are measured in one run, with whatever OPENBLAS_CORETYPE is set.
 
 from __future__ import annotations
 
+import dataclasses
 import importlib.util
 import os
 import platform
@@ -30,7 +34,7 @@ from bifr_model.config import default_config
 from bifr_model.fit import fit_thrust
 from bifr_model.geometry import blade_elements
 from bifr_model.kinematics import flapping_profile, flapping_state, periodic_derivatives
-from bifr_model.prediction import predict_cycle, uniform_phase
+from bifr_model.prediction import model_cycle, predict_cycle, uniform_phase
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -117,6 +121,36 @@ def main() -> None:
         tracemalloc.stop()
         print(f'   {count:4d} elements x {samples} samples: peak {peak / 1e6:6.2f} MB '
               f'= {peak / (count * samples):5.0f} bytes per element-sample')
+
+    print('\n4. cost of the model options (Model B, 50 elements x 256 samples, same run)')
+    print(f'   {"option":44s} {"thrust history":>14s} {"vs paper":>9s}')
+    options = [('paper', {}), ('added_mass: potential_flow', {'added_mass': 'potential_flow'}),
+               ('added_mass_reference: mid_chord', {'added_mass_reference': 'mid_chord'}),
+               ('potential_flow + mid_chord', {'added_mass': 'potential_flow',
+                                               'added_mass_reference': 'mid_chord'}),
+               ('rotational_force: plate_normal', {'rotational_force': 'plate_normal'})]
+    base_time = None
+    for label, changes in options:
+        aero = dataclasses.replace(config.aerodynamics, **changes)
+        option_args = (config.robot, aero) + args[2:]
+        cost = _best(lambda a=option_args: thrust_terms(*a).thrust(delta_v, dv_rate))
+        base_time = base_time or cost
+        print(f'   {label:44s} {cost * 1e6:11.1f} us {cost / base_time:8.2f}x')
+    print(f'   {"option":44s} {"model_cycle":>14s} {"vs paper":>9s}')
+    base_time = None
+    for label, kind in (('inflow: none (paper)', 'none'), ('inflow: momentum', 'momentum'),
+                        ('inflow: dynamic', 'dynamic')):
+        variant = config.replace(aerodynamics=dataclasses.replace(config.aerodynamics,
+                                                                  inflow=kind))
+        cost = _best(lambda v=variant: model_cycle(v, n, delta_v=delta_v), repeat=3, number=3)
+        base_time = base_time or cost
+        extra = ''
+        if kind != 'none':
+            result = model_cycle(variant, n, delta_v=delta_v)
+            extra = (f'   v_i = {result.inflow0:.4f} m/s, {result.inflow_iterations} '
+                     f'{"evaluations" if kind == "momentum" else "Newton iterations"} '
+                     f'for C_T0 and C_Tv')
+        print(f'   {label:44s} {cost * 1e3:11.2f} ms {cost / base_time:8.2f}x{extra}')
 
 
 if __name__ == '__main__':

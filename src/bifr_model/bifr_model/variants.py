@@ -42,7 +42,7 @@ VARIANTS: dict[str, tuple[Mapping[str, Any], str]] = {
     'reviewer': ({'added_mass': 'potential_flow', 'added_mass_reference': 'mid_chord',
                   'inflow': 'momentum', 'rotational_force': 'plate_normal',
                   'rotational_coefficient': 1.5 * math.pi},
-                 'all of the above but the sharp switch'),
+                 'potential flow at the mid-chord, momentum inflow, plate-normal, C_R = 3π/2'),
 }
 
 
