@@ -15,7 +15,12 @@ from typing import Any
 import numpy as np
 import pytest
 import yaml
-from bifr_model.aerodynamics import ThrustTerms, _option_loads, section_loads, thrust_terms
+from bifr_model.aerodynamics import (
+    ThrustTerms,
+    _option_loads,
+    section_loads,
+    thrust_terms,
+)
 from bifr_model.bench_physics import Bench, pendulum_cycle, steady_inflow
 from bifr_model.cli import main
 from bifr_model.config import (
@@ -443,3 +448,14 @@ def test_dynamic_inflow_cycle_solves_its_equation_and_the_bench_holds_it(model: 
     run = bench.advance(256 * 2)
     assert float(np.mean(run.thrust)) == pytest.approx(float(np.mean(prediction.thrust0)),
                                                        rel=1e-9)
+
+
+def test_evaluate_with_a_variant_prints_the_inflow(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(['evaluate', '--model', 'B', '--variant', 'dynamic_inflow',
+                 '--samples', '32']) == 0
+    out = capsys.readouterr().out
+    assert 'induced inflow v_i = 0.4' in out and 'Newton' not in out
+    with pytest.raises(SystemExit) as exit_status:      # argparse: the choices, status 2
+        main(['evaluate', '--model', 'A', '--variant', 'nonsense'])
+    assert exit_status.value.code == 2
+    assert "invalid choice: 'nonsense'" in capsys.readouterr().err
