@@ -1,7 +1,7 @@
 """Command line of bifr_model, for people without ROS (docs/model.md).
 
     bifr_model evaluate [CONFIG | --model A|B] [--delta-v CSV] [--frequency F] [--samples N]
-    bifr_model fit CONFIG THRUST_CSV --output OUT.yaml [--frequency F] [--starts K]
+    bifr_model fit CONFIG THRUST_CSV --output OUT.yaml [--frequency F] [--starts K] [--variant V]
     bifr_model default A|B            (print the shipped configuration with its comments)
     bifr_model variants [--model A B] [--variant NAME ...] [--samples N]
                                       (C̄_T0 and the vibration change of the model variants)
@@ -117,6 +117,8 @@ def _evaluate(args: argparse.Namespace) -> int:
 
 def _fit(args: argparse.Namespace) -> int:
     config = load_config(args.config)
+    if args.variant:
+        config = variant_config(config, args.variant)
     frequency = args.frequency or config.bench.flapping_frequency
     columns = read_columns(args.thrust, [('phase',), ('flapping_angle', 'flapping_angle_deg'),
                                          ('thrust',)])
@@ -181,6 +183,8 @@ def _parser() -> argparse.ArgumentParser:
     fit.add_argument('--max-harmonic', type=int, help='low-pass φ before differentiating')
     fit.add_argument('--no-peel', action='store_true',
                      help='keep φ_int and κ fixed (Model B)')
+    fit.add_argument('--variant', choices=list(VARIANTS),
+                     help='fit this model variant (its options kept, the coefficients fitted)')
     fit.set_defaults(run=_fit)
 
     variants = commands.add_parser('variants', help='C_T0 and the vibration change of the '

@@ -11,7 +11,10 @@ with the measured φ(t) (differentiated spectrally) and Δv = 0 (the load cell i
   κ ∈ [0, 1] (``fit_peel``; δ, the blend width of the fling switch, stays fixed).
 
 The Jacobian is analytic for the pitch coefficients and C_t, C_R, C_F (the model is linear
-in the three coefficients) and a central difference for φ_int and κ. The multi-start is
+in the three coefficients) and a central difference for φ_int and κ. With a model option
+beyond the paper (``added_mass``, ``added_mass_reference``, ``inflow``, ``rotational_force``
+not the paper's; the options are kept, not fitted) every column is a central difference
+(relative step 1e-6) of the option's thrust, with the inflow solved at every evaluation. The multi-start is
 deterministic: start 0 is the configuration's current coefficients, the others a scrambled
 Sobol sequence (fixed seed) in a box around it; the best result wins.
 """
@@ -28,10 +31,11 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import least_squares
 from scipy.stats import qmc
 
-from .aerodynamics import section_loads
-from .config import MODEL_OPTIONS, PITCH_KEYS, AerodynamicsConfig, BenchModelConfig
+from .aerodynamics import section_loads, thrust_terms
+from .config import PITCH_KEYS, AerodynamicsConfig, BenchModelConfig
 from .errors import FitError, InputError
 from .geometry import blade_elements
+from .inflow import apparent_mass, disc_area, dynamic_inflow, momentum_inflow
 from .interaction import clap_and_peel
 from .kinematics import _PITCH_SLOTS, periodic_derivatives, pitch_basis, pitch_matrix
 from .prediction import check_phase, check_samples
@@ -140,10 +144,41 @@ class _Problem:
         return replace(aero, **changes)
 
     def thrust(self, aero: AerodynamicsConfig) -> Array:
-        loads = section_loads(self.robot, aero, self.elements, self.config.bench.air_density,
+        rho = self.config.bench.air_density
+        if aero.inflow != 'none':
+            terms = thrust_terms(self.robot, aero, self.elements, rho, self.phi, self.rate,
+                                 self.accel, self.theta, self.omega)
+            area = disc_area(self.robot)
+            if aero.inflow == 'momentum':
+                return terms.with_inflow(momentum_inflow(terms, rho, area).velocity).thrust()
+            wake = dynamic_inflow(terms, rho, area, apparent_mass(self.robot, rho),
+                                  2.0 * np.pi / self.omega)
+            return terms.with_inflow(wake.velocity, wake.rate).thrust()
+        loads = section_loads(self.robot, aero, self.elements, rho,
                               self.phi, self.rate, self.accel, self.theta, self.omega)
         weight = self.robot.wing_count * self.elements.width
         return weight @ (np.abs(loads.speed) * loads.q + loads.rotational + loads.am_rest)
+
+    def _evaluate_variant(self, x: Array, jacobian: bool) -> tuple[Array, Array | None]:
+        """Residuals and a central-difference Jacobian for the model options beyond the
+        paper (the analytic Jacobian is the paper model's)."""
+        residual = (self.thrust(self.aerodynamics(x)) - self.measured) / self.scale
+        if not jacobian:
+            return residual, None
+        count = x.size - (2 if self.fit_peel else 0)
+        columns = []
+        for index in range(count):
+            step = 1e-6 * max(1.0, abs(float(x[index])))
+            high, low = x.copy(), x.copy()
+            high[index] += step
+            low[index] -= step
+            self.evaluations += 2
+            columns.append((self.thrust(self.aerodynamics(high))
+                            - self.thrust(self.aerodynamics(low))) / (2.0 * step))
+        jac = np.stack(columns, axis=1)
+        if self.fit_peel:
+            jac = np.concatenate([jac, self._peel_columns(x)], axis=1)
+        return residual, jac / self.scale
 
     def _evaluate(self, x: Array, jacobian: bool) -> tuple[Array, Array | None]:
         key = x.tobytes()
@@ -151,6 +186,10 @@ class _Problem:
                 self._cache[2] is not None or not jacobian):
             return self._cache[1], self._cache[2]
         self.evaluations += 1
+        if not self.config.aerodynamics.is_paper_model:
+            residual, jac = self._evaluate_variant(x, jacobian)
+            self._cache = (key, residual, jac)
+            return residual, jac
         aero = self.aerodynamics(x)
         k = self._kinematic
         matrix = self.radial @ pitch_matrix(aero.pitch)
@@ -267,13 +306,6 @@ def fit_thrust(config: BenchModelConfig, phase: ArrayLike, flapping_angle: Array
     Raises:
         InputError: malformed arrays. FitError: no start converged to a finite result.
     """
-    aero = config.aerodynamics
-    if not aero.is_paper_model:
-        changed = ', '.join(f'{key} = {getattr(aero, key)}' for key, values
-                            in MODEL_OPTIONS.items() if getattr(aero, key) != values[0])
-        paper = ', '.join(f'{key} = {values[0]}' for key, values in MODEL_OPTIONS.items())
-        raise InputError(f'aerodynamics: {changed} cannot be fitted (the fit\'s analytic '
-                         f'Jacobian is the paper model\'s; allowed: {paper})')
     grid = check_phase(phase)
     measured = check_samples(thrust, 'thrust', grid.size)
     if isinstance(starts, bool) or not isinstance(starts, int) or starts < 1:

@@ -9,6 +9,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import re
 from pathlib import Path
 from typing import Any
 
@@ -31,7 +32,7 @@ from bifr_model.config import (
     default_config,
     default_config_path,
 )
-from bifr_model.errors import ConfigError, InputError
+from bifr_model.errors import ConfigError
 from bifr_model.fit import fit_thrust
 from bifr_model.geometry import blade_elements
 from bifr_model.inflow import (
@@ -46,6 +47,7 @@ from bifr_model.prediction import model_cycle, uniform_phase
 from bifr_model.variants import VARIANTS, variant_config
 from paper_reference import compute as paper_outputs
 from test_aerodynamics import _random_case, oracle_thrust
+from test_model_fit import _history, _truth
 
 HERE = Path(__file__).resolve().parent
 
@@ -126,11 +128,25 @@ def test_unknown_variant_is_a_one_line_error() -> None:
         variant_config(default_config('B'), name)
 
 
-def test_fit_refuses_options_it_cannot_differentiate() -> None:
-    config = _with(default_config('A'), inflow='momentum')
-    grid = uniform_phase(32)
-    with pytest.raises(InputError, match=r'aerodynamics: inflow = momentum cannot be fitted'):
-        fit_thrust(config, grid, np.cos(2 * np.pi * grid), np.ones(32), 1 / 6)
+@pytest.mark.parametrize('model, changes', [
+    ('A', {'added_mass': 'potential_flow', 'inflow': 'momentum'}),
+    ('B', {'added_mass_reference': 'mid_chord', 'rotational_force': 'plate_normal'})])
+def test_fit_recovers_a_synthetic_history_of_a_variant(model: str,
+                                                       changes: dict[str, str]) -> None:
+    # the options are kept, the coefficients fitted with a central-difference Jacobian
+    base, truth = _truth(model)
+    start, truth = (config.replace(aerodynamics=dataclasses.replace(config.aerodynamics,
+                                                                    **changes))
+                    for config in (base, truth))
+    phase, phi, thrust = _history(truth, 64)
+    result = fit_thrust(start, phase, phi, thrust, 1 / 6.0, starts=1, fit_peel=False)
+    assert result.r_squared > 0.999
+    assert {k: getattr(result.config.aerodynamics, k) for k in changes} == changes
+    refit = model_cycle(result.config, 64).thrust0
+    assert np.allclose(refit, result.model_thrust, rtol=0, atol=1e-12)
+    # the paper's model does not fit the variant's history as well
+    paper = fit_thrust(base, phase, phi, thrust, 1 / 6.0, starts=1, fit_peel=False)
+    assert paper.rms > result.rms
 
 
 # ------------------------------------------------------------------ potential-flow added mass
@@ -459,3 +475,22 @@ def test_evaluate_with_a_variant_prints_the_inflow(capsys: pytest.CaptureFixture
         main(['evaluate', '--model', 'A', '--variant', 'nonsense'])
     assert exit_status.value.code == 2
     assert "invalid choice: 'nonsense'" in capsys.readouterr().err
+
+
+def test_fit_command_fits_a_variant(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from bifr_model.config import load_config
+    from bifr_model.csvio import write_columns
+    base, truth = _truth('A')
+    truth = variant_config(truth, 'potential_flow')
+    phase, phi, thrust = _history(truth, 64)
+    write_columns(tmp_path / 'thrust.csv', {'phase': phase, 'flapping_angle': phi,
+                                            'thrust': thrust})
+    config_path = tmp_path / 'start.yaml'
+    config_path.write_text(yaml.safe_dump(config_to_dict(base)))
+    out_path = tmp_path / 'fitted.yaml'
+    assert main(['fit', str(config_path), str(tmp_path / 'thrust.csv'), '--output',
+                 str(out_path), '--starts', '1', '--variant', 'potential_flow']) == 0
+    fitted = load_config(out_path)
+    assert fitted.aerodynamics.added_mass == 'potential_flow'
+    r_squared = re.search(r'R² = ([0-9.]+)', capsys.readouterr().out)
+    assert r_squared is not None and float(r_squared.group(1)) > 0.9999
