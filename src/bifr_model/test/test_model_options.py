@@ -44,7 +44,12 @@ from bifr_model.inflow import (
 )
 from bifr_model.kinematics import flapping_profile, flapping_state, periodic_derivatives
 from bifr_model.prediction import model_cycle, uniform_phase
-from bifr_model.variants import VARIANTS, variant_config
+from bifr_model.variants import (
+    VARIANTS,
+    VibrationCycle,
+    compare_variants,
+    variant_config,
+)
 from paper_reference import compute as paper_outputs
 from test_aerodynamics import _random_case, oracle_thrust
 from test_model_fit import _history, _truth
@@ -494,3 +499,24 @@ def test_fit_command_fits_a_variant(tmp_path: Path, capsys: pytest.CaptureFixtur
     assert fitted.aerodynamics.added_mass == 'potential_flow'
     r_squared = re.search(r'R² = ([0-9.]+)', capsys.readouterr().out)
     assert r_squared is not None and float(r_squared.group(1)) > 0.9999
+
+
+def test_compare_variants_prefers_the_variant_that_made_the_history() -> None:
+    base, truth = _truth('A')
+    truth = variant_config(truth, 'plate_normal')
+    phase, phi, thrust = _history(truth, 64)
+    n = 64
+    grid = 2 * np.pi * phase
+    vibration = VibrationCycle(phase, phi, 1 / 6.0, 0.3 * np.sin(grid + 0.4))
+    results = compare_variants(base, phase, phi, thrust, 1 / 6.0,
+                               names=['paper', 'plate_normal'], vibration=vibration, starts=1,
+                               fit_peel=False)
+    paper, normal = results
+    assert (paper.name, normal.name) == ('paper', 'plate_normal')
+    assert normal.parameters == paper.parameters == 17
+    assert normal.rms < paper.rms and normal.bic < paper.bic and normal.aic < paper.aic
+    rss = float(np.sum((paper.fit.model_thrust - thrust) ** 2))
+    assert paper.aic == pytest.approx(n * math.log(rss / n) + 2 * 17, rel=1e-12)
+    assert paper.bic - paper.aic == pytest.approx(17 * (math.log(n) - 2), rel=1e-9)
+    expected = model_cycle(normal.fit.config, 64, delta_v=vibration.delta_v).relative_change
+    assert normal.relative_change == pytest.approx(expected, rel=1e-9)
