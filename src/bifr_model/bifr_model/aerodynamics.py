@@ -26,6 +26,11 @@ pendulum integrator moves to its inertia. The four-wing model replaces ½C_R c²
 ½C_F c²η̇_fling while η̇_fling > 0 (blended over a small opening angle, see
 :mod:`bifr_model.interaction`) and c by c_eff in m22.
 Total thrust = N × the spanwise integral.
+
+Model options beyond the paper (``aerodynamics.added_mass``, ``added_mass_reference``,
+``rotational_force``; docs/model.md, "Beyond the paper") take :func:`_option_loads`; the
+paper's options (the defaults) take the code above, bitwise unchanged. The induced inflow
+(``inflow``) is added to Δv by :meth:`ThrustTerms.with_inflow` (:mod:`bifr_model.inflow`).
 """
 
 from __future__ import annotations
