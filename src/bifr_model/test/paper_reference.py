@@ -5,13 +5,15 @@ before the model options (a3d820a), from a checkout of that commit:
 
     PYTHONPATH=OLD/src/bifr_model python src/bifr_model/test/paper_reference.py OUT.json
 
-test_model_options.py computes the same with the current code and compares bit for bit.
-Only APIs that existed then are used.
+test_model_options.py computes the same with the current code and compares bit for bit on
+the platform that wrote the file (numpy version, machine, CPU model: BLAS kernels differ
+between CPUs in the last bits), to 1e-13 elsewhere. Only APIs that existed then are used.
 """
 
 from __future__ import annotations
 
 import json
+import platform
 import sys
 from typing import Any
 
@@ -21,6 +23,18 @@ from bifr_model.bench_physics import Bench
 from bifr_model.config import default_config
 from bifr_model.geometry import blade_elements
 from bifr_model.prediction import model_cycle
+
+
+def fingerprint() -> str:
+    """What floating-point results may depend on: numpy, the machine and its CPU model."""
+    cpu = ''
+    try:
+        with open('/proc/cpuinfo', encoding='utf-8') as handle:
+            cpu = next((line.split(':', 1)[1].strip() for line in handle
+                        if line.startswith('model name')), '')
+    except OSError:
+        pass
+    return f'numpy {np.__version__}, {platform.machine()}, {cpu}'
 
 
 def compute() -> dict[str, Any]:
@@ -58,4 +72,5 @@ def compute() -> dict[str, Any]:
 
 if __name__ == '__main__':
     with open(sys.argv[1], 'w', encoding='utf-8') as handle:
-        json.dump(compute(), handle)     # repr of a float round-trips exactly
+        # repr of a float round-trips exactly
+        json.dump({'platform': fingerprint(), **compute()}, handle)

@@ -51,6 +51,7 @@ from bifr_model.variants import (
     variant_config,
 )
 from paper_reference import compute as paper_outputs
+from paper_reference import fingerprint
 from test_aerodynamics import _random_case, oracle_thrust
 from test_model_fit import _history, _truth
 
@@ -76,9 +77,14 @@ def test_default_model_is_bitwise_the_implementation_before_the_options() -> Non
     # paper_reference.json: written by paper_reference.py with the code before the options
     stored = json.loads((HERE / 'paper_reference.json').read_text())
     now = paper_outputs()
+    same_platform = stored['platform'] == fingerprint()
     for model in ('A', 'B'):
         for key, values in stored[model].items():
-            assert now[model][key] == values, f'model {model}: {key} changed'
+            if same_platform:
+                assert now[model][key] == values, f'model {model}: {key} changed'
+            else:       # other BLAS kernels: equal to rounding
+                assert np.allclose(now[model][key], values, rtol=1e-13,
+                                   atol=1e-13 * np.max(np.abs(values))), key
 
 
 @pytest.mark.parametrize('model', ['A', 'B'])
