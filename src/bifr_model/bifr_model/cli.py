@@ -3,6 +3,8 @@
     bifr_model evaluate [CONFIG | --model A|B] [--delta-v CSV] [--frequency F] [--samples N]
     bifr_model fit CONFIG THRUST_CSV --output OUT.yaml [--frequency F] [--starts K] [--variant V]
     bifr_model default A|B            (print the shipped configuration with its comments)
+    bifr_model compare CONFIG THRUST_CSV [--vibration CSV] [--variant NAME ...]
+                                      (every variant fitted, RMS, R², AIC, BIC, its ΔC̄_T)
     bifr_model variants [--model A B] [--variant NAME ...] [--samples N]
                                       (C̄_T0 and the vibration change of the model variants)
 
@@ -35,7 +37,14 @@ from .errors import BifrModelError
 from .fit import fit_thrust
 from .mount import compliant_frequency
 from .prediction import model_cycle, uniform_phase
-from .variants import VARIANTS, VariantEffect, variant_config, variant_effects
+from .variants import (
+    VARIANTS,
+    VariantEffect,
+    VibrationCycle,
+    compare_variants,
+    variant_config,
+    variant_effects,
+)
 
 
 def _config(args: argparse.Namespace) -> BenchModelConfig:
@@ -115,6 +124,45 @@ def _evaluate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cycle_columns(path: str, names: Sequence[str], samples: int | None
+                   ) -> tuple[int, dict[str, np.ndarray]]:
+    """One phase-averaged cycle: phase, φ (rad or _deg) and the named columns on k/n."""
+    columns = read_columns(path, [('phase',), ('flapping_angle', 'flapping_angle_deg'),
+                                  *[(name,) for name in names]])
+    phi = (columns['flapping_angle'] if 'flapping_angle' in columns
+           else np.radians(columns['flapping_angle_deg']))
+    n = samples or columns['phase'].size
+    out = {'flapping_angle': resample_cycle(columns['phase'], phi, n)}
+    for name in names:
+        out[name] = resample_cycle(columns['phase'], columns[name], n)
+    return n, out
+
+
+def _compare(args: argparse.Namespace) -> int:
+    config = load_config(args.config)
+    frequency = args.frequency or config.bench.flapping_frequency
+    n, fixed = _cycle_columns(args.thrust, ['thrust'], args.samples)
+    vibration = None
+    if args.vibration is not None:
+        m, moving = _cycle_columns(args.vibration, ['delta_v'], args.samples)
+        vibration = VibrationCycle(uniform_phase(m), moving['flapping_angle'], 1.0 / frequency,
+                                   moving['delta_v'])
+    print(f'bifr_model compare: each variant fitted to {args.thrust} ({n} samples, '
+          f'f = {frequency:g} Hz, {args.starts} starts)'
+          + (f'; vibration change for the Δv of {args.vibration}' if vibration else ''))
+    results = compare_variants(config, uniform_phase(n), fixed['flapping_angle'],
+                               fixed['thrust'], 1.0 / frequency, names=args.variant,
+                               vibration=vibration, starts=args.starts)
+    best = min(r.aic for r in results)
+    print(f'  {"variant":26s} {"k":>3s} {"RMS N":>10s} {"R2":>9s} {"AIC":>10s} {"dAIC":>8s} '
+          f'{"BIC":>10s} {"(C_Tv-C_T0)/C_T0":>17s}')
+    for r in results:
+        change = '' if r.relative_change is None else f'{100 * r.relative_change:+16.2f}%'
+        print(f'  {r.name:26s} {r.parameters:3d} {r.rms:10.3e} {r.r_squared:9.6f} '
+              f'{r.aic:10.1f} {r.aic - best:8.1f} {r.bic:10.1f} {change}')
+    return 0
+
+
 def _fit(args: argparse.Namespace) -> int:
     config = load_config(args.config)
     if args.variant:
@@ -186,6 +234,21 @@ def _parser() -> argparse.ArgumentParser:
     fit.add_argument('--variant', choices=list(VARIANTS),
                      help='fit this model variant (its options kept, the coefficients fitted)')
     fit.set_defaults(run=_fit)
+
+    compare = commands.add_parser('compare', help='fit every variant to a thrust cycle and '
+                                                  'compare the fits')
+    compare.add_argument('config', help='starting configuration YAML')
+    compare.add_argument('thrust', help='CSV of the fixed test: phase, flapping_angle (rad) or '
+                                        'flapping_angle_deg, thrust (N); one cycle')
+    compare.add_argument('--vibration', metavar='CSV',
+                         help='CSV of an oscillatory cycle: phase, flapping_angle or '
+                              'flapping_angle_deg, delta_v (m/s)')
+    compare.add_argument('--variant', choices=list(VARIANTS), action='append',
+                         help='only these variants (repeatable); default all')
+    compare.add_argument('--frequency', type=float, help='flapping frequency f (Hz)')
+    compare.add_argument('--samples', type=int, help='resample the cycles to this many samples')
+    compare.add_argument('--starts', type=int, default=2, help='multi-start count per variant')
+    compare.set_defaults(run=_compare)
 
     variants = commands.add_parser('variants', help='C_T0 and the vibration change of the '
                                                     'model variants beyond the paper')

@@ -526,3 +526,24 @@ def test_compare_variants_prefers_the_variant_that_made_the_history() -> None:
     assert paper.bic - paper.aic == pytest.approx(17 * (math.log(n) - 2), rel=1e-9)
     expected = model_cycle(normal.fit.config, 64, delta_v=vibration.delta_v).relative_change
     assert normal.relative_change == pytest.approx(expected, rel=1e-9)
+
+
+def test_compare_command_prints_the_fits(tmp_path: Path,
+                                         capsys: pytest.CaptureFixture[str]) -> None:
+    from bifr_model.csvio import write_columns
+    base, truth = _truth('A')
+    phase, phi, thrust = _history(variant_config(truth, 'leading_edge_pivot'), 48)
+    write_columns(tmp_path / 'fixed.csv', {'phase': phase, 'flapping_angle': phi,
+                                           'thrust': thrust})
+    write_columns(tmp_path / 'moving.csv', {'phase': phase, 'flapping_angle_deg': np.degrees(phi),
+                                            'delta_v': 0.3 * np.sin(2 * np.pi * phase)})
+    config_path = tmp_path / 'start.yaml'
+    config_path.write_text(yaml.safe_dump(config_to_dict(base)))
+    assert main(['compare', str(config_path), str(tmp_path / 'fixed.csv'), '--vibration',
+                 str(tmp_path / 'moving.csv'), '--variant', 'paper', '--variant',
+                 'potential_flow', '--starts', '1']) == 0
+    rows = [line.split() for line in capsys.readouterr().out.splitlines()
+            if line.startswith(('  paper ', '  potential_flow '))]
+    assert [row[0] for row in rows] == ['paper', 'potential_flow']
+    assert all(row[1] == '17' and float(row[3]) > 0.99 and row[-1].endswith('%')
+               for row in rows)
