@@ -7,6 +7,7 @@ from the bench, so consumers must use markers 5 & 6 (docs/interfaces.md).
 
 from __future__ import annotations
 
+import time
 from pathlib import Path
 
 import numpy as np
@@ -17,9 +18,16 @@ from bifr_bench.ros.node_main import StartupError, run_node
 from bifr_bench.ros.parameters import Parameter
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.ros.sensor_node import SensorNode
+from bifr_bench.ros.settings_parameters import settings_from, settings_parameters
 from bifr_bench.sensors.mocap import MARKER_IDS, MocapModel, MocapSettings
 from bifr_bench.sensors.sampling import TruthSampler
 from bifr_bench.sources.lab_files import read_mocap
+from bifr_bench.sources.natnet_acquisition import NatNetAcquisition, NatNetSettings
+from bifr_bench.sources.natnet_link import NatNetLink
+
+# How often the NatNet sockets are read, s: the kernel stamps each datagram's arrival, so
+# this only bounds the publishing delay.
+NATNET_POLL_PERIOD = 0.002
 
 _DEFAULTS = MocapSettings()
 PARAMETERS = [
@@ -48,14 +56,60 @@ PARAMETERS = [
               'position of the hinge in the tracker frame, m', minimum=-100.0, maximum=100.0,
               length=3),
     Parameter('frame_id', 'mocap', 'the tracker\'s frame'),
-]
+] + settings_parameters(NatNetSettings, 'natnet_')
 
 
 class MocapNode(SensorNode):
-    """The tracker, simulated from the bench state or replayed from an export."""
+    """The tracker, simulated from the bench state, replayed from an export, or live over
+    NatNet."""
+
+    LIVE_SOURCES = ('natnet',)
 
     def __init__(self) -> None:
+        self.acquisition: NatNetAcquisition | None = None
+        self.link: NatNetLink | None = None
         super().__init__('mocap', PARAMETERS)
+
+    def setup_live_source(self, source: str) -> None:
+        settings = settings_from(NatNetSettings, self.settings, 'natnet_')
+        self.acquisition = NatNetAcquisition(settings)
+        try:
+            self.link = NatNetLink(settings)
+        except OSError as error:
+            raise StartupError(f'natnet: cannot open the sockets on {settings.local_address} '
+                               f'(natnet_local_address; {error.strerror})') from error
+        self._reported = (0, 0)
+        self.create_timer(NATNET_POLL_PERIOD, self._on_natnet)
+
+    def _on_natnet(self) -> None:
+        assert self.link is not None and self.acquisition is not None
+        self.link.request(time.monotonic())
+        samples = [s for data, arrival in self.link.receive()
+                   if (s := self.acquisition.receive(data, arrival)) is not None]
+        if samples:
+            self._published(self._publish(
+                np.array([self.live_seconds(s.stamp) for s in samples]),
+                np.array([s.positions for s in samples]),
+                np.array([s.visible for s in samples])))
+
+    def source_problem(self) -> str:
+        if self.acquisition is None:
+            return ''
+        a = self.acquisition
+        now = (a.malformed, a.dropped_frames)
+        new_malformed, new_dropped = now[0] - self._reported[0], now[1] - self._reported[1]
+        self._reported = now
+        problems = []
+        if new_malformed:
+            problems.append(f'{new_malformed} malformed NatNet packets (last: {a.last_error})')
+        if new_dropped:
+            problems.append(f'{new_dropped} frames lost (frame numbers skipped)')
+        return '; '.join(problems)
+
+    def destroy_node(self) -> None:
+        if self.link is not None:
+            self.link.close()
+        super().destroy_node()
 
     def setup_sensor(self) -> None:
         s = self.settings
@@ -107,7 +161,21 @@ class MocapNode(SensorNode):
         return self._publish(stamps, self._file_positions[frames], self._file_visible[frames])
 
     def extra_status(self) -> dict[str, object]:
-        return {f'occluded_frames_marker_{i}': int(n) for i, n in zip(MARKER_IDS, self.occluded)}
+        values: dict[str, object] = {f'occluded_frames_marker_{i}': int(n)
+                                     for i, n in zip(MARKER_IDS, self.occluded)}
+        a = self.acquisition
+        if a is not None:
+            server = a.server
+            values.update({
+                'natnet_server': (f'{server.application} NatNet '
+                                  f'{".".join(map(str, server.natnet_version))}'
+                                  if server else 'no NAT_SERVERINFO yet'),
+                'natnet_version_parsed': f'{a.version[0]}.{a.version[1]}',
+                'natnet_frames': a.frames, 'natnet_malformed_packets': a.malformed,
+                'natnet_lost_frames': a.dropped_frames, 'natnet_gaps': a.gaps,
+                'natnet_latency_s': a.last_latency,
+                'natnet_latency_corrected': a.clock_frequency > 0})
+        return values
 
 
 def main(args: list[str] | None = None) -> int:

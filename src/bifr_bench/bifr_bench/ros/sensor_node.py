@@ -14,20 +14,22 @@ from rclpy.node import Node
 
 from bifr_msgs.msg import BenchState
 from bifr_bench.config import ROBOT_MODELS, node_section, resolve_config_path
-from bifr_bench.ros.diagnostics import OK, STALE, WARN, DiagnosticsPublisher, RateCounter, Status
+from bifr_bench.ros.diagnostics import ERROR, OK, STALE, WARN, DiagnosticsPublisher, RateCounter, Status
 from bifr_bench.ros.node_main import StartupError
 from bifr_bench.ros.parameters import Parameter, declare_parameters
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.ros.time import to_nanoseconds, to_stamp
 from bifr_bench.sources.errors import LabFileError
 
-SOURCES = ('sim', 'csv')
+SOURCES = ('sim', 'csv', 'natnet', 'serial', 'daqmx', 'manual')
 # The sensor nodes: the keys the config file's sensors section may have.
 SENSOR_NAMES = ('load_cell', 'pendulum', 'mocap', 'stroboscope')
 
 COMMON_PARAMETERS = [
     Parameter('source', 'sim', 'where samples come from: "sim" (the virtual bench on '
-              '/bench/state) or "csv" (replay of a lab export at its recorded timing)',
+              '/bench/state), "csv" (replay of a lab export at its recorded timing), or the '
+              'instrument itself: "natnet" (mocap), "serial" (pendulum, stroboscope), '
+              '"daqmx" (load_cell, pendulum), "manual" (stroboscope); docs/instruments.md',
               choices=SOURCES),
     Parameter('robot_model', 'A', 'robot on the bench, selects the default config_file',
               choices=ROBOT_MODELS),
@@ -73,6 +75,14 @@ class SensorNode(Node):
         self.setup_sensor()
         if common['source'] == 'sim':
             self.create_subscription(BenchState, 'bench/state', self._on_truth, SENSOR_QOS)
+        elif common['source'] != 'csv':
+            if common['source'] not in self.LIVE_SOURCES:
+                raise StartupError(
+                    f'parameter \'source\' = {common["source"]!r} is not a source of {name}: '
+                    f'allowed {", ".join(repr(s) for s in ("sim", "csv") + self.LIVE_SOURCES)}')
+            # Live samples carry absolute stamps (s, the system clock): the origin is now.
+            self.origin_ns = self.get_clock().now().nanoseconds
+            self.setup_live_source(common['source'])
         else:
             if not common['csv_file']:
                 raise StartupError('parameter \'csv_file\' must name a file when source is '
@@ -88,6 +98,23 @@ class SensorNode(Node):
             self._replay_start_wall: float | None = None
             self.create_timer(0.005, self._on_replay_timer)
         DiagnosticsPublisher(self, self._status)
+
+    # The instrument sources this sensor has besides "sim" and "csv".
+    LIVE_SOURCES: tuple[str, ...] = ()
+
+    def setup_live_source(self, source: str) -> None:
+        """Open the instrument of ``source`` (one of LIVE_SOURCES); raise StartupError."""
+        raise StartupError(f'source {source!r} is not implemented by {self.get_name()}')
+
+    def live_seconds(self, absolute: float) -> float:
+        """A live sample's time (s, system clock) as seconds since the origin."""
+        assert self.origin_ns is not None
+        return absolute - self.origin_ns * 1e-9
+
+    def source_problem(self) -> str:
+        """What went wrong with the instrument since the last status (empty: nothing);
+        a problem makes the status ERROR."""
+        return ''
 
     @abstractmethod
     def setup_sensor(self) -> None:
@@ -164,6 +191,9 @@ class SensorNode(Node):
             'last_sample_age_s': age if age is not None else 'none yet',
         }
         values.update(self.extra_status())
+        problem = self.source_problem()
+        if problem:
+            return Status(ERROR, problem, values)
         if age is None or age > 1.0:
             return Status(STALE, 'no samples' if age is None else f'no sample for {age:.1f} s',
                           values)
