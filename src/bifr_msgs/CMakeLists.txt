@@ -34,6 +34,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/MeanThrust.msg"
   "msg/CyclePrediction.msg"
   "msg/LoadCellZero.msg"
+  "srv/EnterStroboscopeReading.srv"
   DEPENDENCIES std_msgs geometry_msgs
 )
 

@@ -10,6 +10,7 @@
     bifr sweep -f F ...                        the tests over a list of frequencies
     bifr report BAG ...                        figures, change table, HTML page of bags
     bifr chart [--models A B]                  design chart of the compliant mount (offline)
+    bifr strobe F                              enter the stroboscope's reading, Hz
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ import os
 import sys
 
 from bifr_bench.cli import bag, chart, echo, experiments, fit, launch, report, sweep, topic
-from bifr_bench.cli import view
+from bifr_bench.cli import strobe, view
 from bifr_bench.cli.errors import CliError, OneLineParser
 
 
@@ -65,6 +66,10 @@ def build_parser() -> argparse.ArgumentParser:
         description='Sweep the natural frequency of the compliant mount (f_n/f, '
         'log-spaced) for each robot with the physics core, faster than real time, and '
         'draw Δv/V_ref and the thrust change (C̄_Tv − C̄_T0)/C̄_T0 against f_n/f (PNG, CSV).'))
+    strobe.add_arguments(commands.add_parser(
+        'strobe', help="enter the stroboscope's reading (source:=manual)",
+        description="Enter the frequency read off the stroboscope's display into the "
+        'stroboscope node (source:=manual), which publishes it from then on.'))
     return parser
 
 

@@ -1,7 +1,8 @@
 """pendulum: the hinge encoder of the oscillatory test, on sensor_msgs/JointState.
 
 Publishes ``pendulum/joint_states``: joint ``pendulum_hinge``, position γ (rad) quantized to
-the encoder's counts.
+the encoder's counts. Sources: the virtual bench, a file, a serial encoder
+(``source:=serial``, docs/instruments.md).
 """
 
 from __future__ import annotations
@@ -16,23 +17,58 @@ from bifr_bench.ros.node_main import run_node
 from bifr_bench.ros.parameters import Parameter
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.ros.sensor_node import SensorNode
+from bifr_bench.ros.settings_parameters import settings_from, settings_parameters
 from bifr_bench.sensors.encoder import quantize_angle
 from bifr_bench.sensors.sampling import TruthSampler
 from bifr_bench.sources.lab_files import read_encoder
+from bifr_bench.sources.serial_lines import SerialEncoderSettings, encoder_angle
+from bifr_bench.sources.serial_link import SerialInstrument
+
+# How often the serial reader's chunks are taken, s (they carry their arrival times).
+SERIAL_POLL_PERIOD = 0.005
 
 PARAMETERS = [
     Parameter('rate', 1000.0, 'encoder sampling rate, Hz', minimum=1.0, maximum=20000.0),
     Parameter('counts_per_revolution', 65536, 'encoder resolution, counts per turn',
               minimum=1, maximum=2**31 - 1),
     Parameter('joint_name', 'pendulum_hinge', 'name of the joint in the JointState'),
-]
+] + settings_parameters(SerialEncoderSettings, 'serial_')
 
 
 class PendulumNode(SensorNode):
     """The hinge encoder, simulated from the pendulum angle or replayed from a file."""
 
+    LIVE_SOURCES = ('serial',)
+
     def __init__(self) -> None:
+        self.serial: SerialInstrument | None = None
         super().__init__('pendulum', PARAMETERS)
+
+    def setup_live_source(self, source: str) -> None:
+        self.serial_settings = settings_from(SerialEncoderSettings, self.settings, 'serial_')
+        self.serial = SerialInstrument(self.serial_settings)
+        self.create_timer(SERIAL_POLL_PERIOD, self._on_serial)
+
+    def _on_serial(self) -> None:
+        assert self.serial is not None
+        readings = self.serial.readings()
+        if readings:
+            cpr = self.settings['counts_per_revolution']
+            self._published(self._publish(
+                np.array([self.live_seconds(r.stamp) for r in readings]),
+                np.array([encoder_angle(r.value, self.serial_settings, cpr)
+                          for r in readings])))
+
+    def source_problem(self) -> str:
+        return self.serial.problem() if self.serial is not None else ''
+
+    def extra_status(self) -> dict[str, object]:
+        return self.serial.status() if self.serial is not None else {}
+
+    def destroy_node(self) -> None:
+        if self.serial is not None:
+            self.serial.close()
+        super().destroy_node()
 
     def setup_sensor(self) -> None:
         self.sampler = TruthSampler(self.settings['rate'])
