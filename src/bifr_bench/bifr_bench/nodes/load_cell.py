@@ -22,9 +22,13 @@ from bifr_bench.ros.node_main import StartupError, run_node
 from bifr_bench.ros.parameters import Parameter
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.ros.sensor_node import SensorNode
+from bifr_bench.ros.settings_parameters import settings_from, settings_parameters
 from bifr_bench.sensors.load_cell import LoadCellModel, LoadCellSettings, Tare
 from bifr_bench.sensors.sampling import TruthSampler
+from bifr_bench.sources.daqmx_acquisition import BlockStream, DaqmxLoadCellSettings
 from bifr_bench.sources.lab_files import read_load_cell
+
+DAQMX_POLL_PERIOD = 0.01   # s; the blocks carry their sample-clock stamps
 
 _DEFAULTS = LoadCellSettings()
 PARAMETERS = [
@@ -46,14 +50,50 @@ PARAMETERS = [
     Parameter('auto_tare', True, 'with source "sim": tare once by itself from the readings '
               'taken while the virtual bench\'s motor is still off (as an operator would)'),
     Parameter('frame_id', 'load_cell', 'frame of the wrench (x: the cell\'s axis)'),
-]
+] + settings_parameters(DaqmxLoadCellSettings, 'daqmx_')
 
 
 class LoadCellNode(SensorNode):
     """The load cell, simulated from the mount force or replayed from a LabVIEW file."""
 
+    LIVE_SOURCES = ('daqmx',)
+
     def __init__(self) -> None:
+        self.daqmx = None
+        self.blocks: BlockStream | None = None
         super().__init__('load_cell', PARAMETERS)
+
+    def setup_live_source(self, source: str) -> None:
+        from bifr_bench.sources.daqmx_adapter import DaqmxUnavailable, check_driver
+        from bifr_bench.sources.daqmx_adapter import load_cell_reader
+
+        self.daqmx_settings = settings_from(DaqmxLoadCellSettings, self.settings, 'daqmx_')
+        try:
+            self.driver_version = check_driver()
+        except DaqmxUnavailable as error:
+            raise StartupError(str(error)) from error
+        rate = self.settings['rate']
+        self.blocks = BlockStream(rate, self.daqmx_settings.max_clock_drift)
+        self.daqmx = load_cell_reader(self.daqmx_settings, rate)
+        self.create_timer(DAQMX_POLL_PERIOD, self._on_daqmx)
+
+    def _on_daqmx(self) -> None:
+        assert self.daqmx is not None and self.blocks is not None
+        for event in self.daqmx.drain():
+            block = self.blocks.handle(event.kind, event.values, event.times, event.message)
+            if block is not None:
+                stamps, raw = block
+                self._published(self._publish(
+                    np.array([self.live_seconds(t) for t in stamps]),
+                    self.daqmx_settings.force(raw)))
+
+    def source_problem(self) -> str:
+        return self.blocks.problem() if self.blocks is not None else ''
+
+    def destroy_node(self) -> None:
+        if self.daqmx is not None:
+            self.daqmx.close()
+        super().destroy_node()
 
     def setup_sensor(self) -> None:
         s = self.settings
@@ -151,7 +191,10 @@ class LoadCellNode(SensorNode):
         return response
 
     def extra_status(self) -> dict[str, object]:
-        return {'tare_offset_n': self.tare.offset}
+        values: dict[str, object] = {'tare_offset_n': self.tare.offset}
+        if self.blocks is not None:
+            values.update(self.blocks.status())
+        return values
 
 
 def main(args: list[str] | None = None) -> int:

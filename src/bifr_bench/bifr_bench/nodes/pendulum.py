@@ -13,13 +13,14 @@ import numpy as np
 from sensor_msgs.msg import JointState
 
 from bifr_msgs.msg import BenchState
-from bifr_bench.ros.node_main import run_node
+from bifr_bench.ros.node_main import StartupError, run_node
 from bifr_bench.ros.parameters import Parameter
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.ros.sensor_node import SensorNode
 from bifr_bench.ros.settings_parameters import settings_from, settings_parameters
 from bifr_bench.sensors.encoder import quantize_angle
 from bifr_bench.sensors.sampling import TruthSampler
+from bifr_bench.sources.daqmx_acquisition import BlockStream, DaqmxEncoderSettings
 from bifr_bench.sources.lab_files import read_encoder
 from bifr_bench.sources.serial_lines import SerialEncoderSettings, encoder_angle
 from bifr_bench.sources.serial_link import SerialInstrument
@@ -32,19 +33,25 @@ PARAMETERS = [
     Parameter('counts_per_revolution', 65536, 'encoder resolution, counts per turn',
               minimum=1, maximum=2**31 - 1),
     Parameter('joint_name', 'pendulum_hinge', 'name of the joint in the JointState'),
-] + settings_parameters(SerialEncoderSettings, 'serial_')
+] + settings_parameters(SerialEncoderSettings, 'serial_') + settings_parameters(
+    DaqmxEncoderSettings, 'daqmx_')
 
 
 class PendulumNode(SensorNode):
     """The hinge encoder, simulated from the pendulum angle or replayed from a file."""
 
-    LIVE_SOURCES = ('serial',)
+    LIVE_SOURCES = ('serial', 'daqmx')
 
     def __init__(self) -> None:
         self.serial: SerialInstrument | None = None
+        self.daqmx = None
+        self.blocks: BlockStream | None = None
         super().__init__('pendulum', PARAMETERS)
 
     def setup_live_source(self, source: str) -> None:
+        if source == 'daqmx':
+            self._setup_daqmx()
+            return
         self.serial_settings = settings_from(SerialEncoderSettings, self.settings, 'serial_')
         self.serial = SerialInstrument(self.serial_settings)
         self.create_timer(SERIAL_POLL_PERIOD, self._on_serial)
@@ -59,15 +66,45 @@ class PendulumNode(SensorNode):
                 np.array([encoder_angle(r.value, self.serial_settings, cpr)
                           for r in readings])))
 
+    def _setup_daqmx(self) -> None:
+        from bifr_bench.sources.daqmx_adapter import (
+            DaqmxUnavailable, check_driver, encoder_pulses, encoder_reader)
+
+        settings = settings_from(DaqmxEncoderSettings, self.settings, 'daqmx_')
+        cpr = self.settings['counts_per_revolution']
+        try:
+            encoder_pulses(settings, cpr)
+            check_driver()
+        except (ValueError, DaqmxUnavailable) as error:
+            raise StartupError(str(error)) from error
+        self.blocks = BlockStream(self.settings['rate'], settings.max_clock_drift)
+        self.daqmx = encoder_reader(settings, self.settings['rate'], cpr)
+        self.create_timer(SERIAL_POLL_PERIOD, self._on_daqmx)
+
+    def _on_daqmx(self) -> None:
+        assert self.daqmx is not None and self.blocks is not None
+        for event in self.daqmx.drain():
+            block = self.blocks.handle(event.kind, event.values, event.times, event.message)
+            if block is not None:
+                stamps, angles = block
+                self._published(self._publish(
+                    np.array([self.live_seconds(t) for t in stamps]), angles))
+
     def source_problem(self) -> str:
+        if self.blocks is not None:
+            return self.blocks.problem()
         return self.serial.problem() if self.serial is not None else ''
 
     def extra_status(self) -> dict[str, object]:
+        if self.blocks is not None:
+            return self.blocks.status()
         return self.serial.status() if self.serial is not None else {}
 
     def destroy_node(self) -> None:
         if self.serial is not None:
             self.serial.close()
+        if self.daqmx is not None:
+            self.daqmx.close()
         super().destroy_node()
 
     def setup_sensor(self) -> None:
