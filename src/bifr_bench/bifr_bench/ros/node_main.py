@@ -74,6 +74,28 @@ def check_parameter_rules(args: list[str], node: str = '') -> None:
             if known and name not in known and name not in ROS_PARAMETERS:
                 raise ParameterError(f'parameter {name!r} is not a parameter of {node} '
                                      f'(allowed: {", ".join(known)})')
+            _check_array_types(known.get(name), name, value)
+
+
+def _check_array_types(parameter: Any, name: str, value: str) -> None:
+    """Refuse an array that mixes types (``[1.5, 2]`` for an integer array) before rcl,
+    whose answer is a log line of its own and then its parse error."""
+    import yaml
+
+    if parameter is None or not isinstance(parameter.default, list):
+        return
+    try:
+        parsed = yaml.safe_load(value)
+    except yaml.YAMLError:
+        return
+    if not isinstance(parsed, list):
+        return
+    if len({type(v) for v in parsed}) > 1:
+        raise ParameterError(f'parameter {name!r} = {value} mixes types: allowed '
+                             f'{parameter.allowed()}')
+    if any(isinstance(v, int) and not -2**63 <= v < 2**63 for v in parsed):
+        raise ParameterError(f'parameter {name!r} = {value} is out of range (beyond 64-bit '
+                             f'integers): allowed {parameter.allowed()}')
 
 
 def run_node(make_node: Callable[[], Node], args: list[str] | None = None) -> int:
