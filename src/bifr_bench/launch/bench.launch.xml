@@ -7,6 +7,10 @@
   <arg name="robot_model" default="A" description="robot on the bench: A (two wings) or B (four wings)"/>
   <arg name="frequency" default="6.0" description="flapping frequency after spin-up, Hz"/>
   <arg name="source" default="sim" description="sensor source: sim (virtual bench) or csv (lab files)"/>
+  <arg name="load_cell_source" default="$(var source)" description="the load cell's source: sim, csv or daqmx"/>
+  <arg name="pendulum_source" default="$(var source)" description="the encoder's source: sim, csv, serial or daqmx"/>
+  <arg name="mocap_source" default="$(var source)" description="the tracker's source: sim, csv or natnet"/>
+  <arg name="stroboscope_source" default="$(var source)" description="the stroboscope's source: sim, csv, manual or serial"/>
   <arg name="config_file" default="$(find-pkg-share bifr_bench)/config/model_$(var robot_model).yaml"
        description="per-robot configuration: robot, bench, aerodynamics and sensor settings"/>
   <arg name="mount" default="" description="rigid, spring or rod: overrides the config's bench.mount (empty: the config's)"/>
@@ -36,7 +40,7 @@
   </node>
 
   <node pkg="bifr_bench" exec="load_cell" name="load_cell" on_exit="shutdown" if="$(var load_cell)">
-    <param name="source" value="$(var source)"/>
+    <param name="source" value="$(var load_cell_source)"/>
     <param name="robot_model" value="$(var robot_model)"/>
     <param name="config_file" value="$(var config_file)"/>
     <param name="csv_file" value="$(var load_cell_file)"/>
@@ -45,7 +49,7 @@
   </node>
 
   <node pkg="bifr_bench" exec="pendulum" name="pendulum" on_exit="shutdown" if="$(var pendulum)">
-    <param name="source" value="$(var source)"/>
+    <param name="source" value="$(var pendulum_source)"/>
     <param name="robot_model" value="$(var robot_model)"/>
     <param name="config_file" value="$(var config_file)"/>
     <param name="csv_file" value="$(var encoder_file)"/>
@@ -53,7 +57,7 @@
   </node>
 
   <node pkg="bifr_bench" exec="mocap" name="mocap" on_exit="shutdown">
-    <param name="source" value="$(var source)"/>
+    <param name="source" value="$(var mocap_source)"/>
     <param name="robot_model" value="$(var robot_model)"/>
     <param name="config_file" value="$(var config_file)"/>
     <param name="csv_file" value="$(var mocap_file)"/>
@@ -61,7 +65,7 @@
   </node>
 
   <node pkg="bifr_bench" exec="stroboscope" name="stroboscope" on_exit="shutdown">
-    <param name="source" value="$(var source)"/>
+    <param name="source" value="$(var stroboscope_source)"/>
     <param name="robot_model" value="$(var robot_model)"/>
     <param name="config_file" value="$(var config_file)"/>
     <param name="csv_file" value="$(var stroboscope_file)"/>
