@@ -131,13 +131,15 @@ def main(args: list[str] | None = None) -> int:
     model = MocapModel(MocapSettings(), config.bench.rod_length)
     print(f'NatNet {parsed.version} emulator on {LOOPBACK}:{emulator.command_port}', flush=True)
     number = 0
-    start = time.time()
+    start: float | None = None
     try:
         while True:
             emulator.serve_requests()
             state = bench.advance(1)
             positions, visible = model.frames(state.time[-1:], state.pendulum_angle[-1:],
                                               state.flapping_angle[-1:])
+            # The clock starts with the first frame computed (the physics' set-up is slow).
+            start = time.time() if start is None else start
             capture = start + number / rate
             time.sleep(max(0.0, capture + parsed.latency - time.time()))
             emulator.send_frame(number, [1, 2, 3, 4, 5, 6], np.nan_to_num(positions[0]),
