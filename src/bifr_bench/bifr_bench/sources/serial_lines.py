@@ -7,6 +7,13 @@ Stamps: the reading was taken before its line was sent, so a line whose last byt
 at t_end is stamped t_end − (its bytes × bits per byte)/baud rate − the device's own
 latency (configured; ASSUMPTION 0 unless the device's manual states one). The arrival time
 is that of the chunk the line ended in, less the bytes that came after it in the chunk.
+
+A device that prints at a fixed rate (``line_rate``, e.g. an encoder streaming at 1 kHz) is
+stamped from its own clock instead: line k was sent at t₀ + k/line_rate, t₀ being the
+lowest (arrival − k/line_rate) of the last ``clock_window`` seconds (as the NatNet source
+maps the tracker's clock): a host that reads late, and finds many lines waiting, stamps
+them at their true spacing, not all at the moment of the read. A lost port starts a new
+count.
 """
 
 from __future__ import annotations
@@ -14,6 +21,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
+from bifr_bench.sources.natnet_acquisition import CaptureClock
 from bifr_bench.sources.settings import check_ranges, setting
 
 # 8N1: a start bit, 8 data bits, a stop bit.
@@ -38,6 +46,11 @@ class SerialSettings:
                                     's (the device\'s manual)', 's', minimum=0.0, maximum=1.0)
     reconnect_period: float = setting(0.5, 'wait between attempts to reopen a lost port, s',
                                       's', minimum=0.01, maximum=60.0)
+    line_rate: float = setting(0.0, 'the device\'s fixed rate of lines, Hz, to stamp them '
+                               'from its clock (0: no fixed rate, stamp on arrival)', 'Hz',
+                               minimum=0.0, maximum=100000.0)
+    clock_window: float = setting(5.0, 'window of the device clock\'s offset estimate, s '
+                                  '(with line_rate)', 's', minimum=0.1, maximum=600.0)
 
     def __post_init__(self) -> None:
         check_ranges(self, 'serial')
@@ -87,13 +100,17 @@ class LineReader:
         self.lines = 0
         self.malformed = 0
         self.last_malformed = ''
+        self._clock = CaptureClock(settings.clock_window)
+        self._count = 0
 
     def reset(self) -> None:
-        """Forget a partial line (the port was lost in the middle of it)."""
+        """Forget a partial line (the port was lost in the middle of it), and the count."""
         if self._pending.strip():
             self.malformed += 1
             self.last_malformed = f'cut off by a lost port: {self._pending[:40]!r}'
         self._pending = b''
+        self._clock = CaptureClock(self.settings.clock_window)
+        self._count = 0
 
     def feed(self, chunk: bytes, arrival: float) -> list[Reading]:
         """The readings of the lines that ended in ``chunk``, which arrived at ``arrival``."""
@@ -107,6 +124,11 @@ class LineReader:
             if not line.strip(b'\r\n'):
                 continue
             sent = arrival - after * self.byte_time
+            if self.settings.line_rate > 0:
+                # Every line, good or not, is one tick of the device's clock.
+                tick = self._count / self.settings.line_rate
+                sent = tick + self._clock.offset(tick, sent)
+                self._count += 1
             taken = sent - (len(line) + 1) * self.byte_time - self.settings.device_latency
             reading = self._read(line, taken)
             if reading is not None:

@@ -28,6 +28,19 @@ def test_lines_across_chunks_are_stamped_back_from_their_last_byte() -> None:
     assert reader.malformed == 0 and reader.lines == 3
 
 
+def test_a_fixed_rate_device_read_late_keeps_its_spacing() -> None:
+    reader = LineReader(SerialSettings(baudrate=921600, line_rate=1000.0))
+    line = 8 * 10 / 921600
+    # 1 kHz lines; the host reads them on time for a while, then 30 at once, 30 ms late
+    stamps = []
+    for k in range(100):
+        stamps += [r.stamp for r in reader.feed(b'%07d\n' % k, 50.0 + k / 1000 + line + 2e-4)]
+    stamps += [r.stamp for r in reader.feed(b''.join(b'%07d\n' % k for k in range(100, 130)),
+                                            50.0 + 0.129 + 0.030)]
+    np.testing.assert_allclose(np.diff(stamps), 1e-3, atol=1e-9)
+    assert stamps[0] == pytest.approx(50.0 + 2e-4, abs=1e-9)
+
+
 def test_garbage_is_counted_never_raised() -> None:
     reader = LineReader(SerialSettings(pattern=r'^(?P<value>\d+)$'))
     assert [r.value for r in reader.feed(b'12\nxx\n\xff\xfe\n1e999x\n13\n', 0.0)] == [12, 13]
