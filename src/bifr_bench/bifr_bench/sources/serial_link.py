@@ -15,7 +15,7 @@ import time
 
 import serial
 
-from bifr_bench.sources.serial_lines import SerialSettings
+from bifr_bench.sources.serial_lines import LineReader, Reading, SerialSettings
 
 READ_TIMEOUT = 0.05    # s: how often the thread looks at the stop request
 
@@ -87,6 +87,7 @@ class SerialLink:
                 return out
 
     def close(self) -> None:
+        """Stop the thread (it closes the port)."""
         self._stop.set()
         self._thread.join(timeout=2 * READ_TIMEOUT + 1.0)
 
@@ -99,16 +100,14 @@ class SerialInstrument:
     """
 
     def __init__(self, settings: SerialSettings):
-        from bifr_bench.sources.serial_lines import LineReader
-
         self.settings = settings
         self.reader = LineReader(settings)
         self.link = SerialLink(settings)
         self._reported = (0, 0)
 
-    def readings(self) -> list:
-        """The readings (bifr_bench.sources.serial_lines.Reading) since the last call."""
-        out = []
+    def readings(self) -> list[Reading]:
+        """The readings since the last call."""
+        out: list[Reading] = []
         for chunk, arrival in self.link.drain():
             if chunk == SerialLink.LOST:
                 self.reader.reset()
@@ -132,6 +131,7 @@ class SerialInstrument:
         return '; '.join(problems)
 
     def status(self) -> dict[str, object]:
+        """Diagnostics values."""
         return {'serial_port': self.settings.port, 'serial_connected': self.link.connected,
                 'serial_lines': self.reader.lines,
                 'serial_malformed_lines': self.reader.malformed,
