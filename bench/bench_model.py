@@ -5,7 +5,8 @@ Run:  source tools/env.sh && python bench/bench_model.py
 1. One cycle, 50 blade elements × 256 phase samples: time of one thrust history with Δv
    (vectorised), the speed-up over the per-element, per-time-step loop oracle of the tests,
    and the cost in units of one ``numpy.sin`` pass over a (50, 256) array.
-2. The full fit on a 256-sample synthetic history (17 parameters for Model A, 20 for B).
+2. The full fit on a 256-sample synthetic history (17 parameters for Model A, 20 for B),
+   with the multi-start's early stop and with every start run.
 3. Peak memory of one evaluation (tracemalloc; numpy reports its buffers to it).
 
 Times are CPU time of this process (the machine is shared; wall time is printed for the
@@ -90,18 +91,24 @@ def main() -> None:
     print(f'   predict_cycle (C_T0 and C_Tv from sampled phi, dv; FFT derivatives): '
           f'{measured * 1e6:.1f} us')
 
-    print('\n2. full fit on a 256-sample synthetic history (starts=4)')
+    print(f'\n2. full fit on a 256-sample synthetic history (starts=4; load average '
+          f'{os.getloadavg()[0]:.1f})')
     fit_cases = _test_module('test_model_fit')
     for model in ('A', 'B'):
         base, truth = fit_cases._truth(model)
         phase, angle, history = fit_cases._history(truth, n)
-        start, wall = time.process_time(), time.perf_counter()
-        result = fit_thrust(base, phase, angle, history, 1 / f)
-        elapsed, wall = time.process_time() - start, time.perf_counter() - wall
-        print(f'   Model {model}: {len(result.parameters)} parameters, {elapsed:5.2f} s CPU '
-              f'({wall:5.2f} s wall), '
-              f'{result.evaluations} model evaluations, R² = {result.r_squared:.7f}, '
-              f'RMS {result.rms:.2e} N (goal < 3 s)')
+        for label, options in (('stop when two starts agree', {}),
+                               ('all 4 starts', {'agreement': 0.0})):
+            start, wall = time.process_time(), time.perf_counter()
+            try:
+                result = fit_thrust(base, phase, angle, history, 1 / f, **options)
+            except TypeError:   # a bifr_model before the early stop: it runs every start
+                result = fit_thrust(base, phase, angle, history, 1 / f)
+            elapsed, wall = time.process_time() - start, time.perf_counter() - wall
+            print(f'   Model {model}, {label:26}: {len(result.parameters)} parameters, '
+                  f'{result.starts} starts, {elapsed:5.2f} s CPU ({wall:5.2f} s wall, goal '
+                  f'< 3 s at load 4), {result.evaluations} model evaluations, '
+                  f'R² = {result.r_squared:.12f}, RMS {result.rms:.2e} N')
 
     print('\n3. memory of one evaluation (tracemalloc peak)')
     for count, samples in ((50, 256), (100, 256), (50, 512)):

@@ -11,9 +11,12 @@ with the measured φ(t) (differentiated spectrally) and Δv = 0 (the load cell i
   κ ∈ [0, 1] (``fit_peel``; δ, the blend width of the fling switch, stays fixed).
 
 The Jacobian is analytic for the pitch coefficients and C_t, C_R, C_F (the model is linear
-in the three coefficients) and a central difference for φ_int and κ. The multi-start is
+in the three coefficients) and a central difference for φ_int and κ, taken through the
+interaction alone (they enter the model only through χ, η̇_fling and c_eff, in closed
+form), so that it costs no extra pass over the blade elements. The multi-start is
 deterministic: start 0 is the configuration's current coefficients, the others a scrambled
-Sobol sequence (fixed seed) in a box around it; the best result wins.
+Sobol sequence (fixed seed) in a box around it; the best result wins, and the starts stop
+early once the two best agree (``agreement``).
 """
 
 from __future__ import annotations
@@ -31,7 +34,7 @@ from .aerodynamics import section_loads
 from .config import PITCH_KEYS, AerodynamicsConfig, BenchModelConfig
 from .errors import FitError, InputError
 from .geometry import blade_elements
-from .interaction import clap_and_peel
+from .interaction import PeelState, clap_and_peel
 from .kinematics import _PITCH_SLOTS, periodic_derivatives, pitch_basis, pitch_matrix
 from .prediction import check_phase, check_samples
 
@@ -53,7 +56,7 @@ class FitResult:
         r_squared: coefficient of determination of the thrust history.
         model_thrust: fitted model thrust on the grid (N), shape (n,).
         evaluations: number of model evaluations (residuals and Jacobians) over all starts.
-        starts: number of starts.
+        starts: number of starts run (fewer than asked when two agreed early).
     """
 
     config: BenchModelConfig
@@ -194,7 +197,9 @@ class _Problem:
             columns.append(fling_part)
         jac = np.stack(columns, axis=1)
         if self.fit_peel:
-            jac = np.concatenate([jac, self._peel_columns(x)], axis=1)
+            unshared = np.einsum('rt,rt->t', k['rot_w'], eta_rate)
+            jac = np.concatenate([jac, self._peel_columns(x, aero, unshared, eta_rate, sin2,
+                                                          cos2)], axis=1)
         jac /= self.scale
         self._cache = (key, residual, jac)
         return residual, jac
@@ -208,20 +213,43 @@ class _Problem:
             m22 = 0.25 * np.pi * rho * chord_sq
             zeros = np.zeros(self.phi.shape)
             return zeros, zeros, 0.5 * (m11 + m22), 0.5 * (m11 - m22)
-        peel = clap_and_peel(self.phi, self.rate, aero.interaction_angle,
-                             aero.peel_chord_fraction, aero.fling_transition)
+        peel = self._peel(aero)
         m22 = 0.25 * np.pi * rho * chord_sq * peel.chord_factor ** 2
         return peel.fling_weight, peel.fling_rate, 0.5 * (m11 + m22), 0.5 * (m11 - m22)
 
-    def _peel_columns(self, x: Array) -> Array:
+    def _peel(self, aero: AerodynamicsConfig) -> PeelState:
+        return clap_and_peel(self.phi, self.rate, aero.interaction_angle,
+                             aero.peel_chord_fraction, aero.fling_transition)
+
+    def _peel_columns(self, x: Array, aero: AerodynamicsConfig, unshared: Array,
+                      eta_rate: Array, sin2: Array, cos2: Array) -> Array:
+        """∂T/∂φ_int and ∂T/∂κ by central differences, at the cost of the interaction alone.
+
+        φ_int and κ enter the model only through χ, η̇_fling and c_eff/c = q, and the model
+        is exactly T = C_t·T_t + C_R·(1 − χ)·R + E₀ + q²·E₁ + C_F·Σ_r(N dr ½ρc²w)·χ·η̇_fling,
+        with R = Σ N dr ½ρc²w·η̇ and E₁ = Σ_r N dr ·⅛πρc²·(w·η̇·(1 − cos 2η) − ẇ·sin 2η).
+        So the difference of two models that differ only in φ_int or κ is that of these
+        terms, evaluated from the interaction at the two points: the same central
+        difference as of the whole model, without the (n_r, n_t) passes.
+        """
+        k = self._kinematic
+        half_k = 0.125 * np.pi * self.config.bench.air_density * self.elements.chord ** 2
+        spread = k['w_w'] * eta_rate
+        spread *= 1.0 - cos2
+        spread -= k['w_rate_w'] * sin2
+        squared_chord = half_k @ spread                        # E₁, (n_t,)
+        cr, cf = aero.rotational_coefficient, aero.fling_coefficient
         columns = []
         for index, step in ((18, 0.05), (19, 1e-4)):
             high, low = x.copy(), x.copy()
             high[index] += step
             low[index] -= step
-            self.evaluations += 2
-            columns.append((self.thrust(self.aerodynamics(high))
-                            - self.thrust(self.aerodynamics(low))) / (2.0 * step))
+            up, down = self._peel(self.aerodynamics(high)), self._peel(self.aerodynamics(low))
+            change = cr * unshared * (down.fling_weight - up.fling_weight)
+            change += squared_chord * (up.chord_factor ** 2 - down.chord_factor ** 2)
+            change += cf * k['rot_w_sum'] * (up.fling_weight * up.fling_rate
+                                             - down.fling_weight * down.fling_rate)
+            columns.append(change / (2.0 * step))
         return np.stack(columns, axis=1)
 
     def residual(self, x: Array) -> Array:
@@ -246,8 +274,8 @@ def r_squared(measured: ArrayLike, model: ArrayLike) -> float:
 def fit_thrust(config: BenchModelConfig, phase: ArrayLike, flapping_angle: ArrayLike,
                thrust: ArrayLike, period: float, *, starts: int = 4, seed: int = 0,
                fit_peel: bool = True, max_harmonic: int | None = None,
-               max_evaluations: int = 400, progress: ProgressCallback | None = None
-               ) -> FitResult:
+               max_evaluations: int = 400, agreement: float = 1e-6,
+               progress: ProgressCallback | None = None) -> FitResult:
     """Fit the model coefficients to a measured, phase-averaged thrust history.
 
     Args:
@@ -261,6 +289,9 @@ def fit_thrust(config: BenchModelConfig, phase: ArrayLike, flapping_angle: Array
         fit_peel: also fit φ_int and κ (Model B with the interaction on).
         max_harmonic: low-pass φ to this harmonic before differentiating.
         max_evaluations: limit of residual evaluations per start.
+        agreement: the multi-start stops once its two best starts' RMS residuals agree to
+            this fraction of the measured thrust's RMS (the same minimum found twice; the
+            remaining starts could only find it a third time); 0: run every start.
         progress: called with a one-line message after each start.
 
     Raises:
@@ -270,6 +301,8 @@ def fit_thrust(config: BenchModelConfig, phase: ArrayLike, flapping_angle: Array
     measured = check_samples(thrust, 'thrust', grid.size)
     if isinstance(starts, bool) or not isinstance(starts, int) or starts < 1:
         raise InputError(f'starts = {starts!r} must be a positive integer')
+    if not (math.isfinite(agreement) and agreement >= 0.0):
+        raise InputError(f'agreement = {agreement!r} must be a finite number >= 0')
     phi, rate, accel = periodic_derivatives(check_samples(flapping_angle, 'flapping_angle',
                                                           grid.size), period, max_harmonic)
     problem = _Problem(config, grid, phi, rate, accel, period, measured, fit_peel)
@@ -283,6 +316,7 @@ def fit_thrust(config: BenchModelConfig, phase: ArrayLike, flapping_angle: Array
         for point in sobol:
             candidates.append(np.clip(first + (2.0 * point - 1.0) * half_width, low, high))
     best = None
+    relative_rms: list[float] = []   # of the finished starts, over the thrust's RMS
     for index, start in enumerate(candidates):
         solution = least_squares(problem.residual, start, jac=problem.jacobian,
                                  bounds=(low, high), method='trf', x_scale='jac',
@@ -290,10 +324,18 @@ def fit_thrust(config: BenchModelConfig, phase: ArrayLike, flapping_angle: Array
                                  gtol=1e-12)
         if np.isfinite(solution.cost) and (best is None or solution.cost < best.cost):
             best = solution
+        if np.isfinite(solution.cost):
+            relative_rms = sorted([*relative_rms, math.sqrt(2.0 * solution.cost / grid.size)])
+        agreed = len(relative_rms) >= 2 and relative_rms[1] - relative_rms[0] <= agreement
         if progress is not None:
             progress(f'start {index + 1}/{len(candidates)}: cost {solution.cost:.3e}, '
                      f'best {best.cost if best is not None else float("nan"):.3e}, '
-                     f'{problem.evaluations} evaluations')
+                     f'{problem.evaluations} evaluations'
+                     + (', the two best starts agree: done' if agreed
+                        and index + 1 < len(candidates) else ''))
+        if agreed:
+            break
+    run = index + 1
     if best is None:
         raise FitError('no start of the fit reached a finite cost')
     aero = problem.aerodynamics(best.x)
@@ -309,4 +351,4 @@ def fit_thrust(config: BenchModelConfig, phase: ArrayLike, flapping_angle: Array
         parameters['peel_chord_fraction'] = aero.peel_chord_fraction
     return FitResult(fitted, parameters, float(np.sqrt(np.mean(residual ** 2))),
                      r_squared(measured, model),
-                     model, problem.evaluations, len(candidates))
+                     model, problem.evaluations, run)

@@ -70,6 +70,45 @@ def test_analytic_jacobian_matches_finite_differences() -> None:
                        problem.thrust(start.aerodynamics), rtol=0, atol=1e-15)
 
 
+def test_peel_columns_equal_central_differences_of_the_whole_model() -> None:
+    """The φ_int and κ columns, taken through the interaction alone, are the central
+    differences of the full model (section_loads) at the same steps."""
+    start, truth = _truth('B')
+    phase, phi, thrust = _history(truth, 128)
+    phi, rate, accel = periodic_derivatives(phi, 1 / 6.0)
+    problem = _Problem(start, phase, phi, rate, accel, 1 / 6.0, thrust, fit_peel=True)
+    x = problem.vector(truth.aerodynamics)
+    jac = problem.jacobian(x)
+    assert jac.shape == (128, 20)
+    for index, step in ((18, 0.05), (19, 1e-4)):
+        high, low = x.copy(), x.copy()
+        high[index] += step
+        low[index] -= step
+        numeric = (problem.thrust(problem.aerodynamics(high))
+                   - problem.thrust(problem.aerodynamics(low))) / (2 * step) / problem.scale
+        assert np.max(np.abs(numeric)) > 1e-3
+        # rounding of two (n_t,) model differences, divided by the step
+        assert np.max(np.abs(jac[:, index] - numeric)) < 1e-13 / step
+
+
+# The early stop may change R² by no more than this (see test_analysis_fit).
+R_SQUARED_TOLERANCE = 1e-9
+
+
+@pytest.mark.parametrize('model', ['A', 'B'])
+def test_stopping_the_starts_early_keeps_r_squared(model: str) -> None:
+    start, truth = _truth(model)
+    phase, phi, thrust = _history(truth)
+    messages: list[str] = []
+    early = fit_thrust(start, phase, phi, thrust, 1 / 6.0, progress=messages.append)
+    every = fit_thrust(start, phase, phi, thrust, 1 / 6.0, agreement=0.0)
+    assert early.starts == 2 and every.starts == 4 and 'agree' in messages[-1]
+    assert early.evaluations < every.evaluations
+    assert abs(early.r_squared - every.r_squared) <= R_SQUARED_TOLERANCE
+    with pytest.raises(InputError, match='agreement'):
+        fit_thrust(start, phase, phi, thrust, 1 / 6.0, agreement=-1.0)
+
+
 def test_fitted_configuration_is_written_and_loads(tmp_path: Path) -> None:
     from bifr_model.config import save_config
     start, truth = _truth('A')

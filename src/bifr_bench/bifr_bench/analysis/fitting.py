@@ -47,7 +47,7 @@ class BagFit:
 
 def fit_bag(bag: Path | str, config: BenchModelConfig, *, starts: int = 4,
             max_harmonic: int | None = None, load_cell: LoadCellSettings | None = None,
-            progress: ProgressCallback | None = None) -> BagFit:
+            agreement: float = 1e-6, progress: ProgressCallback | None = None) -> BagFit:
     """Fit the model to the steady cycles of a fixed-test bag.
 
     Args:
@@ -57,6 +57,8 @@ def fit_bag(bag: Path | str, config: BenchModelConfig, *, starts: int = 4,
         max_harmonic: low-pass the measured φ to this harmonic (None: keep every one).
         load_cell: the load-cell chain whose response is undone first (None: fit the
             thrust as read).
+        agreement: the starts stop once the two best agree to this fraction of the
+            thrust's RMS (``bifr_model.fit.fit_thrust``; 0: run every start).
         progress: called with a line after each start.
 
     Raises:
@@ -77,7 +79,7 @@ def fit_bag(bag: Path | str, config: BenchModelConfig, *, starts: int = 4,
     try:
         result = fit_thrust(config, average.phase, average.flapping_angle, thrust,
                             average.period, starts=starts, max_harmonic=max_harmonic,
-                            progress=progress)
+                            agreement=agreement, progress=progress)
     except BifrModelError as error:
         raise AnalysisError(f'{data.bag}: the fit failed: {error}') from error
     if not math.isfinite(result.r_squared):

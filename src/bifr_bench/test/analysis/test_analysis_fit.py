@@ -47,6 +47,24 @@ def test_fit_recovers_the_generating_thrust_history(model: str) -> None:
     assert r_squared(average.thrust, generating) < r_squared(fit.thrust, generating)
 
 
+# The early stop of the multi-start may change R² by no more than this (it picks the best
+# of fewer starts that found the same minimum; the last digits of the optimum may differ).
+R_SQUARED_TOLERANCE = 1e-9
+
+
+@pytest.mark.parametrize('model', ['A', 'B'])
+def test_stopping_the_starts_early_keeps_the_sample_bag_fit(model: str) -> None:
+    """The four starts of `bifr fit` find one minimum: stopping once two agree gives the
+    R² of running all four, in fewer starts."""
+    config, cell = robot_config(model), load_cell(model)
+    early = fit_bag(SAMPLE_BAGS / f'fixed_{model}', config, load_cell=cell)
+    every = fit_bag(SAMPLE_BAGS / f'fixed_{model}', config, load_cell=cell, agreement=0.0)
+    assert every.result.starts == 4 and early.result.starts < 4
+    assert early.result.evaluations < every.result.evaluations
+    assert abs(early.result.r_squared - every.result.r_squared) <= R_SQUARED_TOLERANCE
+    assert early.result.r_squared > 0.999
+
+
 def test_undoing_the_load_cell_response_is_exact_on_its_pass_band() -> None:
     """A periodic history run through the sensor's own filter comes back unchanged."""
     from bifr_bench.sensors.load_cell import LoadCellModel, LoadCellSettings
