@@ -3,12 +3,16 @@
     tools/setup.sh && source tools/env.sh && python bench/bench_offline.py [BAG ...]
 
 Default: the four sample bags in bags/. For each bag: its duration, the time to read its
-sensor topics and run both cores on them (best of 3), and the ratio; then the model node's
-per-cycle computation as a fraction of the flapping period.
+sensor topics and run both cores on them (best of 3), and the ratio (goal: >= 100x), for
+the bulk path (raw records decoded with numpy, the default) and, measured in the same run,
+the message-by-message path it equals bit for bit; then the model node's per-cycle
+computation as a fraction of the flapping period. The load average is printed: the times
+are wall times of this process.
 """
 
 from __future__ import annotations
 
+import os
 import sys
 import time
 from pathlib import Path
@@ -26,19 +30,23 @@ ROOT = Path(__file__).resolve().parents[1]
 def main(bags: list[str]) -> int:
     paths = [Path(b) for b in bags] or sorted((ROOT / 'bags').glob('*_[AB]'))
     model_cost: dict[str, np.ndarray] = {}
-    print(f'{"bag":24} {"duration s":>10} {"offline s":>10} {"× real time":>12} {"cycles":>7}')
+    print(f'load average {os.getloadavg()[0]:.1f}')
+    print(f'{"bag":24} {"duration s":>10} {"bulk s":>8} {"× real time":>12} '
+          f'{"per message s":>14} {"× real time":>12} {"cycles":>7}  (goal >= 100x)')
     for path in paths:
         setup, model = path.name.split('_')[:2]
         with open_bag(path) as reader:
             duration = reader.duration * 1e-9
         config = load_model_config(default_config_path(model))
-        best = float('inf')
+        best = {True: float('inf'), False: float('inf')}
         for _ in range(3):
-            start = time.perf_counter()
-            run = replay_bag(path, config, setup)
-            best = min(best, time.perf_counter() - start)
-        print(f'{path.name:24} {duration:10.2f} {best:10.3f} {duration / best:12.1f} '
-              f'{len(run.cycles):7d}')
+            for bulk in best:
+                start = time.perf_counter()
+                run = replay_bag(path, config, setup, bulk=bulk)
+                best[bulk] = min(best[bulk], time.perf_counter() - start)
+        print(f'{path.name:24} {duration:10.2f} {best[True]:8.3f} '
+              f'{duration / best[True]:12.1f} {best[False]:14.3f} '
+              f'{duration / best[False]:12.1f} {len(run.cycles):7d}')
         fractions = []
         for cycle in run.cycles:
             if cycle.steady:

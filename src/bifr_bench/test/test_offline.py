@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import struct
 from pathlib import Path
 
 import numpy as np
@@ -9,8 +10,20 @@ import pytest
 
 from bifr_bench.config import default_config_path, load_model_config
 from bifr_bench.experiments.offline import by_start, recorded_outputs, replay_bag
+from bifr_bench.ros.messages import message_to_dict
 
 BAGS = Path(__file__).resolve().parents[3] / 'bags'
+
+
+def _bits(value: object) -> object:
+    """A message's values with every float as its IEEE bytes (NaN equals NaN, -0 not 0)."""
+    if isinstance(value, dict):
+        return {k: _bits(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_bits(v) for v in value]
+    if isinstance(value, float):
+        return struct.pack('<d', value)
+    return value
 
 
 @pytest.mark.parametrize('setup, model', [('fixed', 'A'), ('fixed', 'B'),
@@ -69,3 +82,21 @@ def test_the_final_mean_and_its_budget_replay_identically(setup: str, model: str
                                                      nan_ok=True), field
     assert list(live.budget_terms) == list(replayed.budget_terms)
     np.testing.assert_allclose(live.budget_values, replayed.budget_values, rtol=1e-9)
+
+
+@pytest.mark.parametrize('setup, model', [('fixed', 'A'), ('fixed', 'B'),
+                                          ('oscillatory', 'A'), ('oscillatory', 'B')])
+def test_bulk_decoding_replays_bit_for_bit_as_message_by_message(setup: str, model: str
+                                                                 ) -> None:
+    """The bulk path (raw records, numpy decoding) publishes the messages of the path that
+    deserializes and feeds one message object at a time, every float to the bit."""
+    bag = BAGS / f'{setup}_{model}'
+    config = load_model_config(default_config_path(model))
+    bulk = replay_bag(bag, config, setup)
+    reference = replay_bag(bag, config, setup, bulk=False)
+    for name in ('cycles', 'mean_thrust', 'predictions'):
+        ours, theirs = getattr(bulk, name), getattr(reference, name)
+        assert len(ours) == len(theirs) > 0, name
+        assert [_bits(message_to_dict(m)) for m in ours] == \
+            [_bits(message_to_dict(m)) for m in theirs], name
+    assert bulk.rejected_predictions == reference.rejected_predictions

@@ -13,13 +13,17 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 from bifr_model.config import BenchModelConfig
 from bifr_model.errors import BifrModelError
 
 from bifr_msgs.msg import CycleKinematics, CyclePrediction, MeanThrust
+from bifr_bench.bag.bulk import read_raw
+from bifr_bench.bag.errors import BagError
 from bifr_bench.bag.reader import checked_messages, open_bag, read_messages
 from bifr_bench.bag.typestore import bench_typestore, ensure_type
 from bifr_bench.estimation import Estimator
+from bifr_bench.message_batches import CdrError, decode
 from bifr_bench.nodes.model import prediction_message
 from bifr_bench.ros.estimator_io import INPUT_TOPICS, EstimatorIO, config_uncertainty
 from bifr_bench.ros.estimator_io import estimator_settings
@@ -38,7 +42,8 @@ class OfflineRun:
 
 def replay_bag(bag: Path | str, config: BenchModelConfig, setup: str,
                namespace: str = '', max_harmonic: int = 10, poll_period: float = 0.02,
-               config_file: Path | str | None = None, **method: Any) -> OfflineRun:
+               config_file: Path | str | None = None, bulk: bool = True,
+               **method: Any) -> OfflineRun:
     """Run the estimator and the model on the sensor topics of a bag.
 
     Args:
@@ -50,6 +55,9 @@ def replay_bag(bag: Path | str, config: BenchModelConfig, setup: str,
         poll_period: s of stamp time between polls, as the node's timer (changes no number).
         config_file: the configuration file ``config`` was read from, for its
             uncertainty section, as the node reads it (None: the robot's installed file).
+        bulk: decode each topic in bulk from the bag's raw records (``message_batches``)
+            and feed the samples in the recorded order; False: deserialize and feed one
+            message object at a time (the reference the bulk path equals bit for bit).
         method: further estimator settings, as the node's parameters.
     """
     from bifr_bench.config import default_config_path
@@ -59,6 +67,9 @@ def replay_bag(bag: Path | str, config: BenchModelConfig, setup: str,
     prefix = '/' + namespace.strip('/') + '/' if namespace.strip('/') else '/'
     io = EstimatorIO(Estimator(estimator_settings(config, setup, **method)))
     run = OfflineRun()
+    if bulk:
+        _replay_bulk(bag, prefix, io, run, config, max_harmonic, poll_period)
+        return run
     last_poll: float | None = None
     for topic, message in _sensor_messages(bag, [prefix + t for t in INPUT_TOPICS]):
         io.feed(topic[len(prefix):], message)
@@ -71,6 +82,37 @@ def replay_bag(bag: Path | str, config: BenchModelConfig, setup: str,
     if io.origin_ns is not None:
         _collect(io, io.estimator.finish(), run, config, max_harmonic)
     return run
+
+
+def _replay_bulk(bag: Path | str, prefix: str, io: EstimatorIO, run: OfflineRun,
+                 config: BenchModelConfig, max_harmonic: int, poll_period: float) -> None:
+    """replay_bag's loop on bulk-decoded topics: the same samples, times and polls."""
+    raw = read_raw(bag, [prefix + t for t in INPUT_TOPICS])
+    if not raw.order_topic.size:
+        return
+    feeders, stamps = [], []
+    for topic in raw.topics:
+        try:
+            batch = decode(raw.types[topic], raw.data[topic])
+        except CdrError as error:
+            raise BagError(f'{bag} is damaged: {topic}: {error}') from error
+        topic_stamps, feeder = io.batch_feeder(topic[len(prefix):], batch)
+        feeders.append(feeder)
+        stamps.append(topic_stamps)
+    first = stamps[int(raw.order_topic[0])][int(raw.order_row[0])]
+    io.times(np.array([first]))   # the first record sets the origin, as in feed
+    times = [io.times(s) for s in stamps]
+    last_poll: float | None = None
+    poll = io.estimator.poll
+    for kind, row in zip(raw.order_topic.tolist(), raw.order_row.tolist()):
+        now = times[kind][row]
+        feeders[kind](row, now)
+        if last_poll is None:
+            last_poll = now
+        if now - last_poll >= poll_period:
+            _collect(io, poll(), run, config, max_harmonic)
+            last_poll = now
+    _collect(io, io.estimator.finish(), run, config, max_harmonic)
 
 
 def _sensor_messages(bag: Path | str, topics: list[str]) -> Iterator[tuple[str, Any]]:

@@ -9,7 +9,7 @@ and its recording, replayed, share the origin.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import Any
 
 import numpy as np
@@ -23,9 +23,13 @@ from bifr_msgs.msg import StroboscopeFrequency
 from bifr_msgs.msg import VibrationVelocity
 from bifr_bench.estimation import Cycle, DeltaVBatch, Estimator, EstimatorSettings
 from bifr_bench.estimation import MeanThrustEstimate
+from bifr_bench.message_batches import JointStateBatch
 from bifr_bench.ros.time import to_nanoseconds, to_stamp
 
 _HOUR_NS = 3600 * 1_000_000_000
+
+# What feeds one decoded sample: (row in its batch, core time s) -> accepted.
+RowFeeder = Callable[[int, float], bool]
 
 # The topics the estimator reads, relative to its namespace, and their types.
 INPUT_TOPICS = {
@@ -174,6 +178,51 @@ class EstimatorIO:
                                                      message.zero_standard_uncertainty)
         raise KeyError(f'the estimator reads no topic {topic!r}')
 
+    def batch_feeder(self, topic: str, batch: Any) -> tuple[np.ndarray, RowFeeder]:
+        """The stamps (int ns, shape (n,)) of a bulk-decoded batch of an input topic
+        (``bifr_bench.message_batches``) and what feeds its row ``i`` at core time ``t``.
+
+        Row i gives the estimator exactly the numbers ``feed`` gives it for message i (the
+        same floats, the same joint lookup), so a batch fed row by row, in the messages'
+        order, gives the numbers of feeding the messages one by one.
+        """
+        stamps = batch.header.stamp_ns
+        estimator = self.estimator
+        if topic == 'load_cell/wrench':
+            force = batch.force[:, 0].tolist()
+            return stamps, lambda i, t: estimator.add_load_cell(t, force[i])
+        if topic == 'pendulum/joint_states':
+            angle = joint_angles(batch, self.joint_name).tolist()
+            return stamps, lambda i, t: estimator.add_encoder(t, angle[i])
+        if topic == 'mocap/markers':
+            ends = np.cumsum(batch.counts)
+            starts = (ends - batch.counts).tolist()
+            ends = ends.tolist()
+            ids = batch.id.astype(int)
+            positions, visible = batch.position, batch.visible
+            return stamps, lambda i, t: estimator.add_markers(
+                t, ids[starts[i]:ends[i]], positions[starts[i]:ends[i]],
+                visible[starts[i]:ends[i]])
+        if topic == 'stroboscope/frequency':
+            frequency = batch.frequency.tolist()
+            return stamps, lambda i, t: estimator.add_stroboscope(t, frequency[i])
+        if topic == 'load_cell/zero':
+            residual = batch.residual.tolist()
+            uncertainty = batch.zero_standard_uncertainty.tolist()
+            return stamps, lambda i, t: estimator.add_load_cell_zero(t, residual[i],
+                                                                     uncertainty[i])
+        raise KeyError(f'the estimator reads no topic {topic!r}')
+
+    def times(self, stamps: np.ndarray) -> list[float]:
+        """Core times (s) of stamps in int ns, as ``feed`` computes them; the first stamp
+        sets the origin if none is set yet."""
+        if stamps.size and self.origin_ns is None:
+            first = int(stamps[0])
+            self.origin_ns = first - first % _HOUR_NS
+        # int64 → float64 is exact below 2⁵³ ns (104 days from the origin), as Python's
+        # int → float in feed; the product rounds the same.
+        return ((stamps - (self.origin_ns or 0)).astype(np.float64) * 1e-9).tolist()
+
     def seconds(self, time: Any) -> float:
         """Core time of an rclpy Time (the node's clock), s since the origin."""
         return (time.nanoseconds - (self.origin_ns or 0)) * 1e-9
@@ -236,3 +285,22 @@ class EstimatorIO:
         message.drift_corrected = zero is not None and zero.drift_corrected
         message.header.stamp = self.stamp(mean.stamp)
         return message
+
+
+def joint_angles(batch: JointStateBatch, joint_name: str) -> np.ndarray:
+    """γ of each JointState message as ``EstimatorIO.feed`` takes it: the position of
+    ``joint_name``, else the only position of a message without names, else NaN."""
+    names, positions = batch.name, batch.position
+    count = names.counts.size
+    if np.all(names.counts == 1) and np.all(positions.counts == 1):
+        return np.where(names.values == joint_name, positions.values, np.nan)
+    angles = np.full(count, np.nan)
+    name_offsets, position_offsets = names.offsets.tolist(), positions.offsets.tolist()
+    for i in range(count):
+        row = names.values[name_offsets[i]:name_offsets[i + 1]].tolist()
+        values = positions.values[position_offsets[i]:position_offsets[i + 1]]
+        if joint_name in row and row.index(joint_name) < values.size:
+            angles[i] = values[row.index(joint_name)]
+        elif values.size == 1 and not row:
+            angles[i] = values[0]
+    return angles
