@@ -7,6 +7,12 @@ between the first and last stamp received) vs received, the CPU each node used, 
 physics step cost as a fraction of real time.
 
     tools/setup.sh && source tools/env.sh && python bench/bench_graph.py [--seconds 60] [--all]
+        [--time-scale K]
+
+``--time-scale K`` runs the virtual bench K times faster than real time, so every sensor
+publishes K times its default rate (in wall time): with ``--all`` it measures the estimator
+at K× its input rate, and prints what the estimator counted as lost in transport or as
+gaps in its streams (lossless: zeros). The load average is printed before and after.
 """
 
 from __future__ import annotations
@@ -70,6 +76,19 @@ def _report_latency(delta_v, cycles, predictions, diagnostics) -> None:
         print(f'model per-cycle compute: at most {100 * fractions[-1]:.2f}% of the period')
 
 
+def _report_estimator_losses(diagnostics) -> None:  # noqa: ANN001
+    """What the estimator's last status counted as lost in transport and as stream gaps."""
+    values = {}
+    for message in diagnostics:
+        for status in message.status:
+            if 'estimator' in status.name:
+                values = {v.key: v.value for v in status.values}
+    keys = sorted(k for k in values if k.startswith('lost_in_transport.') or 'gap' in k
+                  or k in ('received_messages', 'malformed_messages'))
+    print('\nestimator diagnostics (last status): '
+          + (', '.join(f'{k} = {values[k]}' for k in keys) if keys else 'none received'))
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -80,7 +99,11 @@ def main() -> int:
                         help='also run estimator and model, and measure their latency; this '
                         'probe then subscribes to their outputs only, so that its own load '
                         'does not delay what it measures')
+    parser.add_argument('--time-scale', type=float, default=1.0,
+                        help='bench_sim time_scale: the sensors publish this many times their '
+                        'default rates in wall time (default: 1)')
     args = parser.parse_args()
+    print(f'load average before: {" ".join(f"{x:.1f}" for x in os.getloadavg())}')
     if 'ROS_DOMAIN_ID' not in os.environ:
         domain, _lock = reserve_domain()   # held until this process ends
         os.environ['ROS_DOMAIN_ID'] = str(domain)
@@ -105,7 +128,8 @@ def main() -> int:
                 node_command(name, params), logs / f'{name}.log'))
         processes['bench_sim'] = stack.enter_context(ManagedProcess(
             node_command('bench_sim', {'setup': args.setup, 'robot_model': args.model,
-                                       'start_delay': 0.0}), logs / 'bench_sim.log'))
+                                       'start_delay': 0.0, 'time_scale': args.time_scale}),
+            logs / 'bench_sim.log'))
         probe.spin_until(lambda: all(c.messages for c in collectors.values())
                          and (not args.all or bool(cycles.messages)), 60, 'every topic')
         cpu = {name: psutil.Process(p.pid) for name, p in processes.items()}
@@ -138,12 +162,14 @@ def main() -> int:
     print(f'{"whole graph":14} {100 * sum(used.values()):20.1f}')
     if args.all:
         _report_latency(delta_v, cycles, predictions, diagnostics.messages)
+        _report_estimator_losses(diagnostics.messages)
     costs = [float(v.value) for m in diagnostics.messages for s in m.status for v in s.values
              if v.key == 'physics_cost_fraction_of_real_time']
     if costs:
         print(f'\nphysics step cost: {100 * costs[-1]:.2f}% of real time '
               '(bench_sim diagnostics)')
     print(f'\nlost samples in all: {total_lost}; logs in {logs}')
+    print(f'load average after: {" ".join(f"{x:.1f}" for x in os.getloadavg())}')
     return 0 if total_lost == 0 else 1
 
 

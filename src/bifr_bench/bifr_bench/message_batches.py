@@ -151,7 +151,8 @@ BENCH_STATE_ARRAYS = ('flapping_angle', 'flapping_rate', 'pendulum_angle', 'pend
 
 @dataclass(frozen=True)
 class BenchStateBatch:
-    """bifr_msgs/BenchState: the scalars (n,) and each per-sample array as a Ragged."""
+    """bifr_msgs/BenchState: the scalars (n,), the sample count of each message (that of
+    its first array, flapping_angle; every array has it) and each array read as a Ragged."""
 
     header: HeaderBatch
     setup: NDArray[np.object_]
@@ -159,6 +160,7 @@ class BenchStateBatch:
     flapping_frequency: F64
     sample_period: F64
     motor_time: F64
+    counts: NDArray[np.int64]
     arrays: dict[str, Ragged]
 
 
@@ -178,13 +180,17 @@ def decode_bench_state(messages: Raw, arrays: Sequence[str] = BENCH_STATE_ARRAYS
     setup, model = cursor.string(), cursor.string()
     frequency, period, motor = cursor.float64(), cursor.float64(), cursor.float64()
     kept = {}
-    last = max((BENCH_STATE_ARRAYS.index(a) for a in arrays), default=-1)
-    for name in BENCH_STATE_ARRAYS[:last + 1]:
+    counts = np.zeros(cursor.size, dtype=np.int64)
+    last = max((BENCH_STATE_ARRAYS.index(a) for a in arrays), default=0)
+    for index, name in enumerate(BENCH_STATE_ARRAYS[:last + 1]):
         if name in arrays:
             kept[name] = cursor.float64_sequence()
+            read = kept[name].counts
         else:
-            cursor.skip_float64_sequence()
-    return BenchStateBatch(header, setup, model, frequency, period, motor, kept)
+            read = cursor.skip_float64_sequence()
+        if index == 0:
+            counts = read
+    return BenchStateBatch(header, setup, model, frequency, period, motor, counts, kept)
 
 
 DECODERS = {
@@ -196,11 +202,27 @@ DECODERS = {
     'bifr_msgs/msg/BenchState': decode_bench_state,
 }
 
+#: Below this many messages, a numpy pass per field costs more than rclpy's deserializer
+#: (measured with bench/bench_decoding.py): ``decode`` then deserializes each message
+#: with rclpy and gathers the same arrays from the objects.
+BULK_FROM = 16
 
-def decode(type_name: str, messages: Raw) -> object:
-    """Decode serialized messages of ``type_name`` (a key of DECODERS) in bulk.
+
+def decode(type_name: str, messages: Raw, **options: object) -> object:
+    """Decode serialized messages of ``type_name`` (a key of DECODERS) into one batch.
+
+    Large batches are decoded in bulk with numpy, small ones (fewer than BULK_FROM) by
+    rclpy message by message; both give the same arrays, value for value.
+
+    Args:
+        type_name: ``pkg/msg/Type``.
+        messages: the serialized messages.
+        options: of the type's decoder (``arrays`` of decode_bench_state).
 
     Raises:
         KeyError: no bulk decoder for the type. CdrError: malformed bytes.
     """
-    return DECODERS[type_name](messages)
+    if len(messages) >= BULK_FROM:
+        return DECODERS[type_name](messages, **options)
+    from bifr_bench.small_batches import from_objects
+    return from_objects(type_name, messages, **options)

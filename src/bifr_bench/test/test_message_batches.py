@@ -14,8 +14,8 @@ from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import JointState
 
 from bifr_msgs.msg import BenchState, LoadCellZero, Marker, MarkerFrame, StroboscopeFrequency
-from bifr_bench.message_batches import BENCH_STATE_ARRAYS, CdrError, decode
-from bifr_bench.message_batches import decode_bench_state, decode_marker_frame
+from bifr_bench.message_batches import BENCH_STATE_ARRAYS, BULK_FROM, CdrError, decode
+from bifr_bench.message_batches import decode_marker_frame, decode_wrench
 from bifr_bench.ros.time import to_nanoseconds
 
 _ALPHABET = list('abcXYZ_/019 ') + ['é', 'γ', 'Δ', '🙂']
@@ -122,10 +122,13 @@ CASES = [
 ]
 
 
-@pytest.mark.parametrize('type_name,make,cls', CASES, ids=[c[0] for c in CASES])
-def test_bulk_decoding_equals_rclpy_field_by_field(type_name: str, make, cls) -> None:  # noqa: ANN001
-    rng = np.random.default_rng(abs(hash(type_name)) % 2**32)
-    messages = [make(rng) for _ in range(300)]
+@pytest.mark.parametrize('size', [300, BULK_FROM, BULK_FROM - 1, 1])
+@pytest.mark.parametrize('type_name,make,cls', CASES, ids=[c[0].split('/')[-1] for c in CASES])
+def test_bulk_decoding_equals_rclpy_field_by_field(type_name: str, make, cls, size: int  # noqa: ANN001
+                                                   ) -> None:
+    """In bulk (numpy) from BULK_FROM messages, through rclpy's objects below."""
+    rng = np.random.default_rng(sum(map(ord, type_name)) + size)
+    messages = [make(rng) for _ in range(size)]
     raw = [serialize_message(m) for m in messages]
     batch = decode(type_name, raw)
     for i, data in enumerate(raw):
@@ -166,17 +169,21 @@ def test_bulk_decoding_equals_rclpy_field_by_field(type_name: str, make, cls) ->
                 _check_floats(batch.arrays[name].row(i), getattr(message, name))
 
 
-def test_bench_state_decodes_only_the_arrays_asked_for() -> None:
+@pytest.mark.parametrize('size', [50, 3])
+def test_bench_state_decodes_only_the_arrays_asked_for(size: int) -> None:
     rng = np.random.default_rng(3)
-    messages = [_bench_state(rng) for _ in range(50)]
+    messages = [_bench_state(rng) for _ in range(size)]
     raw = [serialize_message(m) for m in messages]
-    batch = decode_bench_state(raw, arrays=('flapping_angle', 'pendulum_angle'))
+    batch = decode('bifr_msgs/msg/BenchState', raw, arrays=('flapping_angle', 'pendulum_angle'))
     assert set(batch.arrays) == {'flapping_angle', 'pendulum_angle'}
     for i, message in enumerate(messages):
         _check_floats(batch.arrays['pendulum_angle'].row(i), message.pendulum_angle)
         assert float(batch.sample_period[i]) == message.sample_period
+    scalars = decode('bifr_msgs/msg/BenchState', raw, arrays=())
+    assert scalars.arrays == {}
+    assert scalars.counts.tolist() == [len(m.flapping_angle) for m in messages]
     with pytest.raises(ValueError, match="no array 'speed'"):
-        decode_bench_state(raw, arrays=('speed',))
+        decode('bifr_msgs/msg/BenchState', raw, arrays=('speed',))
 
 
 def test_an_empty_batch_and_uniform_rows() -> None:
@@ -199,4 +206,6 @@ def test_malformed_bytes_are_one_error_naming_the_message(cut: int) -> None:
     with pytest.raises(CdrError, match=r'MarkerFrame message 1 of the batch'):
         decode_marker_frame([good, good[:cut]])
     with pytest.raises(CdrError, match='little-endian'):
-        decode('geometry_msgs/msg/WrenchStamped', [b'\x00\x00\x00\x00' + good[4:]])
+        decode_wrench([b'\x00\x00\x00\x00' + good[4:]])
+    with pytest.raises(CdrError, match='MarkerFrame: a message of the batch'):
+        decode('bifr_msgs/msg/MarkerFrame', [good, good[:cut]])   # the small path

@@ -14,22 +14,24 @@ from dataclasses import fields
 from functools import partial
 from typing import Any
 
-from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 
 from bifr_bench.config import ROBOT_MODELS, load_model_config, resolve_config_path
 from bifr_bench.estimation import Estimator, SettingsError
 from bifr_bench.estimation.settings import SETUPS, EstimatorSettings
+from bifr_bench.message_batches import CdrError, decode
 from bifr_bench.ros.diagnostics import OK, WARN, DiagnosticsPublisher, Status
 from bifr_bench.ros.estimator_io import INPUT_TOPICS, OUTPUT_TOPICS, EstimatorIO
 from bifr_bench.ros.estimator_io import config_uncertainty, estimator_settings
+from bifr_bench.ros.messages import type_name_of
 from bifr_bench.ros.node_main import StartupError, run_node
 from bifr_bench.ros.parameters import Parameter, declare_parameters
 from bifr_bench.ros.qos import SENSOR_QOS
-from bifr_bench.ros.queued import queued_messages
+from bifr_bench.ros.intake import PolledIntake
 
-# Messages one input callback takes at most: 0.25 s of the 1 kHz streams.
-_DRAIN_LIMIT = 250
+# Messages of one topic a poll takes at most: 1 s of a 1 kHz stream (after a stall, the
+# backlog is cleared over a few polls, and the timer keeps its turn).
+_TAKE_LIMIT = 1000
 
 PARAMETERS = [
     Parameter('setup', 'fixed', 'the test: "fixed" (load cell) or "oscillatory" (pendulum)',
@@ -89,11 +91,15 @@ class EstimatorNode(Node):
         # Samples DDS reports lost on the way (a stalled estimator whose publishers' history
         # overflowed): counted per topic, beside the core's own gap counts.
         self.lost: Counter[str] = Counter()
-        self.inputs = {topic: self.create_subscription(
-            cls, topic, partial(self._on_sample, topic), SENSOR_QOS,
-            event_callbacks=SubscriptionEventCallbacks(
-                message_lost=partial(self._on_lost, topic)))
-            for topic, cls in INPUT_TOPICS.items()}
+        # The inputs are taken at each poll, all that arrived since the last, decoded in
+        # bulk (bifr_bench.message_batches) and fed in order, instead of one executor
+        # wake-up and one Python message object per sample (≈ 2,200 a second at the default
+        # rates): the outputs are only computed at the poll anyway (ros/intake.py).
+        self.intake = PolledIntake(self, 'estimator_intake')
+        for topic, cls in INPUT_TOPICS.items():
+            self.intake.subscribe(topic, cls, SENSOR_QOS, partial(self._on_lost, topic))
+        self.types = {topic: type_name_of(cls) for topic, cls in INPUT_TOPICS.items()}
+        self.malformed = 0
         self.received = 0
         self.snapshot = None
         self.create_timer(s['poll_period'], self._poll)
@@ -102,20 +108,35 @@ class EstimatorNode(Node):
             f'{s["setup"]} test of Model {settings.robot_model}: Δv latency '
             f'{1e3 * self.io.estimator.latency:.1f} ms')
 
-    def _on_sample(self, topic: str, message: Any) -> None:
-        # The core screens every sample (NaN, disorder, gaps) and counts what it drops.
-        self.io.feed(topic, message)
-        self.received += 1
-        # And whatever else of the topic is waiting (a sensor's burst, or a backlog after
-        # a stall), bounded so that the other topics and the poll timer get their turn.
-        for queued in queued_messages(self.inputs[topic], _DRAIN_LIMIT):
-            self.io.feed(topic, queued)
-            self.received += 1
+    def _take_samples(self) -> None:
+        """Decode and feed what each input topic queued since the last poll."""
+        for topic in INPUT_TOPICS:
+            raw = self.intake.take(topic, _TAKE_LIMIT)
+            if not raw:
+                continue
+            self.received += len(raw)
+            try:
+                batch = decode(self.types[topic], raw)
+            except CdrError:
+                # Not from a well-behaved publisher: decode each alone, count the bad ones.
+                for one in raw:
+                    try:
+                        self._feed_batch(topic, decode(self.types[topic], [one]))
+                    except CdrError:
+                        self.malformed += 1
+                continue
+            self._feed_batch(topic, batch)
+
+    def _feed_batch(self, topic: str, batch: Any) -> None:
+        stamps, feed = self.io.batch_feeder(topic, batch)
+        for row, t in enumerate(self.io.times(stamps)):
+            feed(row, t)
 
     def _on_lost(self, topic: str, info: Any) -> None:
         self.lost[topic] += info.total_count_change
 
     def _poll(self) -> None:
+        self._take_samples()
         if self.io.origin_ns is None:
             return
         # The stamps are capture times on this clock: a stream that stops grows old.
@@ -140,12 +161,18 @@ class EstimatorNode(Node):
                 f'(restart {self.restarts})')
             self.io = EstimatorIO(Estimator(self.estimator_settings), self.io.joint_name)
 
+    def destroy_node(self) -> None:
+        """Destroy the intake, then this node."""
+        self.intake.destroy()
+        super().destroy_node()
+
     def _status(self, period: float) -> Status:
         if self.snapshot is None:
             return Status(WARN, 'no sensor sample yet', {'received_messages': self.received})
         values: dict[str, object] = {
             'received_messages': self.received,
             'estimator_restarts': self.restarts,
+            'malformed_messages': self.malformed,
             **{f'lost_in_transport.{topic}': self.lost[topic] for topic in INPUT_TOPICS},
             **self.snapshot.key_values()}
         if self.snapshot.warnings:

@@ -17,11 +17,11 @@ import numpy as np
 from geometry_msgs.msg import WrenchStamped
 from std_srvs.srv import Trigger
 
-from bifr_msgs.msg import BenchState, LoadCellZero
+from bifr_msgs.msg import LoadCellZero
 from bifr_bench.ros.node_main import StartupError, run_node
 from bifr_bench.ros.parameters import Parameter
 from bifr_bench.ros.qos import SENSOR_QOS
-from bifr_bench.ros.sensor_node import SensorNode
+from bifr_bench.ros.sensor_node import SensorNode, TruthState
 from bifr_bench.sensors.load_cell import LoadCellModel, LoadCellSettings, Tare
 from bifr_bench.sensors.sampling import TruthSampler
 from bifr_bench.sources.lab_files import read_load_cell
@@ -51,6 +51,8 @@ PARAMETERS = [
 
 class LoadCellNode(SensorNode):
     """The load cell, simulated from the mount force or replayed from a LabVIEW file."""
+
+    TRUTH_ARRAYS = ('mount_force',)
 
     def __init__(self) -> None:
         super().__init__('load_cell', PARAMETERS)
@@ -82,7 +84,7 @@ class LoadCellNode(SensorNode):
             self.publisher.publish(message)
         return len(stamps)
 
-    def publish_truth(self, times: np.ndarray, state: BenchState) -> int:
+    def publish_truth(self, times: np.ndarray, state: TruthState) -> int:
         stamps, values = self.sampler.sample(times, np.asarray(state.mount_force))
         readings = self.model.read(stamps, values[:, 0])
         motor_off = state.flapping_frequency == 0.0

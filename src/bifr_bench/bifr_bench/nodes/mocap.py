@@ -11,12 +11,12 @@ from pathlib import Path
 
 import numpy as np
 
-from bifr_msgs.msg import BenchState, Marker, MarkerFrame
+from bifr_msgs.msg import Marker, MarkerFrame
 from bifr_bench.config import load_model_config
 from bifr_bench.ros.node_main import StartupError, run_node
 from bifr_bench.ros.parameters import Parameter
 from bifr_bench.ros.qos import SENSOR_QOS
-from bifr_bench.ros.sensor_node import SensorNode
+from bifr_bench.ros.sensor_node import SensorNode, TruthState
 from bifr_bench.sensors.mocap import MARKER_IDS, MocapModel, MocapSettings
 from bifr_bench.sensors.sampling import TruthSampler
 from bifr_bench.sources.lab_files import read_mocap
@@ -53,6 +53,8 @@ PARAMETERS = [
 
 class MocapNode(SensorNode):
     """The tracker, simulated from the bench state or replayed from an export."""
+
+    TRUTH_ARRAYS = ('pendulum_angle', 'flapping_angle')
 
     def __init__(self) -> None:
         super().__init__('mocap', PARAMETERS)
@@ -92,7 +94,7 @@ class MocapNode(SensorNode):
             self.publisher.publish(message)
         return len(stamps)
 
-    def publish_truth(self, times: np.ndarray, state: BenchState) -> int:
+    def publish_truth(self, times: np.ndarray, state: TruthState) -> int:
         stamps, values = self.sampler.sample(
             times, np.column_stack([state.pendulum_angle, state.flapping_angle]))
         positions, visible = self.model.frames(stamps, values[:, 0], values[:, 1])

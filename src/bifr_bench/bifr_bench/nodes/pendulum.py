@@ -11,11 +11,10 @@ from pathlib import Path
 import numpy as np
 from sensor_msgs.msg import JointState
 
-from bifr_msgs.msg import BenchState
 from bifr_bench.ros.node_main import run_node
 from bifr_bench.ros.parameters import Parameter
 from bifr_bench.ros.qos import SENSOR_QOS
-from bifr_bench.ros.sensor_node import SensorNode
+from bifr_bench.ros.sensor_node import SensorNode, TruthState
 from bifr_bench.sensors.encoder import quantize_angle
 from bifr_bench.sensors.sampling import TruthSampler
 from bifr_bench.sources.lab_files import read_encoder
@@ -30,6 +29,8 @@ PARAMETERS = [
 
 class PendulumNode(SensorNode):
     """The hinge encoder, simulated from the pendulum angle or replayed from a file."""
+
+    TRUTH_ARRAYS = ('pendulum_angle',)
 
     def __init__(self) -> None:
         super().__init__('pendulum', PARAMETERS)
@@ -46,7 +47,7 @@ class PendulumNode(SensorNode):
             self.publisher.publish(message)
         return len(stamps)
 
-    def publish_truth(self, times: np.ndarray, state: BenchState) -> int:
+    def publish_truth(self, times: np.ndarray, state: TruthState) -> int:
         stamps, values = self.sampler.sample(times, np.asarray(state.pendulum_angle))
         return self._publish(stamps, quantize_angle(values[:, 0],
                                                     self.settings['counts_per_revolution']))

@@ -7,11 +7,11 @@ from pathlib import Path
 
 import numpy as np
 
-from bifr_msgs.msg import BenchState, StroboscopeFrequency
+from bifr_msgs.msg import StroboscopeFrequency
 from bifr_bench.ros.node_main import run_node
 from bifr_bench.ros.parameters import Parameter
 from bifr_bench.ros.qos import SENSOR_QOS
-from bifr_bench.ros.sensor_node import SensorNode
+from bifr_bench.ros.sensor_node import SensorNode, TruthState
 from bifr_bench.sensors.sampling import TruthSampler
 from bifr_bench.sensors.stroboscope import read_frequency
 from bifr_bench.sources.lab_files import read_stroboscope
@@ -25,8 +25,16 @@ PARAMETERS = [
 class StroboscopeNode(SensorNode):
     """The stroboscope, read off the virtual bench or replayed from a ``time,frequency`` file."""
 
+    # Only the scalars: f at each reading (the batch's sample count and period).
+    TRUTH_ARRAYS = ()
+
     def __init__(self) -> None:
         super().__init__('stroboscope', PARAMETERS)
+
+    def truth_poll_period(self) -> float:
+        """A reading at most 0.1 s (or one reading period) late: the ground truth is taken
+        ten times a second at the default 2 Hz, not at its 100 messages a second."""
+        return min(0.1, 1.0 / self.settings['rate'])
 
     def setup_sensor(self) -> None:
         self.sampler = TruthSampler(self.settings['rate'])
@@ -42,7 +50,7 @@ class StroboscopeNode(SensorNode):
             self.publisher.publish(message)
         return len(stamps)
 
-    def publish_truth(self, times: np.ndarray, state: BenchState) -> int:
+    def publish_truth(self, times: np.ndarray, state: TruthState) -> int:
         stamps, _ = self.sampler.sample(times, np.zeros(len(times)))
         # The stroboscope is tuned to the robot's frequency at the reading's instant.
         return self._publish(stamps, np.full(len(stamps), state.flapping_frequency))

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import time
 from abc import abstractmethod
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -14,14 +15,19 @@ from rclpy.node import Node
 
 from bifr_msgs.msg import BenchState
 from bifr_bench.config import ROBOT_MODELS, node_section, resolve_config_path
+from bifr_bench.message_batches import BENCH_STATE_ARRAYS, CdrError, decode
 from bifr_bench.ros.diagnostics import OK, STALE, WARN, DiagnosticsPublisher, RateCounter, Status
 from bifr_bench.ros.node_main import StartupError
 from bifr_bench.ros.parameters import Parameter, declare_parameters
+from bifr_bench.ros.intake import PolledIntake
 from bifr_bench.ros.qos import SENSOR_QOS
-from bifr_bench.ros.time import to_nanoseconds, to_stamp
+from bifr_bench.ros.queued import queued_messages
+from bifr_bench.ros.time import to_stamp
 from bifr_bench.sources.errors import LabFileError
 
 SOURCES = ('sim', 'csv')
+# Ground-truth messages one callback takes at most (1 s of /bench/state at 100 msg/s).
+_TRUTH_DRAIN_LIMIT = 100
 # The sensor nodes: the keys the config file's sensors section may have.
 SENSOR_NAMES = ('load_cell', 'pendulum', 'mocap', 'stroboscope')
 
@@ -40,16 +46,48 @@ COMMON_PARAMETERS = [
 ]
 
 
+@dataclass(frozen=True)
+class TruthState:
+    """One ground-truth batch (bifr_msgs/BenchState) with only the arrays a sensor reads.
+
+    Attributes:
+        stamp_ns: header stamp, ns (the batch's first sample).
+        flapping_frequency: f, Hz. sample_period: s. motor_time: s.
+        count: samples in the batch.
+        arrays: the per-sample arrays the sensor asked for (``SensorNode.TRUTH_ARRAYS``),
+            by field name, each shape (count,); also readable as attributes.
+    """
+
+    stamp_ns: int
+    flapping_frequency: float
+    sample_period: float
+    motor_time: float
+    count: int
+    arrays: dict[str, np.ndarray]
+
+    def __getattr__(self, name: str) -> np.ndarray:
+        try:
+            return self.__dict__['arrays'][name]
+        except KeyError:
+            raise AttributeError(f'the truth of this sensor has no array {name!r} (add it to '
+                                 'its TRUTH_ARRAYS)') from None
+
+
 class SensorNode(Node):
     """Base of a sensor node.
 
     Subclasses give their parameters, turn ground-truth batches into messages
-    (``publish_truth``) and replay lab files (``load_file``, ``publish_replayed``).
+    (``publish_truth``) and replay lab files (``load_file``, ``publish_replayed``). The
+    ground truth is taken raw and decoded in bulk, only the arrays of ``TRUTH_ARRAYS``: a
+    sensor does not pay for the fields it does not measure.
 
     Args:
         name: node name, also the section of the config file (``sensors.<name>``).
         parameters: the sensor's own parameters.
     """
+
+    #: The BenchState arrays ``publish_truth`` reads (bifr_bench.message_batches names).
+    TRUTH_ARRAYS: tuple[str, ...] = BENCH_STATE_ARRAYS
 
     def __init__(self, name: str, parameters: list[Parameter]):
         super().__init__(name)
@@ -72,7 +110,14 @@ class SensorNode(Node):
         self.configured_rate = float(self.settings.get('rate', 0.0))
         self.setup_sensor()
         if common['source'] == 'sim':
-            self.create_subscription(BenchState, 'bench/state', self._on_truth, SENSOR_QOS)
+            poll_period = self.truth_poll_period()
+            if poll_period is None:
+                self._truth = self.create_subscription(
+                    BenchState, 'bench/state', self._on_truth_data, SENSOR_QOS, raw=True)
+            else:   # taken on a timer: no wake-up per ground-truth message (ros/intake.py)
+                self._intake = PolledIntake(self, f'{name}_intake')
+                self._intake.subscribe('bench/state', BenchState, SENSOR_QOS)
+                self.create_timer(poll_period, self._take_truth)
         else:
             if not common['csv_file']:
                 raise StartupError('parameter \'csv_file\' must name a file when source is '
@@ -99,7 +144,7 @@ class SensorNode(Node):
         return to_stamp(seconds, self.origin_ns)
 
     @abstractmethod
-    def publish_truth(self, times: np.ndarray, state: BenchState) -> int:
+    def publish_truth(self, times: np.ndarray, state: TruthState) -> int:
         """Publish what the sensor measures of one ground-truth batch (``times``: s since
         the origin); return the count."""
 
@@ -120,11 +165,48 @@ class SensorNode(Node):
         self.invalid_samples += int(np.count_nonzero(~good))
         return stamps[good], values[good]
 
-    def _on_truth(self, state: BenchState) -> None:
-        count = len(state.flapping_angle)
+    def truth_poll_period(self) -> float | None:
+        """None: handle each ground-truth message as it arrives (a sensor that publishes
+        per truth batch). A period (s): take the ground truth on a timer of that period
+        instead (a slow sensor, whose readings may be that much late)."""
+        return None
+
+    def destroy_node(self) -> None:
+        """Destroy the ground-truth intake (if polled), then the node."""
+        intake = getattr(self, '_intake', None)
+        if intake is not None:
+            intake.destroy()
+        super().destroy_node()
+
+    def _take_truth(self) -> None:
+        raw = self._intake.take('bench/state', 10 * _TRUTH_DRAIN_LIMIT)
+        if raw:
+            self._truth_batch(raw)
+
+    def _on_truth_data(self, data: bytes) -> None:
+        # This batch and those queued behind it, decoded together.
+        self._truth_batch([data, *queued_messages(self._truth, _TRUTH_DRAIN_LIMIT)])
+
+    def _truth_batch(self, raw: list[bytes]) -> None:
+        try:
+            batch = decode('bifr_msgs/msg/BenchState', raw, arrays=self.TRUTH_ARRAYS)
+        except CdrError:
+            self.invalid_samples += len(raw)   # not from bench_sim: nothing to measure
+            return
+        frequency, period = batch.flapping_frequency.tolist(), batch.sample_period.tolist()
+        motor, counts = batch.motor_time.tolist(), batch.counts.tolist()
+        offsets = {name: values.offsets.tolist() for name, values in batch.arrays.items()}
+        for i, stamp in enumerate(batch.header.stamp_ns.tolist()):
+            arrays = {name: values.values[offsets[name][i]:offsets[name][i + 1]]
+                      for name, values in batch.arrays.items()}
+            self._on_truth(TruthState(stamp, frequency[i], period[i], motor[i], counts[i],
+                                      arrays))
+
+    def _on_truth(self, state: TruthState) -> None:
+        count = state.count
         if count == 0:
             return
-        first_ns = to_nanoseconds(state.header.stamp)
+        first_ns = state.stamp_ns
         if self.origin_ns is None:
             self.origin_ns = first_ns
         times = (first_ns - self.origin_ns) * 1e-9 + np.arange(count) * state.sample_period
