@@ -22,7 +22,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="the robot's configuration, the fit's first start (default: the "
                         'installed config/model_<M>.yaml of the bag\'s robot)')
     parser.add_argument('--starts', type=int, default=4,
-                        help='starts of the multi-start fit (default: 4)')
+                        help='starts of the multi-start fit (default: 4; it stops early '
+                        'once its two best starts agree)')
     parser.add_argument('--raw-load-cell', action='store_true',
                         help="fit the thrust as the load cell read it, without undoing the "
                         "cell's frequency response (sensors.load_cell of the configuration)")
