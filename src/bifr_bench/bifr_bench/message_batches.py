@@ -144,9 +144,17 @@ def decode_load_cell_zero(messages: Raw) -> LoadCellZeroBatch:
     return batch
 
 
+def _bench_state_fields() -> dict[str, str]:
+    """BenchState's fields and their types, in order, from the installed definition (the
+    message grows with the bench; its layout is read, not copied)."""
+    from bifr_msgs.msg import BenchState
+    return dict(BenchState.get_fields_and_field_types())
+
+
+_BENCH_STATE_FIELDS = _bench_state_fields()
 #: The per-sample arrays of bifr_msgs/BenchState, in field order.
-BENCH_STATE_ARRAYS = ('flapping_angle', 'flapping_rate', 'pendulum_angle', 'pendulum_rate',
-                      'delta_v', 'thrust', 'mount_force')
+BENCH_STATE_ARRAYS = tuple(name for name, kind in _BENCH_STATE_FIELDS.items()
+                           if kind == 'sequence<double>')
 
 
 @dataclass(frozen=True)
@@ -176,20 +184,32 @@ def decode_bench_state(messages: Raw, arrays: Sequence[str] = BENCH_STATE_ARRAYS
     if unknown:
         raise ValueError(f'BenchState has no array {unknown[0]!r}')
     cursor = CdrBatch(messages, 'bifr_msgs/msg/BenchState')
-    header = _header(cursor)
-    setup, model = cursor.string(), cursor.string()
-    frequency, period, motor = cursor.float64(), cursor.float64(), cursor.float64()
-    kept = {}
+    kept: dict[str, Ragged] = {}
+    scalars: dict[str, NDArray] = {}
     counts = np.zeros(cursor.size, dtype=np.int64)
     last = max((BENCH_STATE_ARRAYS.index(a) for a in arrays), default=0)
-    for index, name in enumerate(BENCH_STATE_ARRAYS[:last + 1]):
-        if name in arrays:
-            kept[name] = cursor.float64_sequence()
-            read = kept[name].counts
+    readers = {'string': cursor.string, 'double': cursor.float64}
+    for name, kind in _BENCH_STATE_FIELDS.items():
+        if kind == 'std_msgs/Header':
+            header = _header(cursor)
+        elif kind in readers:
+            scalars[name] = readers[kind]()
+        elif kind == 'sequence<double>':
+            index = BENCH_STATE_ARRAYS.index(name)
+            if index > last:
+                break   # the rest is not asked for: not even stepped over
+            if name in arrays:
+                kept[name] = cursor.float64_sequence()
+                read = kept[name].counts
+            else:
+                read = cursor.skip_float64_sequence()
+            if index == 0:
+                counts = read
         else:
-            read = cursor.skip_float64_sequence()
-        if index == 0:
-            counts = read
+            raise CdrError(f'bifr_msgs/msg/BenchState: no bulk decoding of {name} ({kind})')
+    setup, model = scalars['setup'], scalars['robot_model']
+    frequency, period = scalars['flapping_frequency'], scalars['sample_period']
+    motor = scalars['motor_time']
     return BenchStateBatch(header, setup, model, frequency, period, motor, counts, kept)
 
 
