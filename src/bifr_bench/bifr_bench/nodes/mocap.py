@@ -12,12 +12,12 @@ from pathlib import Path
 
 import numpy as np
 
-from bifr_msgs.msg import BenchState, Marker, MarkerFrame
+from bifr_msgs.msg import Marker, MarkerFrame
 from bifr_bench.config import load_model_config
 from bifr_bench.ros.node_main import StartupError, run_node
 from bifr_bench.ros.parameters import Parameter
 from bifr_bench.ros.qos import SENSOR_QOS
-from bifr_bench.ros.sensor_node import SensorNode
+from bifr_bench.ros.sensor_node import SensorNode, TruthState
 from bifr_bench.ros.settings_parameters import settings_from, settings_parameters
 from bifr_bench.sensors.mocap import MARKER_IDS, MocapModel, MocapSettings
 from bifr_bench.sensors.sampling import TruthSampler
@@ -64,6 +64,8 @@ class MocapNode(SensorNode):
     NatNet."""
 
     LIVE_SOURCES = ('natnet',)
+
+    TRUTH_ARRAYS = ('pendulum_angle', 'flapping_angle')
 
     def __init__(self) -> None:
         self.acquisition: NatNetAcquisition | None = None
@@ -146,7 +148,7 @@ class MocapNode(SensorNode):
             self.publisher.publish(message)
         return len(stamps)
 
-    def publish_truth(self, times: np.ndarray, state: BenchState) -> int:
+    def publish_truth(self, times: np.ndarray, state: TruthState) -> int:
         stamps, values = self.sampler.sample(
             times, np.column_stack([state.pendulum_angle, state.flapping_angle]))
         positions, visible = self.model.frames(stamps, values[:, 0], values[:, 1])
