@@ -1,9 +1,11 @@
 """Workspace-wide test settings: every test gets a ROS domain of its own.
 
-The domain id is reserved with a lock file (``bifr_bench.testing.reserve_domain``), so that
+The domain id is reserved with a lock file (``bifr_bench.processes.reserve_domain``), so that
 tests running in parallel — in this run (pytest-xdist), in another checkout, or a benchmark
 — never share a domain. Discovery stays on this machine
-(ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST).
+(ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST). Nothing here imports ROS: a test that needs
+rclpy imports it itself, and bifr_model's tests (src/bifr_model/test/conftest.py) do not
+even reserve a domain.
 """
 
 from __future__ import annotations
@@ -20,7 +22,7 @@ ROOT = Path(__file__).resolve().parent
 @pytest.fixture(autouse=True)
 def ros_domain(monkeypatch: pytest.MonkeyPatch) -> Iterator[int]:
     """Give the test a ROS domain id of its own (inherited by the processes it starts)."""
-    from bifr_bench.testing import reserve_domain
+    from bifr_bench.processes import reserve_domain
 
     domain, fd = reserve_domain()
     monkeypatch.setenv('ROS_DOMAIN_ID', str(domain))

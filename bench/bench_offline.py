@@ -18,7 +18,7 @@ import numpy as np
 from bifr_bench.bag.reader import open_bag
 from bifr_bench.config import default_config_path, load_model_config
 from bifr_bench.experiments.offline import replay_bag
-from bifr_bench.nodes.model import prediction_message
+from bifr_bench.ros.model_io import prediction_message
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -8,7 +8,7 @@ from typing import Any
 import yaml
 from bifr_model.config import MODELS, yaml_problem
 
-from bifr_bench.ros.node_main import StartupError
+from bifr_bench.errors import StartupError
 
 ROBOT_MODELS = MODELS  # a configuration file is installed for each
 

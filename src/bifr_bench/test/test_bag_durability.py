@@ -13,7 +13,7 @@ from pathlib import Path
 from bifr_msgs.msg import StroboscopeFrequency
 from geometry_msgs.msg import WrenchStamped
 
-from bifr_bench.bag import read_messages
+from bifr_bench.bag.reader import read_messages
 from bifr_bench.bag.recover import recover
 from bifr_bench.testing import GraphProbe, ManagedProcess, executable, reliable_qos
 

@@ -14,7 +14,8 @@ from geometry_msgs.msg import WrenchStamped
 from rclpy.serialization import serialize_message
 from rosgraph_msgs.msg import Clock
 
-from bifr_bench.bag import BagError, read_messages
+from bifr_bench.bag import BagError
+from bifr_bench.bag.reader import read_messages
 from bifr_bench.bag.qos import to_bag_qos
 from bifr_bench.bag.typestore import bench_typestore
 from bifr_bench.bag.writer import BagWriter

@@ -35,7 +35,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import PoseWithCovariance
 from std_msgs.msg import ByteMultiArray, Float64MultiArray, String
 
-from bifr_bench.bag import read_messages
+from bifr_bench.bag.reader import read_messages
 from bifr_bench.bag.typestore import bench_typestore
 from bifr_bench.bag.writer import BagWriter
 from bifr_bench.cli.formatting import to_csv, to_yaml

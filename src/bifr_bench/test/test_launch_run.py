@@ -10,7 +10,7 @@ import psutil
 import pytest
 from std_msgs.msg import String
 
-from bifr_bench.bag import read_messages
+from bifr_bench.bag.reader import read_messages
 from bifr_bench.launching.errors import LaunchError
 from bifr_bench.launching.executables import find_launch_file
 from bifr_bench.testing import GraphProbe, ManagedProcess, executable

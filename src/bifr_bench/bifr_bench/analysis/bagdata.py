@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 
 from bifr_bench.analysis.errors import AnalysisError
 from bifr_bench.bag.errors import BagError
-from bifr_bench.bag.reader import open_bag, read_messages
+from bifr_bench.bag.records import decoded_messages, open_bag
 
 Array = NDArray[np.float64]
 
@@ -111,7 +111,7 @@ def read_cycles(bag: Path | str) -> BagCycles:
                 '(record every topic during a test: bifr launch ... record:=true)')
         wanted = [CYCLES_TOPIC] + ([PREDICTION_TOPIC] if PREDICTION_TOPIC in topics else [])
         setups, models, cycles, predictions, recorded = set(), set(), [], {}, 0
-        for item in read_messages(bag, wanted):
+        for item in decoded_messages(bag, wanted):
             m = item.message
             if item.topic == PREDICTION_TOPIC:
                 predictions[m.cycle_index] = Prediction(

@@ -17,10 +17,10 @@ from bifr_model.config import BenchModelConfig
 from bifr_model.errors import BifrModelError
 
 from bifr_msgs.msg import CycleKinematics, CyclePrediction, MeanThrust
-from bifr_bench.bag.reader import checked_messages, open_bag, read_messages
-from bifr_bench.bag.typestore import bench_typestore, ensure_type
+from bifr_bench.bag.reader import read_messages
+from bifr_bench.bag.records import decoded_messages
 from bifr_bench.estimation import Estimator
-from bifr_bench.nodes.model import prediction_message
+from bifr_bench.ros.model_io import prediction_message
 from bifr_bench.ros.estimator_io import INPUT_TOPICS, EstimatorIO, config_uncertainty
 from bifr_bench.ros.estimator_io import estimator_settings
 from bifr_bench.ros.time import to_nanoseconds
@@ -79,18 +79,8 @@ def _sensor_messages(bag: Path | str, topics: list[str]) -> Iterator[tuple[str, 
     rosbags' generated deserializers take half the time of rclpy's, and their messages have
     the same field names, which is all EstimatorIO.feed reads.
     """
-    store = bench_typestore()
-    with open_bag(bag) as reader:
-        connections = [c for c in reader.connections if c.topic in topics]
-        if not connections:
-            return   # (rosbags reads every topic when given none)
-        for connection in connections:
-            ensure_type(store, connection.msgtype)
-        def decode(connection: Any, data: bytes) -> Any:
-            return store.deserialize_cdr(data, connection.msgtype)
-
-        for connection, _, message in checked_messages(bag, reader, connections, decode):
-            yield connection.topic, message
+    for item in decoded_messages(bag, topics, skip_missing=True):
+        yield item.topic, item.message
 
 
 def _collect(io: EstimatorIO, output: Any, run: OfflineRun, config: BenchModelConfig,

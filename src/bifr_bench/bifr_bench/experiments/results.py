@@ -15,8 +15,10 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from bifr_model.errors import BifrModelError
+from bifr_model.prediction import predict_cycle
 
-from bifr_bench.bag.reader import read_messages
+from bifr_bench.bag.records import decoded_messages
 from bifr_bench.estimation.uncertainty import (correlated_standard_error,
                                                relative_change_uncertainty)
 
@@ -117,7 +119,7 @@ def read_result(bag: Path | str, steady_cycles: int | None = None, seed: int | N
     """
     bag = Path(bag)
     means, cycles, predictions, seeds = [], {}, {}, []
-    for item in read_messages(bag, [*RESULT_TOPICS, '/diagnostics'], skip_missing=True):
+    for item in decoded_messages(bag, [*RESULT_TOPICS, '/diagnostics'], skip_missing=True):
         if item.topic == '/estimator/mean_thrust':
             means.append(item.message)
         elif item.topic == '/estimator/cycles' and item.message.steady:
@@ -182,7 +184,6 @@ def _model_figures(robot_model: str, config_file: Path | str | None, frequency: 
         from bifr_model.prediction import model_cycle
 
         from bifr_bench.config import default_config_path, load_model_config, node_section
-        from bifr_bench.nodes.model import prediction_message
 
         path = Path(config_file) if config_file else default_config_path(robot_model)
         config = load_model_config(path)
@@ -203,17 +204,18 @@ def _model_figures(robot_model: str, config_file: Path | str | None, frequency: 
                       float(u.get('delta_v_gain', 0.0)))
     scaled = []
     for cycle in cycles:
-        copy = type(cycle)()
-        for name in ('header', 'robot_model', 'cycle_index', 'period', 'phase',
-                     'flapping_angle'):
-            setattr(copy, name, getattr(cycle, name))
-        copy.delta_v = [(1.0 + gain) * v for v in cycle.delta_v]
+        # The model node's computation (bifr_bench.ros.model_io.prediction_message) on the
+        # cycle with its Δv scaled by 1 + u.
+        delta_v = (1.0 + gain) * np.asarray(cycle.delta_v, dtype=float)
         try:
-            scaled.append(prediction_message(config, copy, 10))
-        except Exception:
+            scaled.append(predict_cycle(config, np.asarray(cycle.phase, dtype=float),
+                                        np.asarray(cycle.flapping_angle, dtype=float),
+                                        cycle.period, delta_v if delta_v.size else None,
+                                        max_harmonic=10))
+        except BifrModelError:
             return math.nan, configured
-    ct0_s = float(np.mean([p.mean_thrust_coefficient_no_vibration for p in scaled]))
-    ctv_s = float(np.mean([p.mean_thrust_coefficient_with_vibration for p in scaled]))
+    ct0_s = float(np.mean([p.mean_ct0 for p in scaled]))
+    ctv_s = float(np.mean([p.mean_ctv for p in scaled]))
     from_delta_v = abs((ctv_s - ct0_s) / ct0_s - (ctv - ct0) / ct0)
     return (math.hypot(statistical, from_delta_v) if math.isfinite(statistical)
             else from_delta_v), configured

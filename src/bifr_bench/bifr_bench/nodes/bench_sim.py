@@ -29,7 +29,8 @@ from bifr_model.kinematics import flapping_profile, flapping_state
 from bifr_msgs.msg import BenchState
 from bifr_bench.config import ROBOT_MODELS, load_model_config, node_section, resolve_config_path
 from bifr_bench.ros.diagnostics import OK, WARN, DiagnosticsPublisher, Status
-from bifr_bench.ros.node_main import StartupError, run_node
+from bifr_bench.errors import StartupError
+from bifr_bench.ros.node_main import run_node
 from bifr_bench.ros.parameters import Parameter, declare_parameters
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.ros.time import to_stamp

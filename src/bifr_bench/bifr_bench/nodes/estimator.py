@@ -23,7 +23,8 @@ from bifr_bench.estimation.settings import SETUPS, EstimatorSettings
 from bifr_bench.ros.diagnostics import OK, WARN, DiagnosticsPublisher, Status
 from bifr_bench.ros.estimator_io import INPUT_TOPICS, OUTPUT_TOPICS, EstimatorIO
 from bifr_bench.ros.estimator_io import config_uncertainty, estimator_settings
-from bifr_bench.ros.node_main import StartupError, run_node
+from bifr_bench.errors import StartupError
+from bifr_bench.ros.node_main import run_node
 from bifr_bench.ros.parameters import Parameter, declare_parameters
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.ros.queued import queued_messages

@@ -18,7 +18,8 @@ from geometry_msgs.msg import WrenchStamped
 from std_srvs.srv import Trigger
 
 from bifr_msgs.msg import BenchState, LoadCellZero
-from bifr_bench.ros.node_main import StartupError, run_node
+from bifr_bench.errors import StartupError
+from bifr_bench.ros.node_main import run_node
 from bifr_bench.ros.parameters import Parameter
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.ros.sensor_node import SensorNode

@@ -13,7 +13,8 @@ import numpy as np
 
 from bifr_msgs.msg import BenchState, Marker, MarkerFrame
 from bifr_bench.config import load_model_config
-from bifr_bench.ros.node_main import StartupError, run_node
+from bifr_bench.errors import StartupError
+from bifr_bench.ros.node_main import run_node
 from bifr_bench.ros.parameters import Parameter
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.ros.sensor_node import SensorNode

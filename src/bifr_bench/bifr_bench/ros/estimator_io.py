@@ -96,7 +96,7 @@ def config_uncertainty(path: Any, config: BenchModelConfig) -> dict[str, float]:
         StartupError: the file cannot be read, or a value of the section is invalid.
     """
     from bifr_bench.config import node_section
-    from bifr_bench.ros.node_main import StartupError
+    from bifr_bench.errors import StartupError
 
     counts = node_section(path, 'sensors', 'pendulum').get('counts_per_revolution')
     try:

@@ -12,15 +12,13 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
-from bifr_bench.ros.parameters import ParameterError
+from bifr_bench.errors import ParameterError, StartupError
 from bifr_bench.stopping import StopRequest
 
 # How long the executor waits before it looks at the stop request again, s.
 STOP_POLL_PERIOD = 0.1
 
-
-class StartupError(RuntimeError):
-    """A node cannot start: a bad configuration file, a missing input file, ..."""
+__all__ = ['ROS_PARAMETERS', 'StartupError', 'check_parameter_rules', 'run_node']
 
 
 # Parameters every rclpy node declares by itself.

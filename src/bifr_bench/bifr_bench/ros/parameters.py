@@ -19,9 +19,7 @@ from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescri
 from rclpy.exceptions import InvalidParameterTypeException, ParameterException
 from rclpy.node import Node
 
-
-class ParameterError(ValueError):
-    """A node parameter has a value outside what is allowed."""
+from bifr_bench.errors import ParameterError
 
 
 def _type_name(default: Any) -> str:

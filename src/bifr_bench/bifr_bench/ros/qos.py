@@ -1,5 +1,7 @@
 """Quality-of-service profiles of the bench's topics."""
 
+from __future__ import annotations
+
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 # Reliable with a deep history: on localhost a reliable writer retransmits what a reader
@@ -13,3 +15,10 @@ SENSOR_QOS = QoSProfile(
     depth=5000,
     durability=DurabilityPolicy.VOLATILE,
 )
+
+
+def reliable_qos(depth: int = 5000) -> QoSProfile:
+    """Reliable, volatile, keep-last QoS deep enough that a probe (a test, msg_probe) loses
+    nothing."""
+    return QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
+                      depth=depth, durability=DurabilityPolicy.VOLATILE)

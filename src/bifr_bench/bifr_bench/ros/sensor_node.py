@@ -15,7 +15,7 @@ from rclpy.node import Node
 from bifr_msgs.msg import BenchState
 from bifr_bench.config import ROBOT_MODELS, node_section, resolve_config_path
 from bifr_bench.ros.diagnostics import OK, STALE, WARN, DiagnosticsPublisher, RateCounter, Status
-from bifr_bench.ros.node_main import StartupError
+from bifr_bench.errors import StartupError
 from bifr_bench.ros.parameters import Parameter, declare_parameters
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.ros.time import to_nanoseconds, to_stamp

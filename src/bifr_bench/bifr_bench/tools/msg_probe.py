@@ -18,7 +18,7 @@ from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallba
 
 from bifr_bench.cli.graph import CommandNode, command_node
 from bifr_bench.ros.messages import dict_to_message, get_message_class, message_to_dict
-from bifr_bench.testing import reliable_qos
+from bifr_bench.ros.qos import reliable_qos
 
 
 def _publish(command: CommandNode, message_class: type, topic: str, values: dict[str, Any],
