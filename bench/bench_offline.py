@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from bifr_bench.bag.reader import open_bag
-from bifr_bench.config import default_config_path, load_model_config
+from bifr_bench.config import bench_config_path, load_model_config
 from bifr_bench.experiments.offline import replay_bag
 from bifr_bench.ros.model_io import prediction_message
 
@@ -31,7 +31,7 @@ def main(bags: list[str]) -> int:
         setup, model = path.name.split('_')[:2]
         with open_bag(path) as reader:
             duration = reader.duration * 1e-9
-        config = load_model_config(default_config_path(model))
+        config = load_model_config(bench_config_path(model))
         best = float('inf')
         for _ in range(3):
             start = time.perf_counter()

@@ -16,7 +16,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import WrenchStamped
 from std_srvs.srv import Trigger
 
-from bifr_bench.config import default_config_path
+from bifr_bench.config import bench_config_path
 from bifr_bench.ros.time import to_seconds
 from bifr_bench.testing import GraphProbe, ManagedProcess, node_command
 from bifr_msgs.msg import BenchState, CycleKinematics, CyclePrediction, MeanThrust
@@ -107,7 +107,7 @@ def _last_mean_and_truth(run: dict[str, list], truth: str) -> tuple[MeanThrust, 
 
 
 def _check_model_node(run: dict[str, list], config_model: str) -> None:
-    config = load_config(default_config_path(config_model))
+    config = load_config(bench_config_path(config_model))
     by_index = {c.cycle_index: c for c in run['cycles']}
     checked = 0
     for prediction in run['predictions']:
@@ -131,7 +131,7 @@ def _check_model_node(run: dict[str, list], config_model: str) -> None:
 @pytest.mark.parametrize('model', ['A', 'B'])
 def test_oscillatory_test_estimates(log_dir: Path, model: str) -> None:
     run = _run(log_dir, 'oscillatory', model, steady_cycles=12)
-    config = load_config(default_config_path(model))
+    config = load_config(bench_config_path(model))
     frequency = config.bench.flapping_frequency
     mean, steady, true_thrust = _last_mean_and_truth(run, 'thrust')
     assert mean.thrust == pytest.approx(true_thrust, rel=0.01)
@@ -159,7 +159,7 @@ def test_oscillatory_test_estimates(log_dir: Path, model: str) -> None:
 def test_fixed_test_estimates(log_dir: Path) -> None:
     model = 'A'
     run = _run(log_dir, 'fixed', model, steady_cycles=12)
-    config = load_config(default_config_path(model))
+    config = load_config(bench_config_path(model))
     mean, _, true_thrust = _last_mean_and_truth(run, 'mount_force')
     assert mean.thrust == pytest.approx(true_thrust, rel=0.01)
     expected = model_cycle(config, frequency=mean.flapping_frequency).mean_ct0

@@ -22,7 +22,7 @@ from bifr_model.config import load_config
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from sensor_msgs.msg import JointState
 
-from bifr_bench.config import default_config_path
+from bifr_bench.config import bench_config_path
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.ros.time import to_seconds, to_stamp
 from bifr_bench.sensors.encoder import quantize_angle
@@ -41,7 +41,7 @@ STOPPED = (11.0, 13.0)   # no sensor publishes, for 2 s of data and of wall time
 
 
 def _recording(model: str) -> dict[str, np.ndarray]:
-    config = load_config(default_config_path(model))
+    config = load_config(bench_config_path(model))
     samples = Bench(config, 'oscillatory', dt=1e-3, mount='rigid').advance(int(DURATION * 1000))
     mocap = MocapModel(MocapSettings(rod_marker_distances=(0.05, 0.30),
                                      wing_marker_distances=(0.01, 0.08),

@@ -266,8 +266,8 @@ assert found.means, "no mean thrust"
 assert abs(found.means[-1].thrust - true_mean_thrust(run.gamma_0)) \
     < 3 * found.means[-1].thrust_uncertainty + 1e-9, found.means[-1]
 print("estimator:", len(found.cycles), "cycles")
-from bifr_bench.config import default_config_path, load_model_config
-config = load_model_config(default_config_path("A"))
+from bifr_bench.config import bench_config_path, load_model_config
+config = load_model_config(bench_config_path("A"))
 assert config.robot.model == "A"
 
 # The analysis and the results of the sample bags (rosbags' deserializers).

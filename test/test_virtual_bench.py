@@ -17,7 +17,7 @@ from std_srvs.srv import Trigger
 from bifr_bench.estimation.markers import flapping_angle_from_markers
 from bifr_bench.ros.time import to_nanoseconds, to_seconds
 from bifr_bench.testing import GraphProbe, ManagedProcess, node_command, reliable_qos
-from bifr_bench.config import default_config_path
+from bifr_bench.config import bench_config_path
 from bifr_model.config import load_config
 from bifr_model.prediction import model_cycle
 from bifr_model.normalization import thrust_scale
@@ -33,7 +33,7 @@ _WHOLE_RUN = reliable_qos(depth=60_000)
 
 def _bench_config(model: str):
     """The configuration the nodes run with (the installed per-robot file)."""
-    return load_config(default_config_path(model))
+    return load_config(bench_config_path(model))
 
 
 def _truth_columns(messages: list[BenchState], name: str) -> tuple[np.ndarray, np.ndarray]:
@@ -280,9 +280,11 @@ def test_csv_source_replays_a_lab_file_with_its_timing(log_dir: Path) -> None:
 
 def test_bad_parameters_stop_the_node_with_a_named_error(log_dir: Path, tmp_path: Path) -> None:
     import yaml
-    from bifr_bench.config import default_config_path
+    from bifr_model.config import read_document
 
-    content = yaml.safe_load(default_config_path('A').read_text())
+    from bifr_bench.config import bench_config_path
+
+    content = read_document(bench_config_path('A'))
     negative_mass = tmp_path / 'negative_mass.yaml'
     content['robot']['mass'] = -0.005
     negative_mass.write_text(yaml.safe_dump(content))

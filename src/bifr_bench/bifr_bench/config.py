@@ -1,20 +1,28 @@
-"""The bench's per-robot configuration files (robot, bench, aerodynamics, sensors)."""
+"""The bench's per-robot configuration files (robot, bench, aerodynamics, sensors).
+
+The installed file of each robot (``share/bifr_bench/config/model_<M>.yaml``) is an overlay
+of bifr_model's default of that robot (``model: <M>``, see :mod:`bifr_model.config`): it
+holds only what the bench adds — ``uncertainty``, ``simulation``, ``sensors`` — and takes
+every robot, bench and aerodynamics value from bifr_model, so that each exists once. Every
+reader here (and bifr_model's) sees the merged document.
+"""
 
 from __future__ import annotations
 
 from pathlib import Path
 from typing import Any
 
-import yaml
-from bifr_model.config import MODELS, yaml_problem
+from bifr_model.config import MODELS, read_section
+from bifr_model.errors import ConfigError
 
 from bifr_bench.errors import StartupError
 
 ROBOT_MODELS = MODELS  # a configuration file is installed for each
 
 
-def default_config_path(robot_model: str) -> Path:
-    """The installed configuration file of Model A or B."""
+def bench_config_path(robot_model: str) -> Path:
+    """The installed bench configuration file of Model A or B (an overlay of bifr_model's
+    default, :func:`bifr_model.config.default_config_path`)."""
     from ament_index_python.packages import get_package_share_directory
 
     return (Path(get_package_share_directory('bifr_bench')) / 'config'
@@ -23,31 +31,36 @@ def default_config_path(robot_model: str) -> Path:
 
 def resolve_config_path(robot_model: str, config_file: str) -> Path:
     """``config_file`` if given, else the installed file of ``robot_model``."""
-    return Path(config_file) if config_file else default_config_path(robot_model)
+    return Path(config_file) if config_file else bench_config_path(robot_model)
 
 
-def node_section(path: Path, *keys: str) -> dict[str, Any]:
+def node_section(path: Path | str, *keys: str) -> dict[str, Any]:
     """Return the section ``keys`` (e.g. ``sensors``, ``load_cell``) of a file ({} if absent).
 
+    The first key is a top-level section (:func:`bifr_model.config.read_section`, an
+    overlay resolved), the others nested mappings in it.
+
     Raises:
-        StartupError: the file cannot be read or is not a mapping.
+        StartupError: the file cannot be read, is not a mapping, or a section is not one.
     """
     try:
-        content = yaml.safe_load(Path(path).read_text())
-    except OSError as error:
-        raise StartupError(f'config_file {str(path)!r}: cannot read ({error.strerror})') \
+        section: Any = read_section(path, keys[0])
+    except ConfigError as error:
+        raise StartupError(f'config_file {str(path)!r}: {_without_path(str(error), path)}') \
             from error
-    except yaml.YAMLError as error:
-        raise StartupError(f'config_file {str(path)!r}: not valid YAML '
-                           f'({yaml_problem(error)})') from error
-    if not isinstance(content, dict):
-        raise StartupError(f'config_file {str(path)!r}: expected a mapping of sections')
-    section: Any = content
-    for key in keys:
+    for key in keys[1:]:
         section = section.get(key) or {}
         if not isinstance(section, dict):
             raise StartupError(f'config_file {str(path)!r}: {".".join(keys)} is not a mapping')
-    return section
+    return dict(section)
+
+
+def _without_path(message: str, path: Path | str) -> str:
+    """bifr_model's message without its leading file name (the caller names the file)."""
+    for prefix in (f'{path}: ', f'{str(path)!r}: ', f'{str(path)!r} '):
+        if message.startswith(prefix):
+            return message.removeprefix(prefix)
+    return message
 
 
 def load_model_config(path: Path) -> Any:
@@ -63,7 +76,5 @@ def load_model_config(path: Path) -> Any:
         return load_config(path)
     except (ConfigError, OSError) as error:
         # bifr_model's messages start with the file's name already.
-        message = str(error)
-        for prefix in (f'{path}: ', f'{str(path)!r}: '):
-            message = message.removeprefix(prefix)
-        raise StartupError(f'config_file {str(path)!r}: {message}') from error
+        raise StartupError(f'config_file {str(path)!r}: {_without_path(str(error), path)}') \
+            from error

@@ -1,85 +1,15 @@
-# bifr bench configuration — Model B: robot, bench, aerodynamics (read by bifr_model) and the
-# settings of the virtual bench and the sensor nodes (read by bifr_bench's nodes as their
-# parameter defaults; a -p name:=value on the command line overrides them).
+# bifr bench configuration — Model B: an overlay of bifr_model's default configuration of
+# Model B (bifr_model/config/model_b.yaml: robot, bench, aerodynamics), merged over it
+# key by key, with what only the bench needs: the standard uncertainties of the measured
+# constants (read by the estimator), the virtual bench's simulation settings (bench_sim) and
+# the sensor nodes' settings (their parameter defaults; -p name:=value on the command line
+# overrides them). A robot, bench or aerodynamics key written here replaces bifr_model's
+# (e.g. `bench: {mount: rigid}`); every other value of the model is bifr_model's, once.
 #
-# SI units; degrees only in keys ending _deg. Sections other than robot, bench and
-# aerodynamics (e.g. sensors) may be added to this file; bifr_model ignores them.
-# "ASSUMPTION" marks every value the paper does not give: plausible for a ~6 g
-# tethered (battery-less) crank-rocker clap-and-peel robot of this class, to be replaced by measured values.
-robot:
-  model: B
-  wing_count: 4                 # N (paper)
-  wing_length: 0.14             # R [m]            ASSUMPTION
-  wing_area: 0.0084             # S of one wing [m²]  ASSUMPTION (mean chord 60 mm)
-  chord:
-    shape: tabulated            # c(r): broad root, rounded tip  ASSUMPTION
-    r_over_R:        [0.0, 0.25, 0.5, 0.75, 0.9, 1.0]
-    chord_over_mean: [1.15, 1.15, 1.12, 1.0, 0.8, 0.5]
-  flapping_amplitude_deg: 40.0  # φ₀; φ = (φ₀/2)(1 + p(2πft)) from the clap plane, Φ = φ₀
-                                # (about half the stroke of Model A, paper)  ASSUMPTION
-  flapping_profile:             # crank-rocker (paper); link ratios ASSUMPTION
-    kind: crank_rocker
-    crank: 1.0
-    coupler: 4.0
-    rocker: 2.5
-    ground: 4.0
-  mass: 0.006                   # m [kg], tethered on the bench  ASSUMPTION
-  section_thickness: 0.0005     # a in m11 = ¼πρa² [m] (leading-edge spar)  ASSUMPTION
-  wing_areal_density: 0.030     # σ [kg/m²] of the flat-plate wing  ASSUMPTION: 15 µm polyester
-                                # film (1390 kg/m³: 0.021 kg/m²) plus carbon spars and ribs
-                                # spread over the area (≈ 0.009 kg/m²); one wing σS = 0.25 g
-bench:
-  rod_length: 0.40              # l [m]            ASSUMPTION
-  rod_mass: 0.022               # m_r [kg]  ASSUMPTION: beech dowel Ø10 mm × 0.40 m, 700 kg/m³:
-                                # 700·π·0.005²·0.40 = 0.0220 kg
-  hinge_damping: 0.002          # c [N·m·s/rad]    ASSUMPTION
-  gravity: 9.81                 # g [m/s²]
-  air_density: 1.2              # ρ [kg/m³] (sea level, 20 °C)
-  flapping_frequency: 6.0       # f [Hz] (the paper's operating point)
-  spin_up_time: 2.0             # motor ramp 0 → f [s]  ASSUMPTION
-  # How the robot sits on the rod's end (bifr_model.mount, docs/bench.md). The compliant
-  # preset: a parallelogram flexure of two parallel spring-steel wires continuing the rod: the
-  # robot translates along the thrust axis without turning (as the model assumes).
-  # bench.mount: rigid (or Bench(..., mount='rigid'), bench_sim -p mount:=rigid) is the rigid
-  # pendulum of the first version.
-  mount: spring
-  mount_stiffness: 4.75         # k [N/m]  ASSUMPTION: two music wires Ø0.50 mm, E = 200 GPa,
-                                # free length L = 145.8 mm, in guided bending: k = 2·12EI/L³,
-                                # I = πd⁴/64, = 4.75 N/m. L is chosen to put the compliant mode at
-                                # f_n = 6.01 Hz ≈ f (a bench built to study the effect; the design
-                                # chart shows other choices). The wires' 0.45 g are neglected
-                                # (13/35 of it moves with the robot: 0.17 g)
-  mount_damping_ratio: 0.005    # ζ_m of the flexure and its clamps  ASSUMPTION (steel loss
-                                # factor ~0.001–0.01, ζ ≈ loss factor/2)
-  rod_youngs_modulus: 1.4e10    # E [Pa] of beech along the grain  ASSUMPTION (bench.mount: rod)
-  rod_diameter: 0.010           # d [m] of the dowel  ASSUMPTION (bench.mount: rod)
-  stroke_plane_angle_deg: 0.0   # β: thrust along the swing's tangent (the paper's photos)
-aerodynamics:
-  # Pitch η(r,t), see model_a.yaml. ASSUMPTION: ≈ 40° at the tip, b1 > 0, slightly advanced.
-  pitch:
-    A01: 0.0
-    A02: 0.0
-    A03: 0.0
-    A11: 0.8
-    A12: 0.0
-    A13: 0.0
-    A21: 0.0
-    A22: 0.0
-    A23: 0.0
-    B11: 2.5
-    B12: 17.8
-    B13: 0.0
-    B21: 0.0
-    B22: 2.0
-    B23: 0.0
-  translational_coefficient: 1.2   # C_t  ASSUMPTION
-  rotational_coefficient: 3.14     # C_R  ASSUMPTION (π)
-  fling_coefficient: 2.0           # C_F  ASSUMPTION
-  interaction: true                # clap-and-peel on (docs/model.md: η_fling, c_eff)
-  interaction_angle_deg: 15.0      # φ_int: zone of interaction from the clap plane  ASSUMPTION
-  peel_chord_fraction: 0.5         # κ: chord fraction on the partner wing at the clap  ASSUMPTION
-  fling_transition_deg: 3.0        # δ: blend of the fling switch (0 = the paper's sharp switch)
-  blade_elements: 50
+# SI units; degrees only in keys ending _deg. "ASSUMPTION" marks every value the paper does
+# not give: plausible for a ~6 g tethered (battery-less) crank-rocker clap-and-peel robot of
+# this class, to be replaced by measured values.
+model: B
 uncertainty:                    # standard uncertainties u (k = 1) of the measured constants
                                 # (the estimator's budget, docs/estimator.md); replace with the lab's
   robot_mass: 1.0e-5            # u(m) [kg]: lab balance, 0.01 g  ASSUMPTION

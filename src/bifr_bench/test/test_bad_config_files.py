@@ -18,17 +18,20 @@ from typing import Any
 
 import pytest
 import yaml
-from bifr_model.config import AerodynamicsConfig, BenchConfig, RobotConfig, load_config
+from bifr_model.config import (AerodynamicsConfig, BenchConfig, RobotConfig, load_config,
+                               read_document)
 from bifr_model.errors import ConfigError
 
-from bifr_bench.config import default_config_path
+from bifr_bench.config import bench_config_path
 from bifr_bench.nodes.catalog import NODES
 from bifr_bench.ros.sensor_node import SENSOR_NAMES
 
 from test_bad_node_parameters import assert_one_line_error, bad_values, start_in_process
 
 SECTIONS = {'robot': RobotConfig, 'bench': BenchConfig, 'aerodynamics': AerodynamicsConfig}
-BASE: dict[str, Any] = yaml.safe_load(default_config_path('A').read_text())
+# The whole document (the installed overlay merged over bifr_model's default): each case
+# writes it as a whole file with one thing wrong.
+BASE: dict[str, Any] = read_document(bench_config_path('A'))
 
 
 def _wrong_type(value: Any) -> Any:
@@ -138,6 +141,9 @@ FILE_CASES = {
     'not-yaml': 'robot: [unclosed\n',
     'not-a-mapping': '- 1\n- 2\n',
     'empty': '',
+    # Overlays (model: M, merged over bifr_model's default of M).
+    'overlay-of-no-model': 'model: C\nsensors: {}\n',
+    'overlay-contradicting-its-robot': 'model: A\nrobot: {model: B}\n',
 }
 
 

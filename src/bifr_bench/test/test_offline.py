@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from bifr_bench.config import default_config_path, load_model_config
+from bifr_bench.config import bench_config_path, load_model_config
 from bifr_bench.experiments.offline import by_start, recorded_outputs, replay_bag
 
 BAGS = Path(__file__).resolve().parents[3] / 'bags'
@@ -17,7 +17,7 @@ BAGS = Path(__file__).resolve().parents[3] / 'bags'
                                           ('oscillatory', 'A'), ('oscillatory', 'B')])
 def test_sample_bag_replayed_offline_equals_live(setup: str, model: str) -> None:
     bag = BAGS / f'{setup}_{model}'
-    offline = replay_bag(bag, load_model_config(default_config_path(model)), setup)
+    offline = replay_bag(bag, load_model_config(bench_config_path(model)), setup)
     live = recorded_outputs(bag)
     live_cycles, offline_cycles = by_start(live.cycles), by_start(offline.cycles)
     # The recorder and the live estimator did not start at the same sample: the first
@@ -59,7 +59,7 @@ def test_the_final_mean_and_its_budget_replay_identically(setup: str, model: str
     # The tare protocol's zeros are in the bag (/load_cell/zero): the drift-corrected mean,
     # its budget and its zeros come out of the offline path as they were published live.
     bag = BAGS / f'{setup}_{model}'
-    offline = replay_bag(bag, load_model_config(default_config_path(model)), setup)
+    offline = replay_bag(bag, load_model_config(bench_config_path(model)), setup)
     live, replayed = recorded_outputs(bag).mean_thrust[-1], offline.mean_thrust[-1]
     assert live.drift_corrected == replayed.drift_corrected == (setup == 'fixed')
     for field in ('thrust', 'thrust_uncertainty', 'thrust_statistical_uncertainty',

@@ -14,7 +14,13 @@ A configuration file holds one robot on one bench. Three top-level sections are 
     C_t, C_R, C_F, the clap-and-peel parameters and the number of blade elements.
 
 Any other top-level section (``sensors``, …) belongs to other parts of the bench and is
-ignored by :func:`load_config`; read it with :func:`read_section`. Inside the three
+ignored by :func:`load_config`; read it with :func:`read_section`.
+
+A file with a top-level ``model: A`` (or ``B``) is an **overlay**: its sections are merged
+over the shipped default of that model (:func:`default_config_path`), mapping by mapping,
+key by key, and any other value (a number, a list) replaces the default's. The bench's
+per-robot files are overlays (they add ``uncertainty``, ``simulation`` and ``sensors``), so
+that every value of the model exists once, here; a fit writes a whole file (no ``model``). Inside the three
 sections validation is strict: an unknown key, a missing key, a wrong type or a value out of
 range raises :class:`~bifr_model.errors.ConfigError` naming ``section.key``, the value and
 the allowed range. SI units everywhere; angles in degrees only in keys ending ``_deg``.
@@ -22,6 +28,7 @@ the allowed range. SI units everywhere; angles in degrees only in keys ending ``
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import math
 from collections.abc import Mapping, Sequence
@@ -506,6 +513,36 @@ def yaml_problem(error: yaml.YAMLError) -> str:
     return f'{problem}{where}'
 
 
+#: The top-level key that makes a file an overlay of a shipped default (its value: the model).
+OVERLAY_KEY = 'model'
+
+
+def _merged(base: Any, overlay: Any) -> Any:
+    """``overlay`` over ``base``: mappings merged key by key, anything else replaced."""
+    if not isinstance(base, Mapping) or not isinstance(overlay, Mapping):
+        return copy.deepcopy(overlay)
+    merged = dict(base)
+    for key, value in overlay.items():
+        merged[key] = _merged(base[key], value) if key in base else copy.deepcopy(value)
+    return merged
+
+
+def _resolved(data: Any, path: str | Path) -> Any:
+    """The document of a file: an overlay (``model: A``) merged over its model's default."""
+    if not isinstance(data, Mapping) or OVERLAY_KEY not in data:
+        return data
+    model = data[OVERLAY_KEY]
+    if not isinstance(model, str) or model not in MODELS:
+        raise ConfigError(f'{path}: {OVERLAY_KEY} = {model!r} is not allowed (allowed: '
+                          f'{", ".join(MODELS)}: the shipped default the file is merged over)')
+    robot = data.get('robot')
+    if isinstance(robot, Mapping) and robot.get('model', model) != model:
+        raise ConfigError(f'{path}: robot.model = {robot["model"]!r} contradicts '
+                          f'{OVERLAY_KEY} = {model!r} (allowed: {model!r} or no robot.model)')
+    base = yaml.safe_load(default_config_path(model).read_text(encoding='utf-8'))
+    return _merged(base, {k: v for k, v in data.items() if k != OVERLAY_KEY})
+
+
 def _read_yaml(path: str | Path) -> Any:
     try:
         text = Path(path).read_text(encoding='utf-8')
@@ -513,9 +550,20 @@ def _read_yaml(path: str | Path) -> Any:
         raise ConfigError(f'{str(path)!r}: cannot read the configuration '
                           f'({exc.strerror})') from None
     try:
-        return yaml.safe_load(text)
+        data = yaml.safe_load(text)
     except yaml.YAMLError as exc:
         raise ConfigError(f'{str(path)!r} is not valid YAML: {yaml_problem(exc)}') from None
+    return _resolved(data, path)
+
+
+def read_document(path: str | Path) -> Any:
+    """The whole document of a configuration file as plain data, an overlay resolved (the
+    default of its ``model`` with the file's sections merged over it).
+
+    Raises:
+        ConfigError: the file is unreadable, not YAML, or an overlay of no known model.
+    """
+    return _read_yaml(path)
 
 
 def load_config(path: str | Path) -> BenchModelConfig:
@@ -593,5 +641,5 @@ def default_config_path(model: str) -> Path:
 __all__ = ['AerodynamicsConfig', 'BenchConfig', 'BenchModelConfig', 'ChordConfig',
            'PITCH_KEYS', 'ProfileConfig', 'RobotConfig', 'config_from_dict', 'config_to_dict',
            'default_config', 'default_config_path', 'extra_sections', 'load_config',
-           'read_section', 'MOUNT_KINDS',
+           'read_document', 'read_section', 'MOUNT_KINDS', 'OVERLAY_KEY',
            'save_config']

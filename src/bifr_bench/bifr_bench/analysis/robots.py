@@ -15,9 +15,9 @@ def config_path(robot_model: str, overrides: Mapping[str, Path] | None = None) -
     """The configuration file of ``robot_model``: ``overrides[model]`` or the installed one."""
     if overrides and robot_model in overrides:
         return Path(overrides[robot_model])
-    from bifr_bench.config import default_config_path
+    from bifr_bench.config import bench_config_path
 
-    return default_config_path(robot_model)
+    return bench_config_path(robot_model)
 
 
 def robot_config(robot_model: str, overrides: Mapping[str, Path] | None = None

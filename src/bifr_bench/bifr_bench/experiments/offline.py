@@ -52,9 +52,9 @@ def replay_bag(bag: Path | str, config: BenchModelConfig, setup: str,
             uncertainty section, as the node reads it (None: the robot's installed file).
         method: further estimator settings, as the node's parameters.
     """
-    from bifr_bench.config import default_config_path
+    from bifr_bench.config import bench_config_path
 
-    path = config_file if config_file is not None else default_config_path(config.robot.model)
+    path = config_file if config_file is not None else bench_config_path(config.robot.model)
     method = {**config_uncertainty(path, config), **method}
     prefix = '/' + namespace.strip('/') + '/' if namespace.strip('/') else '/'
     io = EstimatorIO(Estimator(estimator_settings(config, setup, **method)))

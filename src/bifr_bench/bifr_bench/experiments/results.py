@@ -183,9 +183,9 @@ def _model_figures(robot_model: str, config_file: Path | str | None, frequency: 
     try:
         from bifr_model.prediction import model_cycle
 
-        from bifr_bench.config import default_config_path, load_model_config, node_section
+        from bifr_bench.config import bench_config_path, load_model_config, node_section
 
-        path = Path(config_file) if config_file else default_config_path(robot_model)
+        path = Path(config_file) if config_file else bench_config_path(robot_model)
         config = load_model_config(path)
         configured = float(model_cycle(config, frequency=frequency).mean_ct0) \
             if math.isfinite(frequency) else math.nan
