@@ -20,17 +20,10 @@
   <arg name="view_port" default="8765" description="WebSocket port of the live view when view:=true"/>
   <arg name="bag" default="fixed_test_$(var robot_model)" description="bag path when record:=true"/>
 
+  <!-- The include sees every argument above (ros2 launch and bifr launch alike: an included
+       file's <arg> keeps a value already set), so only what differs is passed. -->
   <include file="$(find-pkg-share bifr_bench)/launch/bench.launch.xml">
     <arg name="setup" value="fixed"/>
-    <arg name="robot_model" value="$(var robot_model)"/>
-    <arg name="frequency" value="$(var frequency)"/>
-    <arg name="source" value="$(var source)"/>
-    <arg name="config_file" value="$(var config_file)"/>
-    <arg name="seed" value="$(var seed)"/>
-    <arg name="tare_window" value="$(var tare_window)"/>
-    <arg name="mount" value="$(var mount)"/>
-    <arg name="duration" value="$(var duration)"/>
-    <arg name="autostart" value="$(var autostart)"/>
     <arg name="pendulum" value="false"/>
   </include>
   <executable cmd="$(find-pkg-prefix bifr_bench)/lib/bifr_bench/bifr bag record -a -o $(var bag)" name="recorder" if="$(var record)"/>

@@ -11,6 +11,7 @@ from bifr_model.bench_physics import SETUPS
 from bifr_model.config import MODELS as ROBOT_MODELS
 
 from bifr_bench.estimation.errors import SettingsError
+from bifr_bench.parameters import check_fields, setting
 
 #: Signature of the caller's normalization: C_T = f(T in N, f in Hz), dimensionless.
 ThrustCoefficient = Callable[[float, float], float]
@@ -31,21 +32,14 @@ def _non_negative(name: str, value: float, unit: str) -> None:
         raise SettingsError(name, value, f'a finite number >= 0 {unit}'.rstrip())
 
 
-def _open_interval(name: str, value: float, low: float, high: float) -> None:
-    if not (_is_real(value) and low < value < high):
-        raise SettingsError(name, value, f'in ({low}, {high})')
-
-
-def _integer(name: str, value: int, low: int, high: int | None = None) -> None:
-    if (not isinstance(value, numbers.Integral) or isinstance(value, bool) or value < low
-            or (high is not None and value > high)):
-        allowed = f'an integer >= {low}' if high is None else f'an integer in [{low}, {high}]'
-        raise SettingsError(name, value, allowed)
-
-
 @dataclass(frozen=True)
 class EstimatorSettings:
     """Everything the estimator needs to know; validated on construction.
+
+    Each method field states its meaning, unit and allowed range once, in its metadata
+    (:func:`bifr_bench.parameters.setting`): the estimator node's parameters are generated
+    from it (:func:`bifr_bench.parameters.parameters_of`), and ``__post_init__`` checks the
+    same rule. The bench and robot fields come from the robot's configuration file.
 
     Bench and robot:
         setup: ``'fixed'`` (load cell) or ``'oscillatory'`` (pendulum).
@@ -110,6 +104,7 @@ class EstimatorSettings:
             disagreement above which a warning is given.
     """
 
+    # Bench and robot: from the robot's configuration file (not node parameters).
     setup: str
     robot_model: str
     rod_length: float
@@ -117,36 +112,89 @@ class EstimatorSettings:
     rod_mass: float
     thrust_coefficient: ThrustCoefficient
     gravity: float = 9.80665
-    encoder_sample_period: float = 1e-3
-    differentiator_window: int = 31
-    differentiator_order: int = 3
-    phase_grid_size: int = 128
-    flapping_harmonics: int = 5
-    hysteresis_fraction: float = 0.25
-    min_hysteresis: float = 0.02
-    min_frequency: float = 1.0
-    max_frequency: float = 60.0
-    max_period_deviation: float = 0.25
-    steady_cycles: int = 5
-    steady_angle_tolerance: float = 2e-3
-    steady_frequency_tolerance: float = 0.01
-    load_cell_offset: float = 0.0
-    tare_duration: float = 0.0
-    robot_mass_uncertainty: float = 0.0
-    rod_mass_uncertainty: float = 0.0
-    gravity_uncertainty: float = 0.0
-    pendulum_zero_uncertainty: float = 0.0
-    encoder_resolution: float = 0.0
-    normalization_uncertainty: float = 0.0
-    load_cell_drift_uncertainty: float = 0.0
-    encoder_max_gap: float = 0.005
-    load_cell_max_gap: float = 0.005
-    marker_max_gap: float = 0.03
-    staleness_timeout: float = 0.5
-    stroboscope_timeout: float = 2.0
-    disagreement_window: int = 200
-    angle_disagreement_tolerance: float = 5e-3
-    frequency_disagreement_tolerance: float = 0.02
+    # Differentiator (on the encoder's γ).
+    encoder_sample_period: float = setting(
+        1e-3, 'the uniform grid the encoder is resampled on', 's', minimum=1e-5, maximum=0.1)
+    differentiator_window: int = setting(
+        31, 'Savitzky-Golay window of the differentiator, encoder samples (odd, at least '
+        'differentiator_order + 2); latency (N-1)/2 samples', minimum=5, maximum=201)
+    differentiator_order: int = setting(3, 'polynomial order of the differentiator',
+                                        minimum=2, maximum=6)
+    # Cycles.
+    phase_grid_size: int = setting(128, 'points of the phase grid t/tau = k/n', minimum=8,
+                                   maximum=4096)
+    flapping_harmonics: int = setting(5, 'harmonics of the per-cycle Fourier fit of phi',
+                                      minimum=1, maximum=20)
+    hysteresis_fraction: float = setting(
+        0.25, 'fraction of the last peak-to-peak phi a swing must exceed to confirm an '
+        'extremum', minimum=0.01, maximum=0.49)
+    min_hysteresis: float = setting(0.02, 'floor of that hysteresis (before the amplitude '
+                                    'is known)', 'rad', minimum=1e-6, maximum=1.0)
+    min_frequency: float = setting(1.0, 'lowest flapping frequency of a cycle (below: '
+                                   'rejected)', 'Hz', minimum=0.1, maximum=200.0)
+    max_frequency: float = setting(60.0, 'highest flapping frequency of a cycle (above: '
+                                   'rejected; > min_frequency)', 'Hz', minimum=0.1,
+                                   maximum=500.0)
+    max_period_deviation: float = setting(
+        0.25, 'relative deviation of a period from the median of the last periods above '
+        'which the cycle is rejected (a missed or false maximum)', minimum=0.01,
+        maximum=0.99)
+    # Steady state.
+    steady_cycles: int = setting(5, 'cycles the steady-state rule looks at', minimum=2,
+                                 maximum=1000)
+    steady_angle_tolerance: float = setting(
+        2e-3, 'largest spread of the per-cycle mean pendulum angle over steady_cycles',
+        'rad', minimum=1e-6, maximum=1.0)
+    steady_frequency_tolerance: float = setting(
+        0.01, 'largest relative spread of the per-cycle frequency over steady_cycles',
+        minimum=1e-6, maximum=1.0)
+    # Load cell.
+    load_cell_offset: float = setting(0.0, 'known zero offset, subtracted from every force '
+                                      'sample', 'N', minimum=-100.0, maximum=100.0)
+    tare_duration: float = setting(
+        0.0, 'if > 0, the mean force of the first tare_duration seconds of the load cell '
+        '(robot at rest) is subtracted too', 's', minimum=0.0, maximum=3600.0)
+    # Uncertainty (standard uncertainties, k = 1; 0: the term is left out). The node's
+    # defaults are the configuration file's uncertainty section (uncertainty_settings).
+    robot_mass_uncertainty: float = setting(0.0, 'u(m)', 'kg', minimum=0.0, maximum=10.0)
+    rod_mass_uncertainty: float = setting(0.0, 'u(m_r)', 'kg', minimum=0.0, maximum=10.0)
+    gravity_uncertainty: float = setting(0.0, 'u(g)', 'm/s²', minimum=0.0, maximum=10.0)
+    pendulum_zero_uncertainty: float = setting(
+        0.0, 'u of the encoder zero against the local horizon (markers 5 & 6)', 'rad',
+        minimum=0.0, maximum=1.0)
+    encoder_resolution: float = setting(
+        0.0, "the encoder's count step q (quantization u = q/sqrt(12) per sample)", 'rad',
+        minimum=0.0, maximum=1.0)
+    normalization_uncertainty: float = setting(
+        0.0, 'relative u of the normalization 1/2 rho (2 pi R Phi)^2 S N (rho, R, Phi, S)',
+        minimum=0.0, maximum=1.0)
+    load_cell_drift_uncertainty: float = setting(
+        0.0, 'the drift rate assumed (as a standard uncertainty) while no zero after the '
+        'run is read', 'N/s', minimum=0.0, maximum=1.0)
+    # Robustness.
+    encoder_max_gap: float = setting(
+        0.005, 'longest interval between accepted encoder samples (longer: a gap, the '
+        'filters restart; at least encoder_sample_period)', 's', minimum=1e-4, maximum=10.0)
+    load_cell_max_gap: float = setting(
+        0.005, 'longest interval between accepted load-cell samples (longer: a gap)', 's',
+        minimum=1e-4, maximum=10.0)
+    marker_max_gap: float = setting(
+        0.03, 'longest interval between accepted marker frames (longer: a gap)', 's',
+        minimum=1e-4, maximum=10.0)
+    staleness_timeout: float = setting(
+        2.0, 'how far a sensor stream may lag the newest one before it counts as stale and '
+        'cycles close without it', 's', minimum=0.01, maximum=60.0)
+    stroboscope_timeout: float = setting(
+        2.0, 'the same for the (slow) stroboscope', 's', minimum=0.01, maximum=600.0)
+    disagreement_window: int = setting(
+        200, 'marker frames over which the marker-vs-encoder pendulum angle disagreement is '
+        'computed', minimum=1, maximum=100000)
+    angle_disagreement_tolerance: float = setting(
+        5e-3, 'RMS marker-vs-encoder disagreement above which a warning is given', 'rad',
+        minimum=1e-6, maximum=1.0)
+    frequency_disagreement_tolerance: float = setting(
+        0.02, 'relative cycle-vs-stroboscope frequency disagreement above which a warning '
+        'is given', minimum=1e-6, maximum=1.0)
 
     def __post_init__(self) -> None:
         if self.setup not in SETUPS:
@@ -161,46 +209,23 @@ class EstimatorSettings:
             raise SettingsError('thrust_coefficient', self.thrust_coefficient,
                                 'a callable (thrust N, frequency Hz) -> C_T')
         _positive('gravity', self.gravity, 'm/s²')
-        _positive('encoder_sample_period', self.encoder_sample_period, 's')
-        _integer('differentiator_order', self.differentiator_order, 2, 6)
+        # Each method field's own range: its metadata, one source with the node's parameters.
+        check_fields(self, SettingsError)
+        # What one field allows depends on another.
         # The window bounds the latency ((N − 1)/2 samples) and sets the noise gain.
-        _integer('differentiator_window', self.differentiator_window,
-                 self.differentiator_order + 2, 201)
+        if self.differentiator_window < self.differentiator_order + 2:
+            raise SettingsError('differentiator_window', self.differentiator_window,
+                                f'>= differentiator_order + 2 = '
+                                f'{self.differentiator_order + 2}')
         if self.differentiator_window % 2 == 0:
             raise SettingsError('differentiator_window', self.differentiator_window,
                                 'an odd number of samples')
-        _integer('phase_grid_size', self.phase_grid_size, 8)
-        _integer('flapping_harmonics', self.flapping_harmonics, 1, 20)
-        _open_interval('hysteresis_fraction', self.hysteresis_fraction, 0.0, 0.5)
-        _positive('min_hysteresis', self.min_hysteresis, 'rad')
-        _positive('min_frequency', self.min_frequency, 'Hz')
-        _positive('max_frequency', self.max_frequency, 'Hz')
         if not self.max_frequency > self.min_frequency:
             raise SettingsError('max_frequency', self.max_frequency,
                                 f'> min_frequency = {self.min_frequency} Hz')
-        _open_interval('max_period_deviation', self.max_period_deviation, 0.0, 1.0)
-        _integer('steady_cycles', self.steady_cycles, 2)
-        _positive('steady_angle_tolerance', self.steady_angle_tolerance, 'rad')
-        _positive('steady_frequency_tolerance', self.steady_frequency_tolerance, '')
-        if not _is_real(self.load_cell_offset):
-            raise SettingsError('load_cell_offset', self.load_cell_offset, 'a finite number N')
-        _non_negative('tare_duration', self.tare_duration, 's')
-        for name, unit in (('robot_mass_uncertainty', 'kg'), ('rod_mass_uncertainty', 'kg'),
-                           ('gravity_uncertainty', 'm/s²'), ('pendulum_zero_uncertainty', 'rad'),
-                           ('encoder_resolution', 'rad'), ('normalization_uncertainty', ''),
-                           ('load_cell_drift_uncertainty', 'N/s')):
-            _non_negative(name, getattr(self, name), unit)
-        for name in ('encoder_max_gap', 'load_cell_max_gap', 'marker_max_gap'):
-            _positive(name, getattr(self, name), 's')
         if not self.encoder_max_gap >= self.encoder_sample_period:
             raise SettingsError('encoder_max_gap', self.encoder_max_gap,
                                 f'>= encoder_sample_period = {self.encoder_sample_period} s')
-        _positive('staleness_timeout', self.staleness_timeout, 's')
-        _positive('stroboscope_timeout', self.stroboscope_timeout, 's')
-        _integer('disagreement_window', self.disagreement_window, 1)
-        _positive('angle_disagreement_tolerance', self.angle_disagreement_tolerance, 'rad')
-        _positive('frequency_disagreement_tolerance', self.frequency_disagreement_tolerance,
-                  '')
 
     @property
     def effective_mass(self) -> float:

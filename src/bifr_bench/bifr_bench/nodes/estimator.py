@@ -10,7 +10,6 @@ those of the pure core (bifr_bench.estimation, docs/estimator.md).
 from __future__ import annotations
 
 from collections import Counter
-from dataclasses import fields
 from functools import partial
 from typing import Any
 
@@ -25,7 +24,8 @@ from bifr_bench.ros.estimator_io import INPUT_TOPICS, OUTPUT_TOPICS, EstimatorIO
 from bifr_bench.ros.estimator_io import config_uncertainty, estimator_settings
 from bifr_bench.errors import StartupError
 from bifr_bench.ros.node_main import run_node
-from bifr_bench.ros.parameters import Parameter, declare_parameters
+from bifr_bench.parameters import Parameter, parameters_of
+from bifr_bench.ros.parameters import declare_parameters
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.ros.queued import queued_messages
 
@@ -43,28 +43,11 @@ PARAMETERS = [
     Parameter('poll_period', 0.02, 'time between two publications of the outputs, s',
               minimum=0.001, maximum=1.0),
 ]
-# Method parameters: passed to EstimatorSettings under the same names, with its defaults.
-_CORE_DEFAULTS = {f.name: f.default for f in fields(EstimatorSettings)}
-METHOD_PARAMETERS = [
-    Parameter('phase_grid_size', _CORE_DEFAULTS['phase_grid_size'],
-              'points of the phase grid t/tau = k/n', minimum=8, maximum=4096),
-    Parameter('differentiator_window', _CORE_DEFAULTS['differentiator_window'],
-              'Savitzky-Golay window of the differentiator, encoder samples (odd); latency '
-              '(N-1)/2 samples', minimum=5, maximum=201),
-    Parameter('differentiator_order', _CORE_DEFAULTS['differentiator_order'],
-              'polynomial order of the differentiator', minimum=2, maximum=6),
-    Parameter('steady_cycles', _CORE_DEFAULTS['steady_cycles'],
-              'cycles the steady-state rule looks at', minimum=2, maximum=1000),
-    Parameter('steady_angle_tolerance', _CORE_DEFAULTS['steady_angle_tolerance'],
-              'largest spread of the per-cycle mean pendulum angle over steady_cycles, rad',
-              minimum=1e-6, maximum=1.0),
-    Parameter('steady_frequency_tolerance', _CORE_DEFAULTS['steady_frequency_tolerance'],
-              'largest relative spread of the per-cycle frequency over steady_cycles',
-              minimum=1e-6, maximum=1.0),
-    Parameter('staleness_timeout', 2.0, 'how far a sensor stream may lag the newest one '
-              'before it counts as stale and cycles close without it, s',
-              minimum=0.01, maximum=60.0),
-]
+# Method parameters: every field of EstimatorSettings that is not a bench constant (those
+# come from config_file), generated from the fields' metadata: the same names, defaults,
+# units and ranges as the core. The uncertainties' defaults are the configuration file's
+# uncertainty section (a -p overrides them).
+METHOD_PARAMETERS = parameters_of(EstimatorSettings)
 
 
 class EstimatorNode(Node):
@@ -73,12 +56,12 @@ class EstimatorNode(Node):
     def __init__(self) -> None:
         super().__init__('estimator')
         s = declare_parameters(self, PARAMETERS)
-        method = declare_parameters(self, METHOD_PARAMETERS)
         path = resolve_config_path(s['robot_model'], s['config_file'])
         config = load_model_config(path)
+        method = declare_parameters(self, METHOD_PARAMETERS,
+                                    defaults=config_uncertainty(path, config))
         try:
-            settings = estimator_settings(config, s['setup'], **config_uncertainty(path, config),
-                                          **method)
+            settings = estimator_settings(config, s['setup'], **method)
         except SettingsError as error:
             raise StartupError(str(error)) from error
         self.estimator_settings = settings

@@ -59,7 +59,9 @@ def test_thrust_profile_and_cycle_means(run, result):
 
 def test_load_cell_stopping_for_two_seconds_and_restarting(run, result):
     keep = (run.load_cell[0] < 4.0) | (run.load_cell[0] >= 6.0)
-    outputs = run_offline(sig.settings('fixed', tare_duration=0.8),
+    # Stale after 0.5 s, well inside the 2 s stop (the default, 2 s, is sized for streams
+    # lagging live on a loaded machine, docs/estimator.md).
+    outputs = run_offline(sig.settings('fixed', tare_duration=0.8, staleness_timeout=0.5),
                           load_cell=(run.load_cell[0][keep], run.load_cell[1][keep]),
                           markers=run.markers, stroboscope=run.stroboscope)
     faulty = sig.collect(outputs)

@@ -116,8 +116,10 @@ def test_run_offline_rejects_malformed_recordings_and_accepts_none():
 
 def test_memory_stays_bounded_on_a_long_run():
     run = sig.oscillatory_run(duration=12.0, seed=23)
-    outputs = run_offline(sig.settings(), encoder=run.encoder, markers=run.markers,
-                          stroboscope=run.stroboscope)
+    # The bound below counts the samples of a 0.5 s staleness timeout (the buffers keep
+    # 2/min_frequency + staleness_timeout of every stream).
+    outputs = run_offline(sig.settings(staleness_timeout=0.5), encoder=run.encoder,
+                          markers=run.markers, stroboscope=run.stroboscope)
     sizes = [o.diagnostics.buffered_samples for o in outputs if o.diagnostics.time > 5.0]
     # 12 s hold 14 400 samples; about a second of them are needed at any time.
     assert max(sizes) < 4000

@@ -148,7 +148,10 @@ def test_duplicated_stamps_are_dropped_and_counted(run, clean):
 
 def test_encoder_stopping_for_two_seconds_and_restarting(run, clean):
     keep = (run.encoder[0] < 4.0) | (run.encoder[0] >= 6.0)
-    outputs = run_offline(sig.settings(), encoder=(run.encoder[0][keep], run.encoder[1][keep]),
+    # Stale after 0.5 s, well inside the 2 s stop (the default, 2 s, is sized for streams
+    # lagging live on a loaded machine, docs/estimator.md).
+    outputs = run_offline(sig.settings(staleness_timeout=0.5),
+                          encoder=(run.encoder[0][keep], run.encoder[1][keep]),
                           markers=run.markers, stroboscope=run.stroboscope)
     result = sig.collect(outputs)
     during = [d for d in result.diagnostics if 5.0 < d.time < 6.0]
