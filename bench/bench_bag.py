@@ -7,7 +7,8 @@ For each rate of a rising ladder, a timer-paced publisher process (`bifr topic p
 WrenchStamped messages on one topic for --duration seconds (reliable, keep last 1000), and a
 receiver counts what arrives: a bare subscriber (this script in `--bare` mode: a raw
 subscription that only counts, spun like the recorder) and `bifr bag record`, back to back at
-each rate. A rate is held when every published message arrived in one of --attempts tries. Prints each step, the highest rate each receiver holds
+each rate. A rate is held when every published message arrived in one of --attempts tries.
+Prints each step, the highest rate each receiver holds
 and their ratio (the goal: >= 0.9). Run it on an otherwise idle machine; the figures depend on
 the CPU. Not a test: it asserts nothing.
 """

@@ -14,6 +14,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'src/bifr_bench/test/estimation'))
 
 import estimation_signals as sig  # noqa: E402
+
 from bifr_bench.estimation import Estimator, run_offline  # noqa: E402
 
 
@@ -34,11 +35,11 @@ def main() -> None:
     estimator = Estimator(settings)
     t, g = run.encoder
     per_sample('encoder (Δv)', lambda: [estimator.add_encoder(a, b) for a, b in
-                                        zip(t.tolist(), g.tolist())], t.size)
+                                        zip(t.tolist(), g.tolist(), strict=True)], t.size)
     estimator = Estimator(settings)
     tl, f = run.load_cell
     per_sample('load cell', lambda: [estimator.add_load_cell(a, b) for a, b in
-                                     zip(tl.tolist(), f.tolist())], tl.size)
+                                     zip(tl.tolist(), f.tolist(), strict=True)], tl.size)
     estimator = Estimator(settings)
     tm, positions, visible = run.markers
     ids = [1, 2, 3, 4, 5, 6]

@@ -27,8 +27,14 @@ from sensor_msgs.msg import JointState
 
 from bifr_bench.ros.time import to_nanoseconds
 from bifr_bench.testing import GraphProbe, ManagedProcess, node_command, reserve_domain
-from bifr_msgs.msg import BenchState, CycleKinematics, CyclePrediction, MarkerFrame
-from bifr_msgs.msg import StroboscopeFrequency, VibrationVelocity
+from bifr_msgs.msg import (
+    BenchState,
+    CycleKinematics,
+    CyclePrediction,
+    MarkerFrame,
+    StroboscopeFrequency,
+    VibrationVelocity,
+)
 
 TOPICS = {  # topic: (type, sample period in ns)
     '/bench/state': (BenchState, 10_000_000),
@@ -47,7 +53,7 @@ def _percentiles(values: list[float]) -> str:
 def _report_latency(delta_v, cycles, predictions, diagnostics) -> None:
     """Wall-clock latency of the estimates from the stamps of the samples they include."""
     newest, signal = [], []
-    for message, received in zip(delta_v.messages, delta_v.receive_wall):
+    for message, received in zip(delta_v.messages, delta_v.receive_wall, strict=True):
         last = to_nanoseconds(message.header.stamp) * 1e-9 + message.time_offset[-1]
         # The differentiator's output at t needs the encoder up to t + latency.
         newest.append(received - (last + message.latency))
@@ -56,12 +62,12 @@ def _report_latency(delta_v, cycles, predictions, diagnostics) -> None:
     print(f'  Δv stream (encoder sample)   {_percentiles(newest)}')
     print(f'  Δv stream (the Δv sample)    {_percentiles(signal)}')
     ends = [received - (to_nanoseconds(c.header.stamp) * 1e-9 + c.period)
-            for c, received in zip(cycles.messages, cycles.receive_wall)]
+            for c, received in zip(cycles.messages, cycles.receive_wall, strict=True)]
     print(f'  cycle (end of cycle)         {_percentiles(ends)}')
     ends = {c.cycle_index: to_nanoseconds(c.header.stamp) * 1e-9 + c.period
             for c in cycles.messages}
     model = [received - ends[p.cycle_index]
-             for p, received in zip(predictions.messages, predictions.receive_wall)
+             for p, received in zip(predictions.messages, predictions.receive_wall, strict=True)
              if p.cycle_index in ends]
     print(f'  model prediction (cycle end) {_percentiles(model)}')
     fractions = [float(v.value) for m in diagnostics for s in m.status for v in s.values

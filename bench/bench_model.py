@@ -24,7 +24,6 @@ import tracemalloc
 from pathlib import Path
 
 import numpy as np
-
 from bifr_model.aerodynamics import thrust_terms
 from bifr_model.config import default_config
 from bifr_model.fit import fit_thrust

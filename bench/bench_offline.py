@@ -47,7 +47,7 @@ def main(bags: list[str]) -> int:
                 fractions.append((time.perf_counter() - start) / cycle.period)
         if fractions:
             model_cost[path.name] = np.percentile(fractions, [50, 99, 100]) * 100
-    print('\nthe model node\'s per-cycle computation (prediction_message) as % of the period:')
+    print("\nthe model node's per-cycle computation (prediction_message) as % of the period:")
     for name, (p50, p99, worst) in model_cost.items():
         print(f'{name:24} p50 {p50:.2f} %   p99 {p99:.2f} %   max {worst:.2f} %')
     return 0

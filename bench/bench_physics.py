@@ -17,7 +17,6 @@ import sys
 import time
 
 import numpy as np
-
 from bifr_model.bench_physics import Bench
 from bifr_model.config import default_config
 

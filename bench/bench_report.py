@@ -41,8 +41,8 @@ def main() -> None:
         cell = load_cell_settings(read_section(config_path(model), 'sensors')['load_cell'])
         best = None
         for _ in range(args.repeats):
-            fit, wall, cpu = timed(lambda: fit_bag(BAGS / f'fixed_{model}', config,
-                                                   load_cell=cell))
+            fit, wall, cpu = timed(lambda model=model, config=config, cell=cell: fit_bag(
+                BAGS / f'fixed_{model}', config, load_cell=cell))
             best = (wall, cpu) if best is None or cpu < best[1] else best
         print(f'fit from bags/fixed_{model}: {best[0]:.2f} s wall, {best[1]:.2f} s CPU '
               f'(best of {args.repeats}), R² = {fit.result.r_squared:.6f}, '

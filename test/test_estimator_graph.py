@@ -10,8 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from bifr_model.config import load_config
-from bifr_model.prediction import predict_cycle
-from bifr_model.prediction import model_cycle
+from bifr_model.prediction import model_cycle, predict_cycle
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import WrenchStamped
 from std_srvs.srv import Trigger

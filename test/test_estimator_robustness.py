@@ -28,7 +28,7 @@ from bifr_bench.ros.time import to_seconds, to_stamp
 from bifr_bench.sensors.encoder import quantize_angle
 from bifr_bench.sensors.mocap import MARKER_IDS, MocapModel, MocapSettings
 from bifr_bench.testing import Collector, GraphProbe, ManagedProcess, node_command
-from bifr_msgs.msg import Marker, MarkerFrame, MeanThrust, CycleKinematics
+from bifr_msgs.msg import CycleKinematics, Marker, MarkerFrame, MeanThrust
 
 pytestmark = pytest.mark.slow
 
@@ -65,7 +65,7 @@ def _frame(origin_ns: int, t: float, positions: np.ndarray, visible: np.ndarray)
     message = MarkerFrame()
     message.header.stamp = to_stamp(t, origin_ns)
     message.header.frame_id = 'mocap'
-    for marker_id, position, seen in zip(MARKER_IDS, positions, visible):
+    for marker_id, position, seen in zip(MARKER_IDS, positions, visible, strict=True):
         marker = Marker(id=int(marker_id), visible=bool(seen))
         if seen:
             marker.position.x, marker.position.y, marker.position.z = map(float, position)

@@ -233,7 +233,7 @@ def test_the_graph_sees_lazy_and_relative_imports(tmp_path: Path) -> None:
 # Runs in a fresh interpreter: a meta-path finder makes every ROS package unimportable,
 # exactly as in a Python without ROS; then every module of the pure layers is imported and
 # run on real data.
-_SCRIPT = r'''
+_SCRIPT = r"""
 import importlib, sys
 from pathlib import Path
 
@@ -279,7 +279,7 @@ assert cycles.robot_model == "A" and len(cycles.cycles) > 5, cycles
 assert result.robot_model == "B" and result.thrust > 0 and result.cycle_count > 5, result
 print("sample bags:", len(cycles.cycles), "steady cycles;", "T =", result.thrust, "N")
 assert not any(n.split(".")[0] in BLOCKED for n in sys.modules), "a ROS module got imported"
-'''
+"""
 
 
 def test_pure_layers_run_without_ros() -> None:

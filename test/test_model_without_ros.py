@@ -11,7 +11,7 @@ ROOT = Path(__file__).resolve().parents[1]
 # Runs in a fresh interpreter: a meta-path finder makes every ROS package unimportable,
 # exactly as in a Python without ROS, then every module of bifr_model is imported and
 # the model evaluated.
-_SCRIPT = r'''
+_SCRIPT = r"""
 import importlib, pkgutil, sys
 
 BLOCKED = ("rclpy", "rcl_interfaces", "rosidl_runtime_py", "rosidl_parser", "bifr_msgs",
@@ -56,7 +56,7 @@ for model in "AB":
     assert np.all(np.isfinite(samples.thrust))
     print("model", model, "mean C_T0", cycle.mean_ct0)
 assert not any(n.split(".")[0] in BLOCKED for n in sys.modules), "a ROS module got imported"
-'''
+"""
 
 
 def test_bifr_model_needs_no_ros() -> None:

@@ -42,7 +42,8 @@ def _sample(slot: Any, rng: random.Random) -> Any:
 
 def _sample_message(message_class: type, rng: random.Random) -> dict[str, Any]:
     names = message_class.get_fields_and_field_types()
-    return {name: _sample(slot, rng) for name, slot in zip(names, message_class.SLOT_TYPES)}
+    return {name: _sample(slot, rng)
+            for name, slot in zip(names, message_class.SLOT_TYPES, strict=True)}
 
 
 def test_every_message_file_is_generated() -> None:

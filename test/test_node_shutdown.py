@@ -60,7 +60,7 @@ def test_busy_nodes_end_cleanly_on_ctrl_c(log_dir: Path) -> None:
                 copies = {name: stack.enter_context(ManagedProcess(
                     _copy_command(kind, name), log_dir / f'{name}.log'))
                     for name, kind in names.items()}
-                probe.spin_until(lambda: _busy(diagnostics.messages, list(names)), 60,
+                probe.spin_until(lambda names=names: _busy(diagnostics.messages, list(names)), 60,
                                  f'round {round_index}: every copy at work')
                 for copy in copies.values():
                     probe.spin_for(rng.uniform(0.0, 0.2))

@@ -24,4 +24,4 @@ def test_second_setup_installs_and_builds_nothing() -> None:
 def test_requirements_are_pinned() -> None:
     lines = [line.strip() for line in (ROOT / 'requirements.txt').read_text().splitlines()
              if line.strip() and not line.startswith('#')]
-    assert lines and all('==' in line for line in lines), [l for l in lines if '==' not in l]
+    assert lines and all('==' in line for line in lines), [row for row in lines if '==' not in row]

@@ -9,18 +9,18 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from bifr_model.config import load_config
+from bifr_model.normalization import thrust_scale
+from bifr_model.prediction import model_cycle
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import WrenchStamped
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
+from bifr_bench.config import bench_config_path
 from bifr_bench.estimation.markers import flapping_angle_from_markers
 from bifr_bench.ros.time import to_nanoseconds, to_seconds
 from bifr_bench.testing import GraphProbe, ManagedProcess, node_command, reliable_qos
-from bifr_bench.config import bench_config_path
-from bifr_model.config import load_config
-from bifr_model.prediction import model_cycle
-from bifr_model.normalization import thrust_scale
 from bifr_msgs.msg import BenchState, MarkerFrame, StroboscopeFrequency
 
 pytestmark = pytest.mark.slow
@@ -255,6 +255,7 @@ def _epoch(states: list[BenchState]) -> float:
 
 def test_csv_source_replays_a_lab_file_with_its_timing(log_dir: Path) -> None:
     from ament_index_python.packages import get_package_share_directory
+
     from bifr_bench.sources.lab_files import read_encoder
 
     path = Path(get_package_share_directory('bifr_bench')) / 'examples' / 'encoder.csv'

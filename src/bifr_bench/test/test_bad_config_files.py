@@ -18,15 +18,19 @@ from typing import Any
 
 import pytest
 import yaml
-from bifr_model.config import (AerodynamicsConfig, BenchConfig, RobotConfig, load_config,
-                               read_document)
+from bifr_model.config import (
+    AerodynamicsConfig,
+    BenchConfig,
+    RobotConfig,
+    load_config,
+    read_document,
+)
 from bifr_model.errors import ConfigError
+from test_bad_node_parameters import assert_one_line_error, bad_values, start_in_process
 
 from bifr_bench.config import bench_config_path
 from bifr_bench.nodes.catalog import NODES
 from bifr_bench.ros.sensor_node import SENSOR_NAMES
-
-from test_bad_node_parameters import assert_one_line_error, bad_values, start_in_process
 
 SECTIONS = {'robot': RobotConfig, 'bench': BenchConfig, 'aerodynamics': AerodynamicsConfig}
 # The whole document (the installed overlay merged over bifr_model's default): each case
@@ -98,7 +102,7 @@ def node_cases() -> Iterator[tuple[str, str, str, dict[str, Any]]]:
         names = {p.name for p in parameters}
         prefix = '.'.join(path)
 
-        def document(values: dict[str, Any]) -> dict[str, Any]:
+        def document(values: dict[str, Any], path: tuple[str, ...] = path) -> dict[str, Any]:
             data = copy.deepcopy(BASE)
             section = data
             for key in path:

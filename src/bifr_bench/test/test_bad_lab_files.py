@@ -11,10 +11,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from test_bad_node_parameters import assert_one_line_error, start_in_process
 
 from bifr_bench.sources.lab_files import read_load_cell, read_mocap
-
-from test_bad_node_parameters import assert_one_line_error, start_in_process
 
 LVM_HEADER = ('LabVIEW Measurement\t\nDecimal_Separator\t.\n***End_of_Header***\t\n'
               'X_Value\tForce\tComment\n')

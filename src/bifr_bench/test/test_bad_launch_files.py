@@ -13,10 +13,9 @@ import re
 from pathlib import Path
 
 import pytest
+from test_bad_bag_paths import assert_one_line, bifr
 
 from bifr_bench.testing import ManagedProcess, executable
-
-from test_bad_bag_paths import assert_one_line, bifr
 
 ROOT = Path(__file__).resolve().parents[3]
 LAUNCH_DIR = ROOT / 'src' / 'bifr_bench' / 'launch'

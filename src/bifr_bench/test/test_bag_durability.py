@@ -10,12 +10,12 @@ from collections.abc import Iterator
 from contextlib import ExitStack, contextmanager
 from pathlib import Path
 
-from bifr_msgs.msg import StroboscopeFrequency
 from geometry_msgs.msg import WrenchStamped
 
 from bifr_bench.bag.reader import read_messages
 from bifr_bench.bag.recover import recover
 from bifr_bench.testing import GraphProbe, ManagedProcess, executable, reliable_qos
+from bifr_msgs.msg import StroboscopeFrequency
 
 BIFR = executable('bifr_bench', 'bifr')
 TOPICS = ('/load_cell/wrench', '/stroboscope/frequency')

@@ -32,7 +32,7 @@ def test_one_minute_at_one_kilohertz_loses_nothing(tmp_path: Path, log_dir: Path
                                      log_dir / f'pub{index}.log').start()
                       for index, (topic, type_name, values, rate, count) in enumerate(STREAMS)]
         try:
-            for publisher, (topic, _, _, _, count) in zip(publishers, STREAMS):
+            for publisher, (topic, _, _, _, count) in zip(publishers, STREAMS, strict=True):
                 publisher.wait_for_output(f'published {count} on {topic}', timeout=180)
         finally:
             for publisher in publishers:

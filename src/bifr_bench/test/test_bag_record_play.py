@@ -9,17 +9,17 @@ from pathlib import Path
 import pytest
 import yaml
 from ament_index_python.packages import get_package_share_directory
-from bifr_msgs.msg import Marker, MarkerFrame
 from geometry_msgs.msg import WrenchStamped
 from rclpy.serialization import serialize_message
 from rosgraph_msgs.msg import Clock
 
 from bifr_bench.bag import BagError
-from bifr_bench.bag.reader import read_messages
 from bifr_bench.bag.qos import to_bag_qos
+from bifr_bench.bag.reader import read_messages
 from bifr_bench.bag.typestore import bench_typestore
 from bifr_bench.bag.writer import BagWriter
 from bifr_bench.testing import GraphProbe, ManagedProcess, executable, reliable_qos
+from bifr_msgs.msg import Marker, MarkerFrame
 
 BIFR = executable('bifr_bench', 'bifr')
 WRENCH, MARKERS = '/load_cell/wrench', '/mocap/markers'

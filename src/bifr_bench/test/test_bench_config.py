@@ -4,8 +4,14 @@ from pathlib import Path
 
 import pytest
 import yaml
-from bifr_model.config import (OVERLAY_KEY, config_to_dict, default_config, load_config,
-                               read_document, read_section)
+from bifr_model.config import (
+    OVERLAY_KEY,
+    config_to_dict,
+    default_config,
+    load_config,
+    read_document,
+    read_section,
+)
 from bifr_model.errors import ConfigError
 
 from bifr_bench.config import bench_config_path, node_section

@@ -18,7 +18,7 @@ from bifr_bench.children import dying_with_parent
 
 def test_a_child_gets_sigterm_when_its_parent_is_killed(tmp_path: Path) -> None:
     # The parent runs threads when it forks: the case preexec_fn is unsafe for.
-    parent_code = textwrap.dedent('''
+    parent_code = textwrap.dedent("""
         import subprocess, sys, threading, time
         from bifr_bench.children import dying_with_parent
         for _ in range(4):
@@ -27,7 +27,7 @@ def test_a_child_gets_sigterm_when_its_parent_is_killed(tmp_path: Path) -> None:
                                                     'import time; time.sleep(600)']))
         print(child.pid, flush=True)
         time.sleep(600)
-    ''')
+    """)
     parent = subprocess.Popen([sys.executable, '-c', parent_code], stdout=subprocess.PIPE,
                               text=True)
     try:

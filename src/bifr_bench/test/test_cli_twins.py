@@ -28,11 +28,10 @@ from pathlib import Path
 import pytest
 import yaml
 from ament_index_python.packages import get_package_share_directory
-from geometry_msgs.msg import WrenchStamped
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import PoseWithCovariance, WrenchStamped
 from mcap.reader import make_reader
 from rclpy.serialization import serialize_message
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import PoseWithCovariance
 from std_msgs.msg import ByteMultiArray, Float64MultiArray, String
 
 from bifr_bench.bag.reader import read_messages

@@ -40,14 +40,14 @@ def test_fixture_evaluates_to_nodes_with_ros_arguments() -> None:
 
 def test_if_unless_let_env_include_and_groups(tmp_path: Path, monkeypatch) -> None:
     monkeypatch.setenv('BIFR_TEST_NS', 'rig')
-    write(tmp_path, 'inner.launch.xml', '''
+    write(tmp_path, 'inner.launch.xml', """
   <arg name="frequency" default="10.0"/>
   <node pkg="bifr_bench" exec="msg_probe" name="inner" namespace="sensors"
         args="receive std_msgs/msg/String t">
     <param name="frequency" value="$(var frequency)"/>
     <env name="INNER" value="$(var frequency)"/>
-  </node>''')
-    path = write(tmp_path, 'outer.launch.xml', '''
+  </node>""")
+    path = write(tmp_path, 'outer.launch.xml', """
   <arg name="source" default="sim"/>
   <let name="is_sim" value="true"/>
   <executable cmd="echo sim" name="sim_only" if="$(var is_sim)"/>
@@ -63,7 +63,7 @@ def test_if_unless_let_env_include_and_groups(tmp_path: Path, monkeypatch) -> No
   <executable cmd="echo $(var leaks) $(var source) $(find-pkg-share bifr_bench)" name="last"/>
   <node pkg="bifr_bench" exec="msg_probe" name="absolute" namespace="/top">
     <param name="empty" value=""/>
-  </node>''')
+  </node>""")
     plan = load(path, {'source': 'csv'})
     names = [p.name for p in plan.processes]
     assert names == ['sim_only', 'inner', 'last', 'absolute']
@@ -75,9 +75,9 @@ def test_if_unless_let_env_include_and_groups(tmp_path: Path, monkeypatch) -> No
     # an empty value is an empty string, as in ros2 launch (rcl rejects `-p empty:=`)
     assert plan.processes[3].argv[-4:] == ('-r', '__ns:=/top', '-p', "empty:=''")
     with pytest.raises(LaunchError, match="launch variable 'scoped_away' is not set"):
-        write(tmp_path, 'scope.launch.xml', '''
+        write(tmp_path, 'scope.launch.xml', """
   <group><let name="scoped_away" value="1"/></group>
-  <executable cmd="echo $(var scoped_away)"/>''')
+  <executable cmd="echo $(var scoped_away)"/>""")
         load(tmp_path / 'scope.launch.xml')
 
 
@@ -123,7 +123,7 @@ def test_file_level_errors(tmp_path: Path) -> None:
     other_root.write_text('<launchfile/>')
     with pytest.raises(LaunchError, match='root tag is <launchfile>'):
         load(other_root)
-    with pytest.raises(LaunchError, match=r"argument\(s\) modle given but not declared"):
+    with pytest.raises(LaunchError, match=r'argument\(s\) modle given but not declared'):
         load(FIXTURES / 'probes.launch.xml', {'modle': 'A'})
 
 

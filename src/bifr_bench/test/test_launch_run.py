@@ -61,8 +61,8 @@ def test_launch_prefixes_output_and_ctrl_c_leaves_no_process(log_dir: Path) -> N
 def test_dead_node_is_reported_and_sigint_escalates(log_dir: Path) -> None:
     with ManagedProcess([BIFR, 'launch', str(FIXTURES / 'dying.launch.xml'),
                          '--sigterm-timeout', '1'], log_dir / 'launch.log') as launch:
-        launch.wait_for_output(r"\[ERROR\] \[crasher-1\]: process has died \[pid \d+, exit code 3, "
-                               r"cmd 'python3 -u -c", timeout=20)
+        launch.wait_for_output(r'\[ERROR\] \[crasher-1\]: process has died \[pid \d+, '
+                               r"exit code 3, cmd 'python3 -u -c", timeout=20)
         launch.wait_for_output(r'^\[crasher-1\] failing$', timeout=30)
         launch.wait_for_output(r"\[ERROR\] \[broken-1\]: process has died \[pid \d+, exit code 1, "
                                r"cmd '.*/msg_probe receive no_such_pkg/msg/Nothing", timeout=20)

@@ -20,7 +20,7 @@ import subprocess
 import time
 from pathlib import Path
 
-from rosbags.typesys import Stores, get_typestore, get_types_from_msg
+from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 from websockets.sync.client import connect
 
 from bifr_bench.ros.messages import get_message_class

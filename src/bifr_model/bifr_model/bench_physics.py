@@ -32,8 +32,8 @@ the thrust axis: T + F_T − m·(Δv̇ + g·sin(γ + β)) with the wings' reacti
 (T − m·(l·γ̈ + g·sin γ) on the first version's pendulum); on the fixed mount it equals T.
 
 Everything that does not depend on the state (kinematics, pitch, the thrust terms of every
-blade element, the wings' reaction) is precomputed in blocks of steps aligned to absolute step numbers, so the
-result is bitwise the same however :meth:`Bench.advance` is called.
+blade element, the wings' reaction) is precomputed in blocks of steps aligned to absolute
+step numbers, so the result is bitwise the same however :meth:`Bench.advance` is called.
 """
 
 from __future__ import annotations

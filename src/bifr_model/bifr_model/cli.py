@@ -17,13 +17,20 @@ from collections.abc import Sequence
 import numpy as np
 
 from .bench_physics import pendulum_cycle
-from .mount import compliant_frequency
-from .config import (MODELS, BenchModelConfig, default_config, default_config_path,
-                     extra_sections, load_config, save_config)
+from .config import (
+    MODELS,
+    BenchModelConfig,
+    default_config,
+    default_config_path,
+    extra_sections,
+    load_config,
+    save_config,
+)
 from .csvio import read_columns, write_columns
 from .cycles import phase_average, resample_cycle
 from .errors import BifrModelError
 from .fit import fit_thrust
+from .mount import compliant_frequency
 from .prediction import model_cycle, uniform_phase
 
 
@@ -64,8 +71,10 @@ def _evaluate(args: argparse.Namespace) -> int:
     print(f'model {config.robot.model}, f = {frequency:g} Hz, {args.samples} phase samples, '
           f'{config.aerodynamics.blade_elements} blade elements')
     print(source)
-    print(f'mean C_T0 = {prediction.mean_ct0:.6f}   (mean thrust {prediction.thrust0.mean():.6g} N)')
-    print(f'mean C_Tv = {prediction.mean_ctv:.6f}   (mean thrust {prediction.thrustv.mean():.6g} N)')
+    print(f'mean C_T0 = {prediction.mean_ct0:.6f}   '
+          f'(mean thrust {prediction.thrust0.mean():.6g} N)')
+    print(f'mean C_Tv = {prediction.mean_ctv:.6f}   '
+          f'(mean thrust {prediction.thrustv.mean():.6g} N)')
     print(f'change (C_Tv - C_T0)/C_T0 = {100.0 * prediction.relative_change:+.4f} %')
     if args.output is not None:
         write_columns(args.output, {'phase': prediction.phase, 'delta_v': delta_v,

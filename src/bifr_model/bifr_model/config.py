@@ -20,10 +20,12 @@ A file with a top-level ``model: A`` (or ``B``) is an **overlay**: its sections 
 over the shipped default of that model (:func:`default_config_path`), mapping by mapping,
 key by key, and any other value (a number, a list) replaces the default's. The bench's
 per-robot files are overlays (they add ``uncertainty``, ``simulation`` and ``sensors``), so
-that every value of the model exists once, here; a fit writes a whole file (no ``model``). Inside the three
-sections validation is strict: an unknown key, a missing key, a wrong type or a value out of
-range raises :class:`~bifr_model.errors.ConfigError` naming ``section.key``, the value and
-the allowed range. SI units everywhere; angles in degrees only in keys ending ``_deg``.
+that every value of the model exists once, here; a fit writes a whole file (no ``model``).
+
+Inside the three sections validation is strict: an unknown key, a missing key, a wrong
+type or a value out of range raises :class:`~bifr_model.errors.ConfigError` naming
+``section.key``, the value and the allowed range. SI units everywhere; angles in degrees
+only in keys ending ``_deg``.
 """
 
 from __future__ import annotations
@@ -322,7 +324,7 @@ def _chord(data: Any, section: str) -> ChordConfig:
         raise ConfigError(f'{section}.chord_over_mean has {len(chords)} values but '
                           f'{section}.r_over_R has {len(stations)} (allowed: equal lengths)')
     if stations[0] != 0.0 or stations[-1] != 1.0 or any(
-            b <= a for a, b in zip(stations, stations[1:])):
+            b <= a for a, b in zip(stations, stations[1:], strict=False)):
         raise ConfigError(f'{section}.r_over_R = {list(stations)!r} must increase strictly '
                           f'from 0 to 1')
     if min(chords) < 0.0 or max(chords) <= 0.0:
@@ -410,7 +412,7 @@ def _bench(data: Any) -> BenchConfig:
     if mount == 'rod' and not _Range(0.0, 10.0, low_open=True).contains(
             float(data.get('rod_mass', 0.0))):
         raise ConfigError('bench.rod_mass must be > 0 kg for bench.mount = rod (its bending '
-                          'mode needs the rod\'s mass)')
+                          "mode needs the rod's mass)")
     return BenchConfig(
         rod_length=_float('bench', data, 'rod_length', _Range(0.0, 10.0, low_open=True, unit='m')),
         rod_mass=_float('bench', data, 'rod_mass', _Range(0.0, 10.0, unit='kg')),

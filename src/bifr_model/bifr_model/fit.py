@@ -127,7 +127,7 @@ class _Problem:
         return np.concatenate([values, extra])
 
     def aerodynamics(self, x: Array) -> AerodynamicsConfig:
-        pitch = dict(zip(PITCH_KEYS, (x[:15] / self.pitch_scale).tolist()))
+        pitch = dict(zip(PITCH_KEYS, (x[:15] / self.pitch_scale).tolist(), strict=True))
         aero = self.config.aerodynamics
         changes: dict[str, object] = {'pitch': pitch, 'translational_coefficient': float(x[15]),
                                       'rotational_coefficient': float(x[16])}
@@ -300,7 +300,7 @@ def fit_thrust(config: BenchModelConfig, phase: ArrayLike, flapping_angle: Array
     model = problem.thrust(aero)
     residual = model - measured
     fitted = config.replace(aerodynamics=aero)
-    parameters = {name: float(v) for name, v in zip(PITCH_KEYS, aero.pitch.values())}
+    parameters = {name: float(v) for name, v in zip(PITCH_KEYS, aero.pitch.values(), strict=True)}
     parameters['translational_coefficient'] = aero.translational_coefficient
     parameters['rotational_coefficient'] = aero.rotational_coefficient
     if problem.interaction:

@@ -239,7 +239,8 @@ def stiffness_for_frequency(config: BenchModelConfig, natural_frequency: float) 
         raise InputError(f'natural frequency {natural_frequency!r} Hz is not above the '
                          f'swing mode ({math.sqrt(k11 / mech.swing_inertia) / 2 / math.pi:.3g} '
                          f'Hz)')
-    return lam * mech.modal_mass + (k12 - lam * mech.coupling)**2 / (k11 - lam * mech.swing_inertia)
+    return (lam * mech.modal_mass
+            + (k12 - lam * mech.coupling)**2 / (k11 - lam * mech.swing_inertia))
 
 
 def with_natural_frequency(config: BenchModelConfig, natural_frequency: float

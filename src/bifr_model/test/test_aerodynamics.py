@@ -7,7 +7,6 @@ import math
 
 import numpy as np
 import pytest
-
 from bifr_model.aerodynamics import section_loads, thrust_terms
 from bifr_model.config import PITCH_KEYS, BenchModelConfig, default_config
 from bifr_model.geometry import BladeElements, blade_elements

@@ -9,17 +9,21 @@ import math
 
 import numpy as np
 import pytest
-from scipy.optimize import curve_fit
-
 from bifr_model.bench_physics import Bench, bench_thrust_terms, pendulum_cycle
 from bifr_model.config import BenchModelConfig, default_config
 from bifr_model.errors import ConfigError, InputError
 from bifr_model.geometry import blade_elements
 from bifr_model.kinematics import flapping_profile, pitch_angle
-from bifr_model.mount import (compliant_frequency, mount_mechanics, mount_modes,
-                              stiffness_for_frequency, with_natural_frequency)
+from bifr_model.mount import (
+    compliant_frequency,
+    mount_mechanics,
+    mount_modes,
+    stiffness_for_frequency,
+    with_natural_frequency,
+)
 from bifr_model.normalization import reference_speed
 from bifr_model.wing_inertia import bench_wing_reaction, wing_mass_properties
+from scipy.optimize import curve_fit
 
 F = 6.0
 
@@ -192,7 +196,8 @@ def _wing_points(config: BenchModelConfig, time: np.ndarray) -> tuple[np.ndarray
     eta, _ = pitch_angle(config.aerodynamics.pitch, elements.radius, theta, 2 * np.pi * F)
     gauss = 0.5 * (1.0 + np.array([-1.0, 1.0]) / math.sqrt(3.0))   # 2-point rule on [0, 1]
     points, masses = [], []
-    for i, (r, c, dr) in enumerate(zip(elements.radius, elements.chord, elements.width)):
+    for i, (r, c, dr) in enumerate(zip(elements.radius, elements.chord, elements.width,
+                                       strict=True)):
         for xi in gauss * c:
             # span ê = (0, cos φ, sin φ); sweep ŝ = (0, −sin φ, cos φ); the trailing edge
             # lies behind the spar at −ξ(cos η e_T − sin η ŝ)

@@ -7,9 +7,13 @@ import functools
 
 import numpy as np
 import pytest
-
-from bifr_model.bench_physics import (Bench, BenchSamples, bench_thrust_terms, fixed_mount_thrust,
-                                      pendulum_cycle)
+from bifr_model.bench_physics import (
+    Bench,
+    BenchSamples,
+    bench_thrust_terms,
+    fixed_mount_thrust,
+    pendulum_cycle,
+)
 from bifr_model.config import BenchModelConfig, default_config
 from bifr_model.errors import InputError
 from bifr_model.normalization import thrust_scale

@@ -6,7 +6,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from bifr_model.cli import main
 from bifr_model.config import default_config, default_config_path, load_config, read_section
 from bifr_model.csvio import read_columns, write_columns
@@ -31,8 +30,8 @@ def test_evaluate_with_a_delta_v_history(tmp_path: Path, capsys: pytest.CaptureF
     assert np.allclose(table['ctv'], expected.ctv, rtol=1e-15)
 
 
-def test_evaluate_with_a_timed_history_folds_it_by_the_period(tmp_path: Path,
-                                                             capsys: pytest.CaptureFixture) -> None:
+def test_evaluate_with_a_timed_history_folds_it_by_the_period(
+        tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
     period = 1 / 6.0
     time = np.arange(64 * 5) * period / 64
     write_columns(tmp_path / 'dv.csv', {'time': time,
@@ -48,7 +47,8 @@ def test_fit_writes_a_loadable_configuration_keeping_other_sections(
         tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
     config = default_config('A')
     source = tmp_path / 'robot.yaml'
-    source.write_text(default_config_path('A').read_text() + 'sensors:\n  load_cell: {rate: 1000}\n')
+    source.write_text(default_config_path('A').read_text()
+                      + 'sensors:\n  load_cell: {rate: 1000}\n')
     phase = uniform_phase(64)
     phi = flapping_profile(config.robot).evaluate(2 * np.pi * phase)[0]
     thrust = model_cycle(config, 64).thrust0 * 1.1

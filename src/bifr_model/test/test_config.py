@@ -8,10 +8,17 @@ from pathlib import Path
 
 import pytest
 import yaml
-
-from bifr_model.config import (PITCH_KEYS, config_from_dict, config_to_dict, default_config,
-                               default_config_path, extra_sections, load_config, read_section,
-                               save_config)
+from bifr_model.config import (
+    PITCH_KEYS,
+    config_from_dict,
+    config_to_dict,
+    default_config,
+    default_config_path,
+    extra_sections,
+    load_config,
+    read_section,
+    save_config,
+)
 from bifr_model.errors import ConfigError
 
 

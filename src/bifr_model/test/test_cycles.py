@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from bifr_model.cycles import fourier_shift, phase_average, resample_cycle
 from bifr_model.errors import InputError
 

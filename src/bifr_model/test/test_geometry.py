@@ -6,11 +6,10 @@ import dataclasses
 
 import numpy as np
 import pytest
-from scipy.integrate import quad
-
 from bifr_model.config import ChordConfig, default_config
 from bifr_model.errors import ConfigError
 from bifr_model.geometry import blade_elements, chord_at, chord_cumulative_area
+from scipy.integrate import quad
 
 SHAPES = [ChordConfig('rectangular'), ChordConfig('elliptic'),
           ChordConfig('tabulated', (0.0, 0.3, 1.0), (2.0, 1.5, 0.25))]

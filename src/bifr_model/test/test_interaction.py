@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from bifr_model.interaction import clap_and_peel
 
 

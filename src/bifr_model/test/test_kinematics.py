@@ -6,13 +6,19 @@ import dataclasses
 
 import numpy as np
 import pytest
-from scipy.optimize import minimize_scalar
-
 from bifr_model.config import PITCH_KEYS, ProfileConfig, default_config
 from bifr_model.errors import InputError
-from bifr_model.kinematics import (SampledSignal, SpinUp, _four_bar_output, crank_rocker_profile,
-                                   flapping_profile, flapping_state, periodic_derivatives,
-                                   pitch_angle)
+from bifr_model.kinematics import (
+    SampledSignal,
+    SpinUp,
+    _four_bar_output,
+    crank_rocker_profile,
+    flapping_profile,
+    flapping_state,
+    periodic_derivatives,
+    pitch_angle,
+)
+from scipy.optimize import minimize_scalar
 
 CRANK = ProfileConfig('crank_rocker', 1.0, 4.0, 2.5, 4.0)
 
@@ -147,7 +153,7 @@ def test_sampled_signal_rejects_out_of_order_stamps() -> None:
 
 def test_pitch_series_matches_the_papers_formula() -> None:
     rng = np.random.default_rng(0)
-    pitch = dict(zip(PITCH_KEYS, rng.normal(size=15)))
+    pitch = dict(zip(PITCH_KEYS, rng.normal(size=15), strict=True))
     r = np.array([0.02, 0.07])
     theta = np.linspace(0.0, 6.0, 7)
     omega = 37.7

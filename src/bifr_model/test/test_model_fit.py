@@ -7,7 +7,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from bifr_model.config import PITCH_KEYS, BenchModelConfig, default_config, load_config
 from bifr_model.errors import InputError
 from bifr_model.fit import _Problem, fit_thrust

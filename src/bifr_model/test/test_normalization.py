@@ -7,11 +7,15 @@ import math
 
 import numpy as np
 import pytest
-
 from bifr_model.config import default_config
 from bifr_model.errors import InputError
-from bifr_model.normalization import (cycle_mean, reference_speed, relative_change,
-                                      thrust_coefficient, thrust_scale)
+from bifr_model.normalization import (
+    cycle_mean,
+    reference_speed,
+    relative_change,
+    thrust_coefficient,
+    thrust_scale,
+)
 from bifr_model.prediction import model_cycle
 
 

@@ -6,7 +6,6 @@ import dataclasses
 
 import numpy as np
 import pytest
-
 from bifr_model.config import default_config
 from bifr_model.errors import InputError
 from bifr_model.kinematics import flapping_profile

@@ -101,11 +101,11 @@ def markdown_table(rows: Sequence[ChangeRow]) -> str:
 
 #: What the report says under the change table.
 CHANGE_TABLE_NOTE = ('± : combined standard uncertainty (k = 1; docs/estimator.md); the '
-                     'C̄_T\'s include the geometry (ρ, R, Φ, S), which the changes share and '
+                     "C̄_T's include the geometry (ρ, R, Φ, S), which the changes share and "
                      'cancel. Difference / u: (measured − modelled change) in units of its '
                      'standard uncertainty. Model C̄_T0 (configured): the model for the '
                      'configured kinematics at the measured f, to compare with the fixed '
-                     'test\'s C̄_T.')
+                     "test's C̄_T.")
 
 
 def budget_table(results: Sequence[ExperimentResult]) -> str:

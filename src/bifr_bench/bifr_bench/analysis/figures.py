@@ -88,7 +88,7 @@ def fit_figure(phase: Array, measured: Array, spread: Array, model: Array, r_squ
               label='load cell, phase average')
     if corrected is not None:
         axes.plot(phase, corrected * mN, color='tab:green', linewidth=1.5,
-                  label="load cell, its response undone (fitted)")
+                  label='load cell, its response undone (fitted)')
     axes.plot(phase, model * mN, color='black', linestyle='--', linewidth=1.5,
               label=f'{model_label} (R² = {r_squared:.4f})')
     axes.set_xlabel('t/τ (1)')
@@ -123,7 +123,7 @@ def coefficient_vs_frequency_figure(robot_model: str, points: Sequence[Coefficie
         statistical = [p.statistical if np.isfinite(p.statistical) else 0.0 for p in mine]
         axes.errorbar(x, y, yerr=statistical, fmt='none', elinewidth=4, capsize=0,
                       color=style.get('color'), alpha=0.6)
-        spans.extend(v + sign * u for v, u in zip(y, total) for sign in (-1, 1))
+        spans.extend(v + sign * u for v, u in zip(y, total, strict=True) for sign in (-1, 1))
     if spans:
         centre = float(np.mean(spans))
         half = max(0.05 * abs(centre), 0.55 * (max(spans) - min(spans)))
@@ -153,7 +153,7 @@ def vibration_figure(robot_model: str, phase: Array, delta_v: Array, flapping_ra
     """
     figure = _figure(7.0, 2.2 + 2.3 * len(stations))
     panels = figure.subplots(len(stations), 1, sharex=True, squeeze=False)[:, 0]
-    for axes, station in zip(panels, stations):
+    for axes, station in zip(panels, stations, strict=False):
         # one shared axis, as the paper compares them: a Δv twenty times smaller than r·φ̇
         # must look twenty times smaller
         axes.axhline(0.0, color='grey', linewidth=0.8)
@@ -197,7 +197,7 @@ def coefficient_profile_figure(robot_model: str, phase: Array, ct0: Array, ctv: 
     axes.set_xlabel('t/τ (1)')
     axes.set_ylabel('thrust coefficient C_T (1)')
     axes.set_xlim(0.0, 1.0)
-    axes.set_title(f'Model {robot_model}: model on the oscillatory test\'s cycles, '
+    axes.set_title(f"Model {robot_model}: model on the oscillatory test's cycles, "
                    f'f = {frequency:.2f} Hz, {cycles} cycles averaged', fontsize='medium')
     axes.grid(True, alpha=0.3)
     axes.legend(loc='best', fontsize='small')

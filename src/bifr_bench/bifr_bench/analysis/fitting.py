@@ -97,7 +97,8 @@ def write_parameters(fit: BagFit, path: Path, source_config: Path | None = None)
     header = (f'Model {fit.data.robot_model} fitted by `bifr fit` to {fit.data.bag}\n'
               f'{fit.average.count} steady cycles phase-averaged, f = '
               f'{fit.average.frequency:.4f} Hz, {fit.average.phase.size} phase samples, '
-              f'load-cell response {"undone" if fit.thrust is not fit.average.thrust else "kept"}\n'
+              f'load-cell response '
+              f'{"undone" if fit.thrust is not fit.average.thrust else "kept"}\n'
               f'R² = {result.r_squared:.6f}, RMS residual = {result.rms:.3e} N, '
               f'{result.evaluations} model evaluations over {result.starts} starts\n'
               f'use: model_parameters:={path}')

@@ -31,8 +31,13 @@ from bifr_model.normalization import reference_speed, thrust_scale
 from bifr_bench.analysis import figures
 from bifr_bench.analysis.averaging import average_cycles, average_predictions
 from bifr_bench.analysis.bagdata import read_cycles
-from bifr_bench.analysis.change_table import (CHANGE_TABLE_NOTE, budget_table, change_rows,
-                                              csv_table, markdown_table)
+from bifr_bench.analysis.change_table import (
+    CHANGE_TABLE_NOTE,
+    budget_table,
+    change_rows,
+    csv_table,
+    markdown_table,
+)
 from bifr_bench.analysis.errors import AnalysisError
 from bifr_bench.analysis.html import Section, report_page
 from bifr_bench.analysis.robots import robot_config
@@ -149,8 +154,8 @@ def build_report(bags: Sequence[Path | str], output: Path,
                         model, mean.phase, mean.ct0, mean.ctv, mean.mean_ct0, mean.mean_ctv,
                         average.frequency, mean.count),
                     f'Model {model}: C_T0 and C_Tv over the cycle',
-                    'The model node\'s prediction without vibration (C_T0) and with the '
-                    'measured Δv (C_Tv), averaged over the oscillatory test\'s steady '
+                    "The model node's prediction without vibration (C_T0) and with the "
+                    "measured Δv (C_Tv), averaged over the oscillatory test's steady "
                     'cycles; dashed: the means.')
         fixed_group = pick_group(groups, model, options.frequency, 'fixed')
         if fixed_group is not None and fixed_group.fixed is not None:
@@ -164,11 +169,12 @@ def build_report(bags: Sequence[Path | str], output: Path,
                     for c, p in pairs], axis=0)
                 add(f'thrust_{model}.png', figures.fit_figure(
                         average.phase, average.thrust, average.thrust_spread, model_thrust,
-                        r_squared(average.thrust, model_thrust), f'Model {model}: fixed test, f = {average.frequency:.2f} Hz, '
+                        r_squared(average.thrust, model_thrust),
+                        f'Model {model}: fixed test, f = {average.frequency:.2f} Hz, '
                         f'{average.count} cycles', model_label='model node T0'),
                     f'Model {model}: load-cell thrust and model over the cycle',
                     'Phase-averaged load-cell thrust of the fixed test beside the model '
-                    'node\'s T0 on the same cycles (its configured coefficients; bifr fit '
+                    "node's T0 on the same cycles (its configured coefficients; bifr fit "
                     'refits them).')
     (output / 'change_table.md').write_text(table + '\n', encoding='utf-8')
     (output / 'change_table.csv').write_text(csv_table(rows), encoding='utf-8')
@@ -176,9 +182,9 @@ def build_report(bags: Sequence[Path | str], output: Path,
                  f'{r.setup} {r.robot_model} at {r.flapping_frequency:.2f} Hz'
                  for r in sorted(results, key=lambda r: (r.robot_model, r.flapping_frequency,
                                                           r.setup))) + '.',
-             'Measured change: the oscillatory test\'s C̄_T against the fixed test\'s at the '
+             "Measured change: the oscillatory test's C̄_T against the fixed test's at the "
              'same frequency. Modelled change: (C̄_Tv − C̄_T0)/C̄_T0 of the model node on the '
-             'oscillatory test\'s steady cycles. Built by bifr report on '
+             "oscillatory test's steady cycles. Built by bifr report on "
              + time.strftime('%Y-%m-%d %H:%M:%S') + '.', CHANGE_TABLE_NOTE]
     tables = [('Change of the mean thrust coefficient', table)] if rows else []
     tables.append(('Uncertainty budget of the mean thrust (standard uncertainties, k = 1)',

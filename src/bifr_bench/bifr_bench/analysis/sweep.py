@@ -77,7 +77,7 @@ def plan_sweep(output: Path, frequencies: Sequence[float], models: Sequence[str]
     if len(set(names)) != len(names):
         raise AnalysisError(f'frequencies {" ".join(names)}: one is given twice')
     ordered = sorted(frequencies)
-    for low, high in zip(ordered, ordered[1:]):
+    for low, high in zip(ordered, ordered[1:], strict=False):
         if high - low <= FREQUENCY_TOLERANCE * high:
             raise AnalysisError(f'frequencies {low:g} and {high:g} Hz lie within '
                                 f'{FREQUENCY_TOLERANCE:.0%} of each other: the report would '

@@ -21,7 +21,6 @@ from bifr_bench.bag.errors import BagError, UnknownTypeError
 from bifr_bench.bag.qos import subscription_qos, to_bag_qos
 from bifr_bench.ros.messages import MessageTypeError, get_message_class
 
-
 # Messages a subscription callback takes beyond the one it was called with, at most: a bound
 # that keeps the other topics and the timers served during a burst.
 _MAX_TAKES_PER_CALLBACK = 200

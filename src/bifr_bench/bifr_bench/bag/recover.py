@@ -31,9 +31,9 @@ from rosbags.rosbag2.storage_mcap import decompress, get_qos
 
 from bifr_bench.bag.errors import BagError
 from bifr_bench.bag.reader import DAMAGE, checked_messages, open_bag
-from bifr_bench.ros.messages import MessageTypeError, get_message_class
 from bifr_bench.bag.typestore import bench_typestore
 from bifr_bench.bag.writer import BagWriter
+from bifr_bench.ros.messages import MessageTypeError, get_message_class
 
 _MAGIC = b'\x89MCAP0\r\n'
 _SCHEMA, _CHANNEL, _MESSAGE, _CHUNK, _FOOTER, _DATA_END = 0x03, 0x04, 0x05, 0x06, 0x02, 0x0F

@@ -35,7 +35,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                               description='Record topics into a new bag (rosbag2 format 9).')
     record.add_argument('topics', nargs='*', metavar='TOPIC', help='topics to record')
     record.add_argument('--topics', nargs='+', default=[], dest='topic_list', metavar='TOPIC',
-                        help='topics to record (as Jazzy\'s ros2 bag record --topics)')
+                        help="topics to record (as Jazzy's ros2 bag record --topics)")
     record.add_argument('-a', '--all', '--all-topics', action='store_true', dest='all',
                         help='record every topic, also those that appear later (services '
                              'are not recorded)')
@@ -65,7 +65,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     play.add_argument('-l', '--loop', action='store_true', help='play over and over')
     play.add_argument('--topics', nargs='+', default=[], metavar='TOPIC',
                       help='play only these topics')
-    play.add_argument('--clock', type=finite_float, nargs='?', const=DEFAULT_CLOCK_HZ, metavar='HZ',
+    play.add_argument('--clock', type=finite_float, nargs='?', const=DEFAULT_CLOCK_HZ,
+                      metavar='HZ',
                       help='publish the bag time on /clock at HZ '
                            f'(default without HZ: {DEFAULT_CLOCK_HZ:g})')
     play.add_argument('--wait-for-subscribers', type=int, default=0, metavar='N',
@@ -167,7 +168,7 @@ def _remappings(rules: list[str]) -> tuple[tuple[str, str], ...]:
     for rule in rules:
         old, sep, new = rule.partition(':=')
         if not sep or not old or not new:
-            raise CliError(f"--remap {rule}: give OLD:=NEW, e.g. /load_cell/wrench:=/lc/wrench")
+            raise CliError(f'--remap {rule}: give OLD:=NEW, e.g. /load_cell/wrench:=/lc/wrench')
         pairs.append((absolute_topic(old), absolute_topic(new)))
     return tuple(pairs)
 

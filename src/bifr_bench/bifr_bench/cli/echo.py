@@ -9,10 +9,21 @@ from typing import Any
 
 from bifr_bench.bag.qos import subscription_qos
 from bifr_bench.cli.errors import CliError, finite_float
-from bifr_bench.cli.formatting import (DEFAULT_TRUNCATE_LENGTH, check_field, select_field,
-                                       to_csv, to_yaml)
-from bifr_bench.cli.graph import (CommandNode, NoPublisher, TopicOnGraph, absolute_topic,
-                                  command_node, wait_for_publishers)
+from bifr_bench.cli.formatting import (
+    DEFAULT_TRUNCATE_LENGTH,
+    check_field,
+    select_field,
+    to_csv,
+    to_yaml,
+)
+from bifr_bench.cli.graph import (
+    CommandNode,
+    NoPublisher,
+    TopicOnGraph,
+    absolute_topic,
+    command_node,
+    wait_for_publishers,
+)
 from bifr_bench.ros.messages import MessageTypeError, get_message_class
 
 # s bifr gives a publisher to appear: it has no graph daemon that knows the topic already.

@@ -9,9 +9,13 @@ from pathlib import Path
 from bifr_bench.bag.errors import BagError
 from bifr_bench.cli.errors import CliError
 from bifr_bench.experiments.results import ModelComparison, ResultError, results_table
-from bifr_bench.experiments.series import (ExperimentError, check_run_arguments,
-                                           default_output_directory, plan_series,
-                                           run_experiment)
+from bifr_bench.experiments.series import (
+    ExperimentError,
+    check_run_arguments,
+    default_output_directory,
+    plan_series,
+    run_experiment,
+)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

@@ -20,7 +20,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         '(default: output/fit_BAGNAME)')
     parser.add_argument('--config', type=Path,
                         help="the robot's configuration, the fit's first start (default: the "
-                        'installed config/model_<M>.yaml of the bag\'s robot)')
+                        "installed config/model_<M>.yaml of the bag's robot)")
     parser.add_argument('--starts', type=int, default=4,
                         help='starts of the multi-start fit (default: 4)')
     parser.add_argument('--raw-load-cell', action='store_true',
@@ -33,13 +33,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Fit, write the YAML, the figure and the CSV, print R² and the paths."""
+    from bifr_model.config import read_section
+    from bifr_model.errors import ConfigError
+
     from bifr_bench.analysis.bagdata import read_cycles
     from bifr_bench.analysis.figures import fit_figure, save_png
     from bifr_bench.analysis.fitting import fit_bag, write_parameters
     from bifr_bench.analysis.load_cell_response import load_cell_settings
     from bifr_bench.analysis.robots import config_path, robot_config
-    from bifr_model.config import read_section
-    from bifr_model.errors import ConfigError
 
     if args.starts < 1:
         raise CliError(f'--starts {args.starts}: at least 1')
@@ -80,7 +81,7 @@ def run(args: argparse.Namespace) -> int:
         writer.writerow(['phase', 'flapping_angle', 'thrust_measured', 'thrust_spread',
                          'thrust_fitted', 'thrust_model'])
         for row in zip(average.phase, average.flapping_angle, average.thrust,
-                       average.thrust_spread, fit.thrust, result.model_thrust):
+                       average.thrust_spread, fit.thrust, result.model_thrust, strict=True):
             writer.writerow([repr(float(v)) for v in row])
     print(f'Model {fit.data.robot_model}, {average.count} steady cycles of {args.bag}, '
           f'f = {average.frequency:.4f} Hz, {average.phase.size} phase samples, load-cell '

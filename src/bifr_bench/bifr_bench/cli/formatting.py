@@ -102,7 +102,7 @@ def array_placeholder(value: Sequence[Any], field_type: Any) -> str:
 def _fields(message: Any) -> list[tuple[str, Any, Any]]:
     names = type(message).get_fields_and_field_types().keys()
     return [(name, getattr(message, name), slot)
-            for name, slot in zip(names, type(message).SLOT_TYPES)]
+            for name, slot in zip(names, type(message).SLOT_TYPES, strict=True)]
 
 
 def to_ordered(message: Any, length: int | None = None, no_arr: bool = False,

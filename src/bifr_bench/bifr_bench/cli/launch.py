@@ -9,12 +9,12 @@ import time
 from pathlib import Path
 
 from bifr_bench.cli.errors import CliError, finite_float
-from bifr_bench.stopping import StopRequest
 from bifr_bench.launching.description import LaunchPlan
 from bifr_bench.launching.errors import LaunchError
 from bifr_bench.launching.executables import find_launch_file
 from bifr_bench.launching.parser import load
 from bifr_bench.launching.runner import LaunchRunner
+from bifr_bench.stopping import StopRequest
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -50,7 +50,7 @@ def _log_path() -> Path:
 
 
 def _show_args(plan: LaunchPlan) -> None:
-    print('Arguments (pass arguments as \'<name>:=<value>\'):')
+    print("Arguments (pass arguments as '<name>:=<value>'):")
     for argument in plan.arguments:
         print(f"\n    '{argument.name}':")
         print(f'        {argument.description or "no description given"}')

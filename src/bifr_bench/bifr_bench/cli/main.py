@@ -18,8 +18,7 @@ import argparse
 import os
 import sys
 
-from bifr_bench.cli import bag, chart, echo, experiments, fit, launch, report, sweep, topic
-from bifr_bench.cli import view
+from bifr_bench.cli import bag, chart, echo, experiments, fit, launch, report, sweep, topic, view
 from bifr_bench.cli.errors import CliError, OneLineParser
 
 
@@ -45,7 +44,7 @@ def build_parser() -> argparse.ArgumentParser:
     experiments.add_arguments(commands.add_parser(
         'experiments', help="run the paper's experiment series",
         description='Run the fixed and oscillatory tests of each robot on the bench, record '
-        'each to a bag, and print the results in the form of the paper\'s table.'))
+        "each to a bag, and print the results in the form of the paper's table."))
     fit.add_arguments(commands.add_parser(
         'fit', help="fit the model to a fixed test's load-cell thrust",
         description='Phase-average the steady cycles of a fixed-test bag, fit the model '
@@ -57,7 +56,7 @@ def build_parser() -> argparse.ArgumentParser:
         'run; runs whose bags exist are skipped unless --force.'))
     report.add_arguments(commands.add_parser(
         'report', help='figures, change table and HTML page from bags',
-        description="Build the report of a set of bags: C_T vs f, Δv and r·φ̇ over the "
+        description='Build the report of a set of bags: C_T vs f, Δv and r·φ̇ over the '
         'cycle, C_T0 and C_Tv over the cycle, the change table (Markdown, CSV) and one '
         'self-contained HTML page.'))
     chart.add_arguments(commands.add_parser(

@@ -25,7 +25,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help='directory of the report (default: output/report_DATE_TIME)')
     parser.add_argument('--stations-a', type=_fraction, nargs='+', default=[0.25, 0.35],
                         metavar='R_FRACTION', help='spanwise stations r/R of Model A in the '
-                        'Δv vs r·φ̇ figure (default: 0.25 0.35, the paper\'s)')
+                        "Δv vs r·φ̇ figure (default: 0.25 0.35, the paper's)")
     parser.add_argument('--stations-b', type=_fraction, nargs='+', default=[0.15],
                         metavar='R_FRACTION', help='stations of Model B (default: 0.15)')
     parser.add_argument('--frequency', type=float,

@@ -65,7 +65,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     pub.add_argument('topic')
     pub.add_argument('type', help='message type, e.g. std_msgs/msg/String')
     pub.add_argument('values', nargs='?', default='{}',
-                     help="field values in YAML, e.g. \"{data: hello}\" (default: {})")
+                     help='field values in YAML, e.g. "{data: hello}" (default: {})')
     pub.add_argument('-r', '--rate', type=finite_float, default=1.0, metavar='HZ',
                      help='publishing rate, timer-paced; a late timer call catches up, so '
                           'the mean rate is exact (default: 1)')
@@ -184,7 +184,7 @@ class RateMeter:
         if len(self.times) < 2 or not fresh:
             return None
         stamps = list(self.times)
-        gaps = [b - a for a, b in zip(stamps, stamps[1:])]
+        gaps = [b - a for a, b in zip(stamps, stamps[1:], strict=False)]
         mean = sum(gaps) / len(gaps)
         std = math.sqrt(sum((g - mean) ** 2 for g in gaps) / len(gaps))
         return (f'average rate: {1.0 / mean:.3f}\n'

@@ -7,8 +7,12 @@ estimator node only converts messages to calls and results to messages. Methods,
 noise gain and the robustness policy: docs/estimator.md.
 """
 
-from bifr_bench.estimation.diagnostics import (CycleDropReason, DiagnosticsSnapshot, DropReason,
-                                               StreamStatus)
+from bifr_bench.estimation.diagnostics import (
+                                               CycleDropReason,
+                                               DiagnosticsSnapshot,
+                                               DropReason,
+                                               StreamStatus,
+)
 from bifr_bench.estimation.errors import EstimatorError, SettingsError
 from bifr_bench.estimation.estimator import Estimator
 from bifr_bench.estimation.offline import run_offline

@@ -162,7 +162,7 @@ class DiagnosticsSnapshot:
             values[f'{name}.age'] = f'{status.age:.6g}'
             values[f'{name}.stale'] = str(status.stale).lower()
         for k, (occluded, invalid) in enumerate(zip(self.marker_occlusions,
-                                                    self.marker_invalid), start=1):
+                                                    self.marker_invalid, strict=True), start=1):
             values[f'marker_{k}.occluded'] = str(occluded)
             values[f'marker_{k}.invalid'] = str(invalid)
         values['pendulum_angle.disagreement_rms'] = f'{self.pendulum_angle_disagreement_rms:.6g}'

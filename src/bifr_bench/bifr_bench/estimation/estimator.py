@@ -25,20 +25,40 @@ from statistics import median
 
 import numpy as np
 
-from bifr_bench.estimation.cycles import (CycleSegmenter, Maximum, evaluate_periodic,
-                                          fit_periodic, parabola_bias, phase_grid)
-from bifr_bench.estimation.diagnostics import (STREAMS, CycleDropReason, DiagnosticsSnapshot,
-                                               DropReason, StreamCounters, StreamStatus)
+from bifr_bench.estimation.cycles import (
+    CycleSegmenter,
+    Maximum,
+    evaluate_periodic,
+    fit_periodic,
+    parabola_bias,
+    phase_grid,
+)
+from bifr_bench.estimation.diagnostics import (
+    STREAMS,
+    CycleDropReason,
+    DiagnosticsSnapshot,
+    DropReason,
+    StreamCounters,
+    StreamStatus,
+)
 from bifr_bench.estimation.differentiator import SavitzkyGolayDifferentiator
-from bifr_bench.estimation.markers import (FLAPPING_MARKERS, MARKER_IDS, PENDULUM_MARKERS,
-                                           marker_angles)
+from bifr_bench.estimation.markers import (
+    FLAPPING_MARKERS,
+    MARKER_IDS,
+    PENDULUM_MARKERS,
+    marker_angles,
+)
 from bifr_bench.estimation.mean_thrust import MeanThrustAccumulator, pendulum_thrust
 from bifr_bench.estimation.results import Cycle, DeltaVBatch, EstimatorOutput, MeanThrustEstimate
 from bifr_bench.estimation.settings import EstimatorSettings
 from bifr_bench.estimation.signals import SampleBuffer, interval_mean, resample
 from bifr_bench.estimation.steady import SteadyStateDetector
-from bifr_bench.estimation.uncertainty import (LoadCellZero, ZeroCorrection, zero_correction,
-                                               zero_standard_uncertainty)
+from bifr_bench.estimation.uncertainty import (
+    LoadCellZero,
+    ZeroCorrection,
+    zero_correction,
+    zero_standard_uncertainty,
+)
 
 _MARKER_COUNT = len(MARKER_IDS)
 _STANDARD_IDS = np.array(MARKER_IDS)

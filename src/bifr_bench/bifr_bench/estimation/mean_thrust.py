@@ -19,8 +19,12 @@ import numpy as np
 
 from bifr_bench.estimation.results import MeanThrustEstimate
 from bifr_bench.estimation.settings import EstimatorSettings
-from bifr_bench.estimation.uncertainty import (ZeroCorrection, budget_total,
-                                               correlated_standard_error, zero_correction)
+from bifr_bench.estimation.uncertainty import (
+    ZeroCorrection,
+    budget_total,
+    correlated_standard_error,
+    zero_correction,
+)
 
 
 def pendulum_thrust(pendulum_angle: np.ndarray | float, robot_mass: float, rod_mass: float,

@@ -39,7 +39,7 @@ class SampleBuffer:
     def append(self, time: float, *values: float) -> None:
         """Append one sample; the caller guarantees ``time`` > ``last_time``."""
         self.times.append(time)
-        for column, value in zip(self.columns, values):
+        for column, value in zip(self.columns, values, strict=True):
             column.append(value)
 
     def window(self, start: float, end: float) -> tuple[np.ndarray, list[np.ndarray]]:

@@ -16,14 +16,18 @@ from typing import Any
 from bifr_model.config import BenchModelConfig
 from bifr_model.errors import BifrModelError
 
-from bifr_msgs.msg import CycleKinematics, CyclePrediction, MeanThrust
 from bifr_bench.bag.reader import read_messages
 from bifr_bench.bag.records import decoded_messages
 from bifr_bench.estimation import Estimator
+from bifr_bench.ros.estimator_io import (
+    INPUT_TOPICS,
+    EstimatorIO,
+    config_uncertainty,
+    estimator_settings,
+)
 from bifr_bench.ros.model_io import prediction_message
-from bifr_bench.ros.estimator_io import INPUT_TOPICS, EstimatorIO, config_uncertainty
-from bifr_bench.ros.estimator_io import estimator_settings
 from bifr_bench.ros.time import to_nanoseconds
+from bifr_msgs.msg import CycleKinematics, CyclePrediction, MeanThrust
 
 
 @dataclass

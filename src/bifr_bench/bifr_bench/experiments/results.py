@@ -19,8 +19,10 @@ from bifr_model.errors import BifrModelError
 from bifr_model.prediction import predict_cycle
 
 from bifr_bench.bag.records import decoded_messages
-from bifr_bench.estimation.uncertainty import (correlated_standard_error,
-                                               relative_change_uncertainty)
+from bifr_bench.estimation.uncertainty import (
+    correlated_standard_error,
+    relative_change_uncertainty,
+)
 
 RESULT_TOPICS = ('/estimator/mean_thrust', '/estimator/cycles', '/model/prediction')
 _NAN = math.nan
@@ -165,7 +167,7 @@ def read_result(bag: Path | str, steady_cycles: int | None = None, seed: int | N
             last, 'thrust_coefficient_statistical_uncertainty', _NAN),
         flapping_frequency_uncertainty=getattr(last, 'flapping_frequency_uncertainty', _NAN),
         budget=tuple(zip(getattr(last, 'budget_terms', ()),
-                         (float(v) for v in getattr(last, 'budget_values', ())))),
+                         (float(v) for v in getattr(last, 'budget_values', ())), strict=True)),
         first_cycle_index=first_index, last_cycle_index=last.last_cycle_index,
         gap_restarts=int(getattr(last, 'gap_restarts', 0)),
         drift_corrected=bool(getattr(last, 'drift_corrected', False)),
@@ -290,7 +292,7 @@ def results_table(rows: list[ModelComparison]) -> str:
             f'{row.difference / row.difference_uncertainty:+.1f} | '
             f'{f.cycle_count} / {o.cycle_count}{gaps} | {f.seed} / {o.seed} |')
     lines.append('')
-    lines.append('± : combined standard uncertainty (k = 1, docs/estimator.md). C̄_T\'s '
+    lines.append("± : combined standard uncertainty (k = 1, docs/estimator.md). C̄_T's "
                  'includes the geometry (ρ, R, Φ, S), which both changes share and cancel; '
                  'difference / u: (measured − predicted change) in units of its u.')
     return '\n'.join(lines)

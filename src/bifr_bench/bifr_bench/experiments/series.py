@@ -27,17 +27,17 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import rclpy
+from bifr_model.bench_physics import SETUPS
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 
-from bifr_model.bench_physics import SETUPS
-from bifr_msgs.msg import MeanThrust
-from bifr_bench.experiments.results import ExperimentResult, read_result
 from bifr_bench.children import dying_with_parent
+from bifr_bench.experiments.results import ExperimentResult, read_result
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.sensors.load_cell import LoadCellSettings, tare_window
 from bifr_bench.stopping import StopRequest
+from bifr_msgs.msg import MeanThrust
 
 
 class ExperimentError(RuntimeError):
@@ -202,7 +202,7 @@ def _monitor(plan: ExperimentPlan, launcher: subprocess.Popen[bytes],
         # The bag must hold every cycle of the mean: the recorder (the only subscriber of
         # the mean besides this monitor) is subscribed before the motor starts.
         spin_until(lambda: node.count_subscribers('/estimator/mean_thrust') >= 2,
-                   'the recorder\'s subscription')
+                   "the recorder's subscription")
         if fixed:
             # The zero before: a whole window of readings with the motor off.
             rest = len(readings)

@@ -26,8 +26,7 @@ from pathlib import Path
 from bifr_bench.launching.description import OUTPUTS, ArgumentSpec, LaunchPlan, ProcessSpec
 from bifr_bench.launching.errors import LaunchError
 from bifr_bench.launching.executables import find_executable
-from bifr_bench.launching.substitutions import (Scope, SubstitutionError, evaluate,
-                                                split_command)
+from bifr_bench.launching.substitutions import Scope, SubstitutionError, evaluate, split_command
 from bifr_bench.launching.xml_tree import Element, parse_file
 
 _CONDITIONS = frozenset({'if', 'unless'})

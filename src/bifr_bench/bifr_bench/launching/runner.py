@@ -23,8 +23,9 @@ from pathlib import Path
 from typing import IO, TextIO
 
 from bifr_bench.children import dying_with_parent
-from bifr_bench.stopping import StopRequest
 from bifr_bench.launching.description import ProcessSpec
+from bifr_bench.stopping import StopRequest
+
 
 def _handles_sigint_itself(spec: ProcessSpec) -> bool:
     """A ROS node (its argv holds --ros-args) or one of this package's own programs."""

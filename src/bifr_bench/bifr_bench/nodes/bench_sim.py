@@ -16,24 +16,23 @@ from __future__ import annotations
 import time
 
 import numpy as np
+from bifr_model.bench_physics import MIN_STEPS_PER_CYCLE, Bench
+from bifr_model.config import MOUNT_KINDS
+from bifr_model.errors import BifrModelError
+from bifr_model.kinematics import flapping_profile, flapping_state
 from rclpy.duration import Duration
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from std_srvs.srv import Trigger
 
-from bifr_model.bench_physics import MIN_STEPS_PER_CYCLE, Bench
-from bifr_model.config import MOUNT_KINDS
-from bifr_model.errors import BifrModelError
-from bifr_model.kinematics import flapping_profile, flapping_state
-
-from bifr_msgs.msg import BenchState
 from bifr_bench.config import ROBOT_MODELS, load_model_config, node_section, resolve_config_path
-from bifr_bench.ros.diagnostics import OK, WARN, DiagnosticsPublisher, Status
 from bifr_bench.errors import StartupError
+from bifr_bench.ros.diagnostics import OK, WARN, DiagnosticsPublisher, Status
 from bifr_bench.ros.node_main import run_node
 from bifr_bench.ros.parameters import Parameter, declare_parameters
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.ros.time import to_stamp
+from bifr_msgs.msg import BenchState
 
 SETUPS = (BenchState.SETUP_FIXED, BenchState.SETUP_OSCILLATORY)
 
@@ -48,7 +47,7 @@ PARAMETERS = [
               '"spring" or "rod" (compliant; docs/bench.md); empty: the config file\'s '
               'bench.mount', choices=('', *MOUNT_KINDS)),
     Parameter('frequency', 6.0, 'flapping frequency f after spin-up, Hz (default: the config '
-              'file\'s bench.flapping_frequency)', minimum=0.1, maximum=100.0),
+              "file's bench.flapping_frequency)", minimum=0.1, maximum=100.0),
     Parameter('state_rate', 1000.0, 'rate of the ground-truth samples, Hz; times '
               f'steps_per_sample at least {MIN_STEPS_PER_CYCLE} × frequency',
               minimum=1.0, maximum=20000.0),
@@ -61,7 +60,7 @@ PARAMETERS = [
     Parameter('autostart', True, 'start the motor after start_delay; false: rest until the '
               'bench_sim/start_motor service is called'),
     Parameter('spin_up_time', 2.0, 'time the motor takes to reach the frequency, s (default: '
-              'the config file\'s bench.spin_up_time)',
+              "the config file's bench.spin_up_time)",
               minimum=0.0, maximum=600.0),
     Parameter('time_scale', 1.0, 'bench seconds per wall second (1: real time; above 1 also '
               'publishes /clock)', minimum=0.01, maximum=1000.0),

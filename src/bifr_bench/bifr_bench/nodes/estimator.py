@@ -1,7 +1,8 @@
 """estimator: Δv, the flapping cycles, the mean thrust and C_T, live.
 
 Reads ``load_cell/wrench``, ``pendulum/joint_states``, ``mocap/markers`` and
-``stroboscope/frequency`` and ``load_cell/zero`` (the tare protocol); publishes ``estimator/delta_v`` (bifr_msgs/VibrationVelocity),
+``stroboscope/frequency`` and ``load_cell/zero`` (the tare protocol); publishes
+``estimator/delta_v`` (bifr_msgs/VibrationVelocity),
 ``estimator/cycles`` (bifr_msgs/CycleKinematics, one per flapping cycle) and
 ``estimator/mean_thrust`` (bifr_msgs/MeanThrust, one per steady cycle). The methods are
 those of the pure core (bifr_bench.estimation, docs/estimator.md).
@@ -17,14 +18,19 @@ from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 
 from bifr_bench.config import ROBOT_MODELS, load_model_config, resolve_config_path
+from bifr_bench.errors import StartupError
 from bifr_bench.estimation import Estimator, SettingsError
 from bifr_bench.estimation.settings import SETUPS, EstimatorSettings
-from bifr_bench.ros.diagnostics import OK, WARN, DiagnosticsPublisher, Status
-from bifr_bench.ros.estimator_io import INPUT_TOPICS, OUTPUT_TOPICS, EstimatorIO
-from bifr_bench.ros.estimator_io import config_uncertainty, estimator_settings
-from bifr_bench.errors import StartupError
-from bifr_bench.ros.node_main import run_node
 from bifr_bench.parameters import Parameter, parameters_of
+from bifr_bench.ros.diagnostics import OK, WARN, DiagnosticsPublisher, Status
+from bifr_bench.ros.estimator_io import (
+    INPUT_TOPICS,
+    OUTPUT_TOPICS,
+    EstimatorIO,
+    config_uncertainty,
+    estimator_settings,
+)
+from bifr_bench.ros.node_main import run_node
 from bifr_bench.ros.parameters import declare_parameters
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.ros.queued import queued_messages
@@ -39,7 +45,7 @@ PARAMETERS = [
               choices=ROBOT_MODELS),
     Parameter('config_file', '', 'per-robot configuration file (empty: the installed one of '
               'robot_model): rod length, masses, normalization'),
-    Parameter('joint_name', 'pendulum_hinge', 'the encoder\'s joint in the JointState'),
+    Parameter('joint_name', 'pendulum_hinge', "the encoder's joint in the JointState"),
     Parameter('poll_period', 0.02, 'time between two publications of the outputs, s',
               minimum=0.001, maximum=1.0),
 ]

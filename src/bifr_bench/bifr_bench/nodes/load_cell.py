@@ -17,7 +17,6 @@ import numpy as np
 from geometry_msgs.msg import WrenchStamped
 from std_srvs.srv import Trigger
 
-from bifr_msgs.msg import BenchState, LoadCellZero
 from bifr_bench.errors import StartupError
 from bifr_bench.ros.node_main import run_node
 from bifr_bench.ros.parameters import Parameter
@@ -26,6 +25,7 @@ from bifr_bench.ros.sensor_node import SensorNode
 from bifr_bench.sensors.load_cell import LoadCellModel, LoadCellSettings, Tare
 from bifr_bench.sensors.sampling import TruthSampler
 from bifr_bench.sources.lab_files import read_load_cell
+from bifr_msgs.msg import BenchState, LoadCellZero
 
 _DEFAULTS = LoadCellSettings()
 PARAMETERS = [
@@ -45,8 +45,8 @@ PARAMETERS = [
     Parameter('tare_window', 1.0, 'length of the average each zero takes (tare, read_zero), s',
               minimum=1e-3, maximum=3600.0),
     Parameter('auto_tare', True, 'with source "sim": tare once by itself from the readings '
-              'taken while the virtual bench\'s motor is still off (as an operator would)'),
-    Parameter('frame_id', 'load_cell', 'frame of the wrench (x: the cell\'s axis)'),
+              "taken while the virtual bench's motor is still off (as an operator would)"),
+    Parameter('frame_id', 'load_cell', "frame of the wrench (x: the cell's axis)"),
 ]
 
 
@@ -75,7 +75,7 @@ class LoadCellNode(SensorNode):
 
     def _publish(self, stamps: np.ndarray, readings: np.ndarray) -> int:
         self.tare.add(readings, stamps)
-        for stamp, force in zip(stamps, self.tare.apply(readings)):
+        for stamp, force in zip(stamps, self.tare.apply(readings), strict=True):
             message = WrenchStamped()
             message.header.stamp = self.stamp(float(stamp))
             message.header.frame_id = self.settings['frame_id']

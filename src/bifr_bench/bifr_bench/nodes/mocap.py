@@ -11,7 +11,6 @@ from pathlib import Path
 
 import numpy as np
 
-from bifr_msgs.msg import BenchState, Marker, MarkerFrame
 from bifr_bench.config import load_model_config
 from bifr_bench.errors import StartupError
 from bifr_bench.ros.node_main import run_node
@@ -21,6 +20,7 @@ from bifr_bench.ros.sensor_node import SensorNode
 from bifr_bench.sensors.mocap import MARKER_IDS, MocapModel, MocapSettings
 from bifr_bench.sensors.sampling import TruthSampler
 from bifr_bench.sources.lab_files import read_mocap
+from bifr_msgs.msg import BenchState, Marker, MarkerFrame
 
 _DEFAULTS = MocapSettings()
 PARAMETERS = [
@@ -48,7 +48,7 @@ PARAMETERS = [
     Parameter('tracker_offset', list(_DEFAULTS.tracker_offset),
               'position of the hinge in the tracker frame, m', minimum=-100.0, maximum=100.0,
               length=3),
-    Parameter('frame_id', 'mocap', 'the tracker\'s frame'),
+    Parameter('frame_id', 'mocap', "the tracker's frame"),
 ]
 
 
@@ -80,12 +80,13 @@ class MocapNode(SensorNode):
 
     def _publish(self, stamps: np.ndarray, positions: np.ndarray, visible: np.ndarray) -> int:
         self.occluded += np.count_nonzero(~visible, axis=0)
-        for stamp, frame_positions, frame_visible in zip(stamps, positions, visible):
+        for stamp, frame_positions, frame_visible in zip(stamps, positions, visible, strict=True):
             message = MarkerFrame()
             message.header.stamp = self.stamp(float(stamp))
             message.header.frame_id = self.settings['frame_id']
             markers = []
-            for marker_id, position, seen in zip(MARKER_IDS, frame_positions, frame_visible):
+            for marker_id, position, seen in zip(MARKER_IDS, frame_positions, frame_visible,
+                                                 strict=True):
                 marker = Marker(id=int(marker_id), visible=bool(seen))
                 marker.position.x, marker.position.y, marker.position.z = map(float, position)
                 markers.append(marker)
@@ -108,7 +109,8 @@ class MocapNode(SensorNode):
         return self._publish(stamps, self._file_positions[frames], self._file_visible[frames])
 
     def extra_status(self) -> dict[str, object]:
-        return {f'occluded_frames_marker_{i}': int(n) for i, n in zip(MARKER_IDS, self.occluded)}
+        return {f'occluded_frames_marker_{i}': int(n)
+                for i, n in zip(MARKER_IDS, self.occluded, strict=True)}
 
 
 def main(args: list[str] | None = None) -> int:

@@ -13,13 +13,13 @@ from collections import Counter
 from bifr_model.errors import BifrModelError
 from rclpy.node import Node
 
-from bifr_msgs.msg import CycleKinematics, CyclePrediction
 from bifr_bench.config import ROBOT_MODELS, load_model_config, resolve_config_path
 from bifr_bench.ros.diagnostics import OK, WARN, DiagnosticsPublisher, Status
 from bifr_bench.ros.model_io import prediction_message, rejection_reason
 from bifr_bench.ros.node_main import run_node
 from bifr_bench.ros.parameters import Parameter, declare_parameters
 from bifr_bench.ros.qos import SENSOR_QOS
+from bifr_msgs.msg import CycleKinematics, CyclePrediction
 
 PARAMETERS = [
     Parameter('robot_model', 'A', 'robot on the bench, selects the default config_file',

@@ -11,7 +11,6 @@ from pathlib import Path
 import numpy as np
 from sensor_msgs.msg import JointState
 
-from bifr_msgs.msg import BenchState
 from bifr_bench.ros.node_main import run_node
 from bifr_bench.ros.parameters import Parameter
 from bifr_bench.ros.qos import SENSOR_QOS
@@ -19,6 +18,7 @@ from bifr_bench.ros.sensor_node import SensorNode
 from bifr_bench.sensors.encoder import quantize_angle
 from bifr_bench.sensors.sampling import TruthSampler
 from bifr_bench.sources.lab_files import read_encoder
+from bifr_msgs.msg import BenchState
 
 PARAMETERS = [
     Parameter('rate', 1000.0, 'encoder sampling rate, Hz', minimum=1.0, maximum=20000.0),
@@ -40,7 +40,7 @@ class PendulumNode(SensorNode):
 
     def _publish(self, stamps: np.ndarray, angles: np.ndarray) -> int:
         name = [self.settings['joint_name']]
-        for stamp, angle in zip(stamps, angles):
+        for stamp, angle in zip(stamps, angles, strict=True):
             message = JointState(name=name, position=[float(angle)])
             message.header.stamp = self.stamp(float(stamp))
             self.publisher.publish(message)

@@ -7,7 +7,6 @@ from pathlib import Path
 
 import numpy as np
 
-from bifr_msgs.msg import BenchState, StroboscopeFrequency
 from bifr_bench.ros.node_main import run_node
 from bifr_bench.ros.parameters import Parameter
 from bifr_bench.ros.qos import SENSOR_QOS
@@ -15,6 +14,7 @@ from bifr_bench.ros.sensor_node import SensorNode
 from bifr_bench.sensors.sampling import TruthSampler
 from bifr_bench.sensors.stroboscope import read_frequency
 from bifr_bench.sources.lab_files import read_stroboscope
+from bifr_msgs.msg import BenchState, StroboscopeFrequency
 
 PARAMETERS = [
     Parameter('rate', 2.0, 'reading rate, Hz', minimum=0.01, maximum=100.0),
@@ -35,7 +35,7 @@ class StroboscopeNode(SensorNode):
 
     def _publish(self, stamps: np.ndarray, frequencies: np.ndarray) -> int:
         resolution = self.settings['resolution']
-        for stamp, frequency in zip(stamps, frequencies):
+        for stamp, frequency in zip(stamps, frequencies, strict=True):
             message = StroboscopeFrequency(
                 frequency=read_frequency(float(frequency), resolution), resolution=resolution)
             message.header.stamp = self.stamp(float(stamp))

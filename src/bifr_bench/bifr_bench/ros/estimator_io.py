@@ -18,12 +18,22 @@ from bifr_model.normalization import thrust_coefficient
 from geometry_msgs.msg import WrenchStamped
 from sensor_msgs.msg import JointState
 
-from bifr_msgs.msg import CycleKinematics, LoadCellZero, MarkerFrame, MeanThrust
-from bifr_msgs.msg import StroboscopeFrequency
-from bifr_msgs.msg import VibrationVelocity
-from bifr_bench.estimation import Cycle, DeltaVBatch, Estimator, EstimatorSettings
-from bifr_bench.estimation import MeanThrustEstimate
+from bifr_bench.estimation import (
+    Cycle,
+    DeltaVBatch,
+    Estimator,
+    EstimatorSettings,
+    MeanThrustEstimate,
+)
 from bifr_bench.ros.time import to_nanoseconds, to_stamp
+from bifr_msgs.msg import (
+    CycleKinematics,
+    LoadCellZero,
+    MarkerFrame,
+    MeanThrust,
+    StroboscopeFrequency,
+    VibrationVelocity,
+)
 
 _HOUR_NS = 3600 * 1_000_000_000
 

@@ -12,14 +12,14 @@ import numpy as np
 from builtin_interfaces.msg import Time
 from rclpy.node import Node
 
-from bifr_msgs.msg import BenchState
 from bifr_bench.config import ROBOT_MODELS, node_section, resolve_config_path
-from bifr_bench.ros.diagnostics import OK, STALE, WARN, DiagnosticsPublisher, RateCounter, Status
 from bifr_bench.errors import StartupError
+from bifr_bench.ros.diagnostics import OK, STALE, WARN, DiagnosticsPublisher, RateCounter, Status
 from bifr_bench.ros.parameters import Parameter, declare_parameters
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.ros.time import to_nanoseconds, to_stamp
 from bifr_bench.sources.errors import LabFileError
+from bifr_msgs.msg import BenchState
 
 SOURCES = ('sim', 'csv')
 # The sensor nodes: the keys the config file's sensors section may have.
@@ -32,9 +32,9 @@ COMMON_PARAMETERS = [
     Parameter('robot_model', 'A', 'robot on the bench, selects the default config_file',
               choices=ROBOT_MODELS),
     Parameter('config_file', '', 'per-robot configuration file (empty: the installed one of '
-              'robot_model); its sensors.<node> section gives this node\'s defaults'),
+              "robot_model); its sensors.<node> section gives this node's defaults"),
     Parameter('csv_file', '', 'lab export replayed when source is "csv"'),
-    Parameter('seed', 0, 'seed of the sensor\'s noise', minimum=0),
+    Parameter('seed', 0, "seed of the sensor's noise", minimum=0),
     Parameter('wait_for_subscribers', 0, 'with source "csv": start the replay once this many '
               'subscribers are matched (0: at once)', minimum=0, maximum=1000),
 ]
@@ -75,7 +75,7 @@ class SensorNode(Node):
             self.create_subscription(BenchState, 'bench/state', self._on_truth, SENSOR_QOS)
         else:
             if not common['csv_file']:
-                raise StartupError('parameter \'csv_file\' must name a file when source is '
+                raise StartupError("parameter 'csv_file' must name a file when source is "
                                    '"csv"')
             try:
                 self._replay_times = self.load_file(Path(common['csv_file']))

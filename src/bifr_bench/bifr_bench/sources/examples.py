@@ -42,12 +42,12 @@ def write_examples(output: Path, model: str = 'A', seconds: float = 1.0, seed: i
               '***End_of_Header***\t', '', 'Channels\t1', f'Samples\t{count}',
               'X_Dimension\tTime', 'X0\t0.0000000000000000E+0', f'Delta_X\t{1 / rate:E}',
               '***End_of_Header***\t', 'X_Value\tLoad Cell (N)\tComment']
-    rows = [f'{t:.6f}\t{f:.6f}' for t, f in zip(time, force)]
+    rows = [f'{t:.6f}\t{f:.6f}' for t, f in zip(time, force, strict=True)]
     (output / 'load_cell.lvm').write_text('\n'.join(header + rows) + '\n')
 
     angle = quantize_angle(pendulum.pendulum_angle[keep], 65536)
     (output / 'encoder.csv').write_text('time,angle\n' + ''.join(
-        f'{t:.6f},{a:.9f}\n' for t, a in zip(time, angle)))
+        f'{t:.6f},{a:.9f}\n' for t, a in zip(time, angle, strict=True)))
 
     frames = slice(settle, settle + count, int(rate / 200))
     settings = MocapSettings(rod_marker_distances=(0.05, 0.30),
@@ -57,7 +57,7 @@ def write_examples(output: Path, model: str = 'A', seconds: float = 1.0, seed: i
         pendulum.time[frames], pendulum.pendulum_angle[frames], pendulum.flapping_angle[frames])
     visible[len(visible) // 2, 2:4] = False      # the wing markers occluded for one frame
     lines = ['time,marker_id,x_mm,y_mm,z_mm\n']
-    for t, frame, seen in zip(time[::int(rate / 200)], positions * 1e3, visible):
+    for t, frame, seen in zip(time[::int(rate / 200)], positions * 1e3, visible, strict=False):
         for marker in range(6):
             xyz = ',,' if not seen[marker] else ','.join(f'{c:.3f}' for c in frame[marker])
             lines.append(f'{t:.6f},{marker + 1},{xyz}\n')

@@ -16,7 +16,6 @@ Formats (README, "Lab files"):
 from __future__ import annotations
 
 import csv
-import io
 from pathlib import Path
 
 import numpy as np

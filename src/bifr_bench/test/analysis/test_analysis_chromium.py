@@ -24,9 +24,9 @@ from typing import Any
 
 import numpy as np
 import pytest
+from analysis_bags import SAMPLE_BAGS
 from matplotlib.image import imread
 
-from analysis_bags import SAMPLE_BAGS
 from bifr_bench.analysis.report import build_report
 
 WIDTH, HEIGHT = 1200, 2000

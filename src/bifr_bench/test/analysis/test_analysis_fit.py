@@ -6,10 +6,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from analysis_bags import SAMPLE_BAGS, sample_messages, write_bag
 from bifr_model.config import load_config, read_section
 from bifr_model.prediction import predict_cycle
 
-from analysis_bags import SAMPLE_BAGS, sample_messages, write_bag
 from bifr_bench.analysis.averaging import average_cycles
 from bifr_bench.analysis.bagdata import read_cycles
 from bifr_bench.analysis.errors import AnalysisError

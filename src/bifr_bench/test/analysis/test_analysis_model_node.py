@@ -6,9 +6,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from analysis_bags import SAMPLE_BAGS, sample_messages
 from bifr_model.prediction import predict_cycle
 
-from analysis_bags import SAMPLE_BAGS, sample_messages
 from bifr_bench.analysis.fitting import fit_bag, write_parameters
 from bifr_bench.analysis.robots import config_path, robot_config
 from bifr_bench.ros.qos import SENSOR_QOS

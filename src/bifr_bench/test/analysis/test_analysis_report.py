@@ -11,8 +11,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from analysis_bags import SAMPLE_BAGS, sample_messages
+
 from bifr_bench.analysis.errors import AnalysisError
 from bifr_bench.analysis.report import Report, ReportOptions, build_report
 from bifr_bench.cli.main import main
@@ -81,8 +81,8 @@ def test_the_table_equals_the_recorded_outputs(report: Report) -> None:
             100 * (osc['ct'] - fixed['ct']) / fixed['ct'], rel=1e-12)
         assert float(row['modelled_change_percent']) == pytest.approx(
             100 * (osc['ctv'] - osc['ct0']) / osc['ct0'], rel=1e-12)
-        line = next(l for l in report.markdown.read_text().splitlines()
-                    if l.startswith(f'| {model} |'))
+        line = next(row for row in report.markdown.read_text().splitlines()
+                    if row.startswith(f'| {model} |'))
         assert f'{fixed["ct"]:.5f} ± {fixed["u"]:.5f}' in line
         assert f'{100 * (osc["ctv"] - osc["ct0"]) / osc["ct0"]:+.3f} ± ' in line
     page = report.html.read_text()
@@ -91,8 +91,8 @@ def test_the_table_equals_the_recorded_outputs(report: Report) -> None:
 
 def _results_row(model: str) -> list[str]:
     """The cells of a robot's row of the sample bags' results table (bags/results.md)."""
-    line = next(l for l in (SAMPLE_BAGS / 'results.md').read_text().splitlines()
-                if l.startswith(f'| {model} |'))
+    line = next(row for row in (SAMPLE_BAGS / 'results.md').read_text().splitlines()
+                if row.startswith(f'| {model} |'))
     return [cell.strip() for cell in line.strip().strip('|').split('|')]
 
 

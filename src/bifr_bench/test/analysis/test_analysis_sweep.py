@@ -6,8 +6,8 @@ import shutil
 from pathlib import Path
 
 import pytest
-
 from analysis_bags import SAMPLE_BAGS
+
 from bifr_bench.analysis.errors import AnalysisError
 from bifr_bench.analysis.sweep import plan_sweep, run_sweep, summary_table
 from bifr_bench.experiments.results import read_result

@@ -12,11 +12,15 @@ import math
 
 import numpy as np
 import pytest
-
 import virtual_runs as vr
-from bifr_bench.estimation.uncertainty import (LoadCellZero, correlated_standard_error,
-                                               relative_change_uncertainty, zero_correction,
-                                               zero_standard_uncertainty)
+
+from bifr_bench.estimation.uncertainty import (
+    LoadCellZero,
+    correlated_standard_error,
+    relative_change_uncertainty,
+    zero_correction,
+    zero_standard_uncertainty,
+)
 from bifr_bench.sensors.load_cell import LoadCellSettings, tare_window
 
 RUNS = 100                 # per setup; seeds 0..99

@@ -3,12 +3,18 @@
 import numpy as np
 import pytest
 
-from bifr_bench.estimation.cycles import (CycleSegmenter, evaluate_periodic, fit_periodic,
-                                          parabola_bias, phase_grid, refine_maximum)
+from bifr_bench.estimation.cycles import (
+    CycleSegmenter,
+    evaluate_periodic,
+    fit_periodic,
+    parabola_bias,
+    phase_grid,
+    refine_maximum,
+)
 
 
 def maxima(segmenter, times, values):
-    found = [segmenter.add(t, v) for t, v in zip(times.tolist(), values.tolist())]
+    found = [segmenter.add(t, v) for t, v in zip(times.tolist(), values.tolist(), strict=True)]
     return np.array([m.time for m in found if m is not None])
 
 
@@ -54,7 +60,7 @@ def test_a_gap_starts_a_new_epoch_and_no_maximum_spans_it():
     keep = (t < 1.05) | (t > 1.30)
     segmenter = CycleSegmenter(0.03)
     found = []
-    for time, value in zip(t[keep], np.cos(2 * np.pi * 6 * t[keep])):
+    for time, value in zip(t[keep], np.cos(2 * np.pi * 6 * t[keep]), strict=True):
         maximum = segmenter.add(time, value)
         if maximum is not None:
             found.append((maximum.time, segmenter.epoch))
@@ -98,7 +104,8 @@ def test_parabola_bias_on_an_asymmetric_stroke_is_measured_and_removable():
     true_peak = 0.0
     segmenter = CycleSegmenter(0.03)
     t = np.arange(-1.0, 0.5, dt) + 0.0021
-    found = [m for m in (segmenter.add(a, b) for a, b in zip(t, stroke(t))) if m is not None]
+    found = [m for m in (segmenter.add(a, b) for a, b in zip(t, stroke(t), strict=True))
+             if m is not None]
     maximum = min(found, key=lambda m: abs(m.time - true_peak))
     period = 1 / frequency
     cycle = (t >= maximum.time) & (t <= maximum.time + period)

@@ -7,7 +7,7 @@ from bifr_bench.estimation.differentiator import SavitzkyGolayDifferentiator
 
 
 def feed(differentiator, times, values):
-    for t, v in zip(times.tolist(), values.tolist()):
+    for t, v in zip(times.tolist(), values.tolist(), strict=True):
         differentiator.add(t, v)
     times, (smoothed, rate) = differentiator.output.take_new()
     return times, smoothed, rate

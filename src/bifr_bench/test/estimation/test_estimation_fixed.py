@@ -1,9 +1,9 @@
 """The fixed test end to end: tare, spin-up of the frequency, mean of the load cell."""
 
+import estimation_signals as sig
 import numpy as np
 import pytest
 
-import estimation_signals as sig
 from bifr_bench.estimation import run_offline
 
 

@@ -2,10 +2,14 @@
 
 import numpy as np
 import pytest
-
-from bifr_bench.estimation.markers import (bench_axes, flapping_angle_from_markers,
-                                           marker_angles, pendulum_angle_from_markers)
 from estimation_signals import marker_positions, rotation
+
+from bifr_bench.estimation.markers import (
+    bench_axes,
+    flapping_angle_from_markers,
+    marker_angles,
+    pendulum_angle_from_markers,
+)
 
 
 @pytest.mark.parametrize('pose', [(0.0, 0.0, 0.0), (0.05, -0.08, 0.6), (2.0, 1.1, -2.5)])

@@ -1,9 +1,9 @@
 """One code path: the live feeding order and ``run_offline`` give identical numbers."""
 
+import estimation_signals as sig
 import numpy as np
 import pytest
 
-import estimation_signals as sig
 from bifr_bench.estimation import Estimator, run_offline
 
 
@@ -12,13 +12,13 @@ def live(settings, encoder, markers, stroboscope, load_cell):
     estimator = Estimator(settings)
     outputs = []
     deliveries = []   # (arrival time, order, feed)
-    for t, g in zip(*encoder):
+    for t, g in zip(*encoder, strict=True):
         deliveries.append((np.floor(t / 0.01) * 0.01 + 0.01, 0, ('encoder', t, g)))
-    for t, f in zip(*load_cell):
+    for t, f in zip(*load_cell, strict=True):
         deliveries.append((np.floor(t / 0.004) * 0.004 + 0.007, 1, ('load_cell', t, f)))
-    for t, p, v in zip(*markers):
+    for t, p, v in zip(*markers, strict=True):
         deliveries.append((t + 0.03, 2, ('markers', t, p, v)))      # tracker latency
-    for t, f in zip(*stroboscope):
+    for t, f in zip(*stroboscope, strict=True):
         deliveries.append((t + 0.002, 3, ('stroboscope', t, f)))
     deliveries.sort(key=lambda d: (d[0], d[1]))
     next_poll = 0.05
@@ -69,10 +69,10 @@ def test_offline_and_live_give_the_same_numbers_bit_for_bit():
     online = sig.collect(live(settings, encoder, markers, run.stroboscope, run.load_cell))
     assert len(offline.cycles) > 20 and len(offline.means) > 5
     assert len(online.cycles) == len(offline.cycles)
-    for a, b in zip(online.cycles, offline.cycles):
+    for a, b in zip(online.cycles, offline.cycles, strict=True):
         assert_identical(a, b)
     assert len(online.means) == len(offline.means)
-    for a, b in zip(online.means, offline.means):
+    for a, b in zip(online.means, offline.means, strict=True):
         assert_identical(a, b)
     assert_identical(online.delta_v_time, offline.delta_v_time)
     assert_identical(online.delta_v, offline.delta_v)

@@ -1,9 +1,9 @@
 """The oscillatory test end to end on a synthetic pendulum: T̄, Δv, f, spin-up, γ check."""
 
+import estimation_signals as sig
 import numpy as np
 import pytest
 
-import estimation_signals as sig
 from bifr_bench.estimation import run_offline
 
 

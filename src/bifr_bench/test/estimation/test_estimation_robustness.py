@@ -7,10 +7,10 @@ cycles after the fault are the clean run's cycles.
 
 import math
 
+import estimation_signals as sig
 import numpy as np
 import pytest
 
-import estimation_signals as sig
 from bifr_bench.estimation import Estimator, run_offline
 
 

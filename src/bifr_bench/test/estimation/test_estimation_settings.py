@@ -3,9 +3,9 @@
 from dataclasses import replace
 
 import pytest
+from estimation_signals import settings
 
 from bifr_bench.estimation import Estimator, SettingsError
-from estimation_signals import settings
 
 
 @pytest.mark.parametrize('name, value', [

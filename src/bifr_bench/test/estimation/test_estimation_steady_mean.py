@@ -4,11 +4,14 @@ import math
 
 import numpy as np
 import pytest
-
-from bifr_bench.estimation.mean_thrust import (MeanThrustAccumulator, RunningStatistics,
-                                               pendulum_thrust)
-from bifr_bench.estimation.steady import SteadyStateDetector
 from estimation_signals import settings
+
+from bifr_bench.estimation.mean_thrust import (
+    MeanThrustAccumulator,
+    RunningStatistics,
+    pendulum_thrust,
+)
+from bifr_bench.estimation.steady import SteadyStateDetector
 
 
 def test_running_statistics_match_numpy():

@@ -7,14 +7,14 @@ sees it through the same sensor models (2¹⁶-count encoder, markers with 0.1 m
 
 from pathlib import Path
 
+import estimation_signals as sig
 import numpy as np
 import pytest
-
-import estimation_signals as sig
-from bifr_bench.estimation import EstimatorSettings, run_offline
 from bifr_model.bench_physics import Bench
 from bifr_model.config import load_config
 from bifr_model.normalization import thrust_coefficient
+
+from bifr_bench.estimation import EstimatorSettings, run_offline
 
 CONFIG = Path(__file__).resolve().parents[3] / 'bifr_model/bifr_model/config/model_a.yaml'
 

@@ -14,6 +14,9 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
+from bifr_model.bench_physics import Bench, BenchSamples
+from bifr_model.config import BenchModelConfig, load_config
+from bifr_model.kinematics import flapping_profile, flapping_state
 
 from bifr_bench.estimation import EstimatorSettings, MeanThrustEstimate, run_offline
 from bifr_bench.estimation.signals import interval_mean
@@ -22,9 +25,6 @@ from bifr_bench.ros.estimator_io import config_uncertainty, estimator_settings
 from bifr_bench.sensors.encoder import quantize_angle
 from bifr_bench.sensors.load_cell import LoadCellModel, LoadCellSettings
 from bifr_bench.sensors.mocap import MocapModel, MocapSettings
-from bifr_model.bench_physics import Bench, BenchSamples
-from bifr_model.config import BenchModelConfig, load_config
-from bifr_model.kinematics import flapping_profile, flapping_state
 
 CONFIG_DIRECTORY = Path(__file__).resolve().parents[2] / 'config'
 DT = 1e-3

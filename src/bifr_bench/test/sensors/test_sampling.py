@@ -10,7 +10,8 @@ def test_equal_rates_reproduce_the_truth_across_batches() -> None:
     values = np.sin(times)
     out_t, out_v = [], []
     for batch in range(3):
-        t, v = sampler.sample(times[batch * 10:(batch + 1) * 10], values[batch * 10:(batch + 1) * 10])
+        t, v = sampler.sample(times[batch * 10:(batch + 1) * 10],
+                              values[batch * 10:(batch + 1) * 10])
         out_t.append(t)
         out_v.append(v[:, 0])
     np.testing.assert_allclose(np.concatenate(out_t), times, rtol=0, atol=1e-12)
