@@ -100,7 +100,8 @@ class Parameter:
             or (self.maximum is not None and value > self.maximum))
         if out:
             raise self._reject(shown, 'is out of range', where)
-        return value
+        checked: float | int = value
+        return checked
 
     def coerce(self, value: Any, where: str = '') -> Any:
         """Return ``value`` as the parameter's type (an int as a float, ...).

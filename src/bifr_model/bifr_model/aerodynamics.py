@@ -73,14 +73,15 @@ class SectionLoads:
         """T′ (N/m), shape (n_r, n_t), for Δv (m/s) and Δv̇ (m/s²) of shape () or (n_t,)."""
         dv = np.asarray(delta_v, dtype=float)
         speed = np.sqrt(dv * dv + self.speed * self.speed)
-        return (speed * (self.p * dv + self.q) + self.rotational
-                + self.added_mass_per_span(dv, delta_v_rate))
+        return np.asarray(speed * (self.p * dv + self.q) + self.rotational
+                          + self.added_mass_per_span(dv, delta_v_rate), dtype=np.float64)
 
     def added_mass_per_span(self, delta_v: ArrayLike = 0.0, delta_v_rate: ArrayLike = 0.0
                             ) -> Array:
         """The added-mass part of T′ (N/m), shape (n_r, n_t)."""
-        return (self.am_rest + self.am_dv * np.asarray(delta_v, dtype=float)
-                + self.am_dvdot * np.asarray(delta_v_rate, dtype=float))
+        return np.asarray(self.am_rest + self.am_dv * np.asarray(delta_v, dtype=float)
+                          + self.am_dvdot * np.asarray(delta_v_rate, dtype=float),
+                          dtype=np.float64)
 
 
 @dataclass(frozen=True)
@@ -111,11 +112,13 @@ class ThrustTerms:
         else:
             speed = np.sqrt(dv * dv + self.speed * self.speed)
             circulatory = np.einsum('rt,rt->t', speed, self.p * dv + self.q)
-        return circulatory + self.offset + self.slope * dv
+        return np.asarray(circulatory + self.offset + self.slope * dv, dtype=np.float64)
 
     def thrust(self, delta_v: ArrayLike = 0.0, delta_v_rate: ArrayLike = 0.0) -> Array:
         """T(t, Δv, Δv̇) (N), shape (n_t,)."""
-        return self.rest(delta_v) + self.added_mass * np.asarray(delta_v_rate, dtype=float)
+        return np.asarray(self.rest(delta_v)
+                          + self.added_mass * np.asarray(delta_v_rate, dtype=float),
+                          dtype=np.float64)
 
 
 def section_loads(robot: RobotConfig, aerodynamics: AerodynamicsConfig,

@@ -230,7 +230,7 @@ class Bench:
     def _precompute(self, block: int) -> _Block:
         first = block * self._block_steps
         half = np.arange(2 * first, 2 * (first + self._block_steps) + 1)
-        time = half * (0.5 * self.dt)
+        time = np.asarray(half * (0.5 * self.dt), dtype=np.float64)
         phi, phi_rate, terms = _terms_at(self.config, self._profile, self._elements,
                                          self.clock, time)
         mech = self.mechanics
@@ -264,7 +264,7 @@ class Bench:
         """T_rest (N) at half-step j of the block for the velocity Δv (m/s)."""
         # Σ|v|(PΔv + Q) as one product of the (2, n_r) rows P, Q with |v| = √(Δv² + w²)
         along, rest0 = (block.pq[j] @ np.sqrt(block.speed_sq[j] + delta_v * delta_v)).tolist()
-        return along * delta_v + rest0 + block.offset[j] + block.slope[j] * delta_v
+        return float(along * delta_v + rest0 + block.offset[j] + block.slope[j] * delta_v)
 
     def _accel(self, block: _Block, j: int, angle: float, rate: float) -> tuple[float, float]:
         """Rigid mount: γ̈ and T_rest at half-step j of the block for the state (γ, γ̇)."""
@@ -457,7 +457,7 @@ def pendulum_cycle(config: BenchModelConfig, samples: int = 256, cycles: int = 1
     run = bench.advance(samples * cycles)
 
     def average(values: Array) -> Array:
-        return values.reshape(cycles, samples).mean(axis=0)
+        return np.asarray(values.reshape(cycles, samples).mean(axis=0), dtype=np.float64)
 
     # In steady running θ = 2πf(t − T_spin/2): the grid of a cycle starting at a multiple of
     # n steps sits at phases k/n − δ; shift it back onto k/n.

@@ -13,6 +13,7 @@ the physics core run over a range of one parameter.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -74,7 +75,7 @@ def log_ratios(low: float = 0.3, high: float = 4.0, count: int = 20) -> Array:
 
 def chart_point(config: BenchModelConfig, ratio: float, samples: int = 128,
                 cycles: int = 6, settle_time: float | None = None,
-                block_cache: dict | None = None) -> ChartPoint:
+                block_cache: dict[Any, Any] | None = None) -> ChartPoint:
     """Simulate one mount whose compliant mode is at f_n = ratio·f (f from the config);
     ``block_cache`` shares the state-independent terms between the points."""
     f = config.bench.flapping_frequency
@@ -101,5 +102,5 @@ def mount_chart(config: BenchModelConfig, ratios: Array, samples: int = 128,
     if config.bench.mount == 'rigid':
         raise InputError('the design chart varies a compliant mount: bench.mount must be '
                          'spring or rod, not rigid')
-    cache: dict = {}
+    cache: dict[Any, Any] = {}
     return [chart_point(config, float(r), samples, cycles, settle_time, cache) for r in ratios]

@@ -21,6 +21,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -129,7 +130,7 @@ class _Problem:
     def aerodynamics(self, x: Array) -> AerodynamicsConfig:
         pitch = dict(zip(PITCH_KEYS, (x[:15] / self.pitch_scale).tolist(), strict=True))
         aero = self.config.aerodynamics
-        changes: dict[str, object] = {'pitch': pitch, 'translational_coefficient': float(x[15]),
+        changes: dict[str, Any] = {'pitch': pitch, 'translational_coefficient': float(x[15]),
                                       'rotational_coefficient': float(x[16])}
         if self.interaction:
             changes['fling_coefficient'] = float(x[17])

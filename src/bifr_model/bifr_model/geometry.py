@@ -49,9 +49,10 @@ def chord_cumulative_area(chord: ChordConfig, span_fraction: NDArray[np.float64]
     """
     x = np.clip(np.asarray(span_fraction, dtype=float), 0.0, 1.0)
     if chord.shape == 'rectangular':
-        return x
+        return np.asarray(x, dtype=np.float64)
     if chord.shape == 'elliptic':
-        return (2.0 / np.pi) * (x * np.sqrt(1.0 - x * x) + np.arcsin(x))
+        return np.asarray((2.0 / np.pi) * (x * np.sqrt(1.0 - x * x) + np.arcsin(x)),
+                          dtype=np.float64)
     if chord.shape == 'tabulated':
         stations = np.asarray(chord.r_over_R)
         values = np.asarray(chord.chord_over_mean)
@@ -61,7 +62,9 @@ def chord_cumulative_area(chord: ChordConfig, span_fraction: NDArray[np.float64]
         k = np.clip(np.searchsorted(stations, x, side='right') - 1, 0, len(stations) - 2)
         dx = x - stations[k]
         slope = (values[k + 1] - values[k]) / (stations[k + 1] - stations[k])
-        return (cumulative[k] + values[k] * dx + 0.5 * slope * dx * dx) / total
+        fraction: NDArray[np.float64] = (cumulative[k] + values[k] * dx
+                                         + 0.5 * slope * dx * dx) / total
+        return fraction
     raise ConfigError(f'robot.chord.shape = {chord.shape!r} is not allowed '
                       f'(allowed: rectangular, elliptic, tabulated)')
 

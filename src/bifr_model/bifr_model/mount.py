@@ -52,7 +52,7 @@ ROD_GRAVITY = 3.0 / 8.0           # ∫ψ dξ
 def rod_shape(position: Array | float) -> Array:
     """ψ(ξ) = (3ξ² − ξ³)/2, the rod's deflection at ξ = s/l per unit tip deflection q."""
     xi = np.asarray(position, dtype=float)
-    return 0.5 * xi * xi * (3.0 - xi)
+    return np.asarray(0.5 * xi * xi * (3.0 - xi), dtype=np.float64)
 
 
 @dataclass(frozen=True)
@@ -120,7 +120,7 @@ class MountMechanics:
         potential = (self.weight * self.length * (1.0 - np.cos(g))
                      + self.gravity * self.gravity_mass * q * np.sin(g)
                      + 0.5 * self.stiffness * q * q)
-        return kinetic + potential
+        return np.asarray(kinetic + potential, dtype=np.float64)
 
 
 @dataclass(frozen=True)

@@ -178,7 +178,8 @@ def wing_center_of_mass(config: BenchModelConfig, elements: BladeElements,
     chord_axis = (np.cos(k.eta) * np.array([1.0, 0.0, 0.0])[:, None, None]
                   - np.sin(k.eta) * sweep)
     first = (sigma * c * dr * r * span - 0.5 * sigma * c * c * dr * chord_axis).sum(axis=1)
-    return sum(np.array(d)[:, None] * first for d in _MIRRORS[config.robot.model])
+    return np.asarray(sum(np.array(d)[:, None] * first for d in _MIRRORS[config.robot.model]),
+                      dtype=np.float64)
 
 
 def bench_wing_reaction(config: BenchModelConfig, time: ArrayLike,

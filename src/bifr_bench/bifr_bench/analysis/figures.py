@@ -11,6 +11,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from io import BytesIO
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -20,9 +21,9 @@ from numpy.typing import NDArray
 
 Array = NDArray[np.float64]
 
-SETUP_STYLE = {'fixed': dict(color='tab:blue', marker='o', label='fixed test (load cell)'),
-               'oscillatory': dict(color='tab:red', marker='s',
-                                   label='oscillatory test (pendulum)')}
+SETUP_STYLE: dict[str, dict[str, Any]] = {
+    'fixed': dict(color='tab:blue', marker='o', label='fixed test (load cell)'),
+    'oscillatory': dict(color='tab:red', marker='s', label='oscillatory test (pendulum)')}
 DPI = 110
 
 

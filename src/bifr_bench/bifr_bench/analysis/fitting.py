@@ -22,7 +22,8 @@ from numpy.typing import NDArray
 from bifr_bench.analysis.averaging import AverageCycle, average_cycles
 from bifr_bench.analysis.bagdata import BagCycles, read_cycles
 from bifr_bench.analysis.errors import AnalysisError
-from bifr_bench.analysis.load_cell_response import LoadCellSettings, undo_load_cell
+from bifr_bench.analysis.load_cell_response import undo_load_cell
+from bifr_bench.sensors.load_cell import LoadCellSettings
 
 Array = NDArray[np.float64]
 

@@ -64,13 +64,13 @@ def summarize(path: Path | str) -> BagSummary:
             size = sum(p.stat().st_size for p in path.iterdir() if p.is_file())
         topics = tuple(
             TopicSummary(name, topic.msgtype or '', topic.msgcount,
-                         topic.connections[0].ext.serialization_format
+                         getattr(topic.connections[0].ext, 'serialization_format', 'cdr')
                          if topic.connections else 'cdr')
             for name, topic in sorted(reader.topics.items()))
         files = tuple(Path(p).name for p in info['relative_file_paths'])
         return BagSummary(
             path=path, files=files, size=size,
-            storage=info['storage_identifier'], ros_distro=str(reader.ros_distro or ''),
+            storage=str(info['storage_identifier']), ros_distro=str(reader.ros_distro or ''),
             start=reader.start_time if reader.message_count else 0,
             end=max(reader.end_time - 1, reader.start_time) if reader.message_count else 0,
             message_count=reader.message_count, topics=topics)

@@ -144,7 +144,10 @@ class Recorder:
                 self._fail(error)
 
         subscription = self.node.create_subscription(
-            message_class, topic, on_message, subscription_qos(offered), raw=True)
+            # rclpy also calls a callback of two parameters (message, message info); its
+            # annotation names only the one-parameter form.
+            message_class, topic, on_message, subscription_qos(offered),  # type: ignore[arg-type]
+            raw=True)
         taken.append(subscription)
         self._subscriptions[topic] = subscription
         self._logger.info(f"Subscribed to topic '{topic}' ({type_name})")

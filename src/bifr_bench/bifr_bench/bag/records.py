@@ -111,7 +111,7 @@ def open_bag(path: Path | str) -> Iterator[Reader]:
     try:
         reader = Reader(path)
         reader.open()
-    except (ReaderError, *DAMAGE) as error:
+    except DAMAGE as error:   # (ReaderError is one of them)
         raise BagError(f'cannot read {path}: {error}{_hint(path)}') from error
     try:
         yield reader

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import array
 import math
-from collections.abc import Sequence
+from collections.abc import Sized
 from typing import Any
 
 import numpy
@@ -87,7 +87,7 @@ def _type_name(value_type: Any) -> str:
     return 'unknown'
 
 
-def array_placeholder(value: Sequence[Any], field_type: Any) -> str:
+def array_placeholder(value: Sized, field_type: Any) -> str:
     """What ``--no-arr`` prints in place of an array field, with its element type."""
     element = _type_name(field_type.value_type)
     if isinstance(field_type, definition.Array):
@@ -174,6 +174,7 @@ def _csv(value: Any, field_type: Any, length: int | None, no_arr: bool, no_str: 
         if no_str and isinstance(value, str):
             return f'<string length: <{len(value)}>>'
         if isinstance(value, (bytes, str)) and length is not None and len(value) > length:
-            value = value[:length] + (b'...' if isinstance(value, bytes) else '...')
+            value = (value[:length] + b'...' if isinstance(value, bytes)
+                     else value[:length] + '...')
         return str(value)
     return to_csv(value, length, no_arr, no_str)

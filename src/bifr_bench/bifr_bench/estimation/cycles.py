@@ -187,7 +187,7 @@ def fit_periodic(times: np.ndarray, values: np.ndarray, start: float, period: fl
     phase = (np.asarray(times) - start) / period
     basis = _fourier_basis(phase, harmonics)
     coefficients, *_ = np.linalg.lstsq(basis, np.asarray(values, dtype=float), rcond=None)
-    return coefficients
+    return np.asarray(coefficients)
 
 
 def evaluate_periodic(coefficients: np.ndarray, phase: np.ndarray,

@@ -86,7 +86,7 @@ class SavitzkyGolayDifferentiator:
         omega = 2 * np.pi * frequency[..., None]
         response = np.sum(self.derivative_coefficients
                           * np.exp(1j * omega * offsets * self.sample_period), axis=-1)
-        return np.abs(response) / (2 * np.pi * frequency)
+        return np.asarray(np.abs(response) / (2 * np.pi * frequency))
 
     def reset(self) -> None:
         """Forget the input history (the next sample starts a new grid)."""

@@ -30,15 +30,15 @@ _NEXT, _PREVIOUS = [1, 2, 0], [2, 0, 1]
 def _unit(vector: np.ndarray) -> np.ndarray:
     norm = np.sqrt(np.sum(vector * vector, axis=-1, keepdims=True))
     # A zero-length baseline (coincident markers) gives NaN, never a wrong angle.
-    return np.divide(vector, norm, out=np.full(vector.shape, np.nan), where=norm > 0)
+    return np.asarray(np.divide(vector, norm, out=np.full(vector.shape, np.nan), where=norm > 0))
 
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    return a[..., _NEXT] * b[..., _PREVIOUS] - a[..., _PREVIOUS] * b[..., _NEXT]
+    return np.asarray(a[..., _NEXT] * b[..., _PREVIOUS] - a[..., _PREVIOUS] * b[..., _NEXT])
 
 
 def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    return np.sum(a * b, axis=-1)
+    return np.asarray(np.sum(a * b, axis=-1))
 
 
 def bench_axes(positions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:

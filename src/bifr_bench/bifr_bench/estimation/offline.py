@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import heapq
 import math
+from typing import Any
 
 import numpy as np
 
@@ -61,7 +62,8 @@ def run_offline(settings: EstimatorSettings, *,
     """
     if not (math.isfinite(poll_period) and poll_period > 0):
         raise ValueError(f'poll_period must be > 0 s, got {poll_period!r}')
-    streams = [_series('encoder', encoder, 2), _series('load_cell', load_cell, 2),
+    # Any: which of them are None is checked where each is fed (only a given stream's).
+    streams: list[Any] = [_series('encoder', encoder, 2), _series('load_cell', load_cell, 2),
                _series('markers', markers, 3), _series('stroboscope', stroboscope, 2),
                _series('zeros', zeros, 3)]
     if streams[2] is not None and streams[2][1].shape[1:] != (6, 3):

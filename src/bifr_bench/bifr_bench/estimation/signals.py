@@ -147,4 +147,4 @@ def resample(times: np.ndarray, values: np.ndarray, query: np.ndarray,
     span = np.where(inside, times[np.minimum(right, times.size - 1)] - times[np.maximum(left, 0)],
                     np.inf)
     result[~(exact | (inside & (span <= max_gap)))] = np.nan
-    return result
+    return np.asarray(result)

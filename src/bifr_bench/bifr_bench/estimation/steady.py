@@ -75,7 +75,7 @@ class SteadyStateDetector:
                   and (max(frequencies) - min(frequencies))
                   <= self.frequency_tolerance * mean_frequency)
         mean_angle = math.nan
-        if uses_angle:
+        if self.angle_tolerance is not None:
             angles = [a for _, _, a in self._window]
             mean_angle = sum(angles) / len(angles)
             steady = steady and max(angles) - min(angles) <= self.angle_tolerance

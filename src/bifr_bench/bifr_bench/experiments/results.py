@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from bifr_model.errors import BifrModelError
@@ -120,7 +121,10 @@ def read_result(bag: Path | str, steady_cycles: int | None = None, seed: int | N
         BagError: the bag cannot be read.
     """
     bag = Path(bag)
-    means, cycles, predictions, seeds = [], {}, {}, []
+    means: list[Any] = []
+    cycles: dict[int, Any] = {}
+    predictions: dict[int, Any] = {}
+    seeds: list[int] = []
     for item in decoded_messages(bag, [*RESULT_TOPICS, '/diagnostics'], skip_missing=True):
         if item.topic == '/estimator/mean_thrust':
             means.append(item.message)
@@ -180,7 +184,7 @@ def read_result(bag: Path | str, steady_cycles: int | None = None, seed: int | N
 
 
 def _model_figures(robot_model: str, config_file: Path | str | None, frequency: float,
-                   cycles: list, predictions: list) -> tuple[float, float]:
+                   cycles: list[Any], predictions: list[Any]) -> tuple[float, float]:
     """(u of the predicted change, configured C̄_T0); NaN where they cannot be computed."""
     try:
         from bifr_model.prediction import model_cycle

@@ -220,7 +220,7 @@ class BenchSimNode(Node):
     def _status(self, period: float) -> Status:
         bench_time = self._bench_time()
         wall = time.monotonic() - self.start_wall
-        values = {
+        values: dict[str, object] = {
             'bench_time_s': bench_time,
             'real_time_factor': bench_time / wall if wall > 0 else 0.0,
             'physics_cost_fraction_of_real_time': self.step_seconds / bench_time

@@ -14,13 +14,14 @@ from collections import Counter
 from functools import partial
 from typing import Any
 
+from bifr_model.bench_physics import SETUPS
 from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 
 from bifr_bench.config import ROBOT_MODELS, load_model_config, resolve_config_path
 from bifr_bench.errors import StartupError
-from bifr_bench.estimation import Estimator, SettingsError
-from bifr_bench.estimation.settings import SETUPS, EstimatorSettings
+from bifr_bench.estimation import DiagnosticsSnapshot, Estimator, SettingsError
+from bifr_bench.estimation.settings import EstimatorSettings
 from bifr_bench.parameters import Parameter, parameters_of
 from bifr_bench.ros.diagnostics import OK, WARN, DiagnosticsPublisher, Status
 from bifr_bench.ros.estimator_io import (
@@ -85,7 +86,7 @@ class EstimatorNode(Node):
                 message_lost=partial(self._on_lost, topic)))
             for topic, cls in INPUT_TOPICS.items()}
         self.received = 0
-        self.snapshot = None
+        self.snapshot: DiagnosticsSnapshot | None = None
         self.create_timer(s['poll_period'], self._poll)
         DiagnosticsPublisher(self, self._status)
         self.get_logger().info(

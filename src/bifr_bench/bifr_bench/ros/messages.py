@@ -79,7 +79,7 @@ def dict_to_message(values: dict[str, Any], message_class: type) -> Any:
         ValueError: a key that is no field of the message, or a value of the wrong type.
     """
     message = message_class()
-    fields = message_class.get_fields_and_field_types()
+    fields = message.get_fields_and_field_types()
     for name, value in values.items():
         if name not in fields:
             raise ValueError(

@@ -11,6 +11,7 @@ from typing import Any
 import numpy as np
 from builtin_interfaces.msg import Time
 from rclpy.node import Node
+from rclpy.publisher import Publisher
 
 from bifr_bench.config import ROBOT_MODELS, node_section, resolve_config_path
 from bifr_bench.errors import StartupError
@@ -50,6 +51,9 @@ class SensorNode(Node):
         name: node name, also the section of the config file (``sensors.<name>``).
         parameters: the sensor's own parameters.
     """
+
+    #: The sensor's readings' publisher (each subclass makes it in ``setup_sensor``).
+    publisher: Publisher
 
     def __init__(self, name: str, parameters: list[Parameter]):
         super().__init__(name)

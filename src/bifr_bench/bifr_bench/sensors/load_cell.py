@@ -87,7 +87,8 @@ class LoadCellModel:
         filtered, self._state = signal.lfilter(self._b, self._a, mount_force, zi=self._state)
         noise = self._rng.normal(0.0, self.settings.noise, len(filtered)) \
             if self.settings.noise > 0 else 0.0
-        return filtered + self.settings.offset + self.settings.drift * np.asarray(times) + noise
+        return np.asarray(filtered + self.settings.offset
+                          + self.settings.drift * np.asarray(times) + noise)
 
 
 def tare_window(noise: float, rate: float, run_statistical_error: float,

@@ -39,7 +39,8 @@ class TruthSampler:
         values = np.asarray(values, dtype=float).reshape(len(times), -1)
         if self._start is None:
             self._start = float(times[0])
-        if self._last_time is not None and times[0] > self._last_time:
+        if self._last_time is not None and self._last_values is not None \
+                and times[0] > self._last_time:
             times = np.concatenate(([self._last_time], times))
             values = np.vstack((self._last_values, values))
         last_index = int(np.floor((times[-1] - self._start) * self.rate + 1e-9))
