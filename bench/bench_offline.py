@@ -20,9 +20,9 @@ from pathlib import Path
 import numpy as np
 
 from bifr_bench.bag.reader import open_bag
-from bifr_bench.config import default_config_path, load_model_config
+from bifr_bench.config import bench_config_path, load_model_config
 from bifr_bench.experiments.offline import replay_bag
-from bifr_bench.nodes.model import prediction_message
+from bifr_bench.ros.model_io import prediction_message
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -37,7 +37,7 @@ def main(bags: list[str]) -> int:
         setup, model = path.name.split('_')[:2]
         with open_bag(path) as reader:
             duration = reader.duration * 1e-9
-        config = load_model_config(default_config_path(model))
+        config = load_model_config(bench_config_path(model))
         best = {True: float('inf'), False: float('inf')}
         for _ in range(3):
             for bulk in best:
@@ -55,7 +55,7 @@ def main(bags: list[str]) -> int:
                 fractions.append((time.perf_counter() - start) / cycle.period)
         if fractions:
             model_cost[path.name] = np.percentile(fractions, [50, 99, 100]) * 100
-    print('\nthe model node\'s per-cycle computation (prediction_message) as % of the period:')
+    print("\nthe model node's per-cycle computation (prediction_message) as % of the period:")
     for name, (p50, p99, worst) in model_cost.items():
         print(f'{name:24} p50 {p50:.2f} %   p99 {p99:.2f} %   max {worst:.2f} %')
     return 0

@@ -109,7 +109,7 @@ def test_every_run_closes_within_3_u(tmp_path: Path) -> None:
           f'{rms_bound(RUNS):.2f}), mean z = '
           f'{np.mean(closure):+.2f}, each within {K_EACH:.2f} u')
     assert_family_within(closure, 'closure')
-    for (model, setup, frequency), result in results.items():
+    for (_, setup, _), result in results.items():
         # (A loaded machine may drop samples: the mean then restarts after the gap, which
         # gap_restarts reports, and the truth is taken over the cycles after it.)
         if setup == 'fixed':

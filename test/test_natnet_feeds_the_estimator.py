@@ -76,7 +76,7 @@ def test_natnet_markers_feed_the_estimator(log_dir: Path) -> None:
         stamps, values = sampler.sample(times, np.column_stack(
             [state.pendulum_angle, state.flapping_angle]))
         positions, visible = tracker.frames(stamps, values[:, 0], values[:, 1])
-        for stamp, frame, seen in zip(stamps, positions, visible):
+        for stamp, frame, seen in zip(stamps, positions, visible, strict=True):
             emulator.send_frame(sent[0], IDS, np.nan_to_num(frame), ~seen, float(stamp),
                                 time.time())
             sent[0] += 1

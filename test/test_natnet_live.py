@@ -18,9 +18,9 @@ import numpy as np
 import pytest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 
-from bifr_msgs.msg import MarkerFrame
 from bifr_bench.sources.natnet_emulator import NatNetEmulator
 from bifr_bench.testing import GraphProbe, ManagedProcess, node_command
+from bifr_msgs.msg import MarkerFrame
 
 pytestmark = pytest.mark.slow
 
@@ -113,7 +113,7 @@ def test_natnet_stream_into_the_mocap_node(log_dir: Path, version: tuple[int, in
         expected = _positions(number)
         hidden = occluded.get(number, np.zeros(6, dtype=bool))
         assert [not m.visible for m in message.markers] == hidden.tolist()
-        for marker, position, gone in zip(message.markers, expected, hidden):
+        for marker, position, gone in zip(message.markers, expected, hidden, strict=True):
             got = [marker.position.x, marker.position.y, marker.position.z]
             if gone:
                 assert np.all(np.isnan(got))

@@ -83,7 +83,8 @@ class CdrBatch:
         short = np.flatnonzero(lengths < 4)
         if short.size:
             self._fail(int(short[0]), 'is shorter than its 4-byte encapsulation header')
-        bad = np.flatnonzero((self.flat[start] != _CDR_LE[0]) | (self.flat[start + 1] != _CDR_LE[1]))
+        bad = np.flatnonzero((self.flat[start] != _CDR_LE[0])
+                             | (self.flat[start + 1] != _CDR_LE[1]))
         if bad.size:
             self._fail(int(bad[0]), 'is not little-endian CDR (encapsulation 00 01)')
         # Alignment is relative to the end of the encapsulation header.

@@ -13,10 +13,19 @@ from typing import Any
 import numpy as np
 from rclpy.serialization import deserialize_message
 
-from bifr_bench.message_batches import (BENCH_STATE_ARRAYS, BenchStateBatch, CdrError,
-                                        HeaderBatch, JointStateBatch, LoadCellZeroBatch,
-                                        MarkerFrameBatch, Raw, Ragged, StroboscopeBatch,
-                                        WrenchBatch)
+from bifr_bench.message_batches import (
+    BENCH_STATE_ARRAYS,
+    BenchStateBatch,
+    CdrError,
+    HeaderBatch,
+    JointStateBatch,
+    LoadCellZeroBatch,
+    MarkerFrameBatch,
+    Ragged,
+    Raw,
+    StroboscopeBatch,
+    WrenchBatch,
+)
 from bifr_bench.ros.messages import MessageTypeError, get_message_class
 
 

@@ -13,10 +13,16 @@ from geometry_msgs.msg import WrenchStamped
 from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import JointState
 
-from bifr_msgs.msg import BenchState, LoadCellZero, Marker, MarkerFrame, StroboscopeFrequency
-from bifr_bench.message_batches import BENCH_STATE_ARRAYS, BULK_FROM, CdrError, decode
-from bifr_bench.message_batches import decode_marker_frame, decode_wrench
+from bifr_bench.message_batches import (
+    BENCH_STATE_ARRAYS,
+    BULK_FROM,
+    CdrError,
+    decode,
+    decode_marker_frame,
+    decode_wrench,
+)
 from bifr_bench.ros.time import to_nanoseconds
+from bifr_msgs.msg import BenchState, LoadCellZero, Marker, MarkerFrame, StroboscopeFrequency
 
 _ALPHABET = list('abcXYZ_/019 ') + ['é', 'γ', 'Δ', '🙂']
 

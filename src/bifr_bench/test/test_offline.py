@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from bifr_bench.config import default_config_path, load_model_config
+from bifr_bench.config import bench_config_path, load_model_config
 from bifr_bench.experiments.offline import by_start, recorded_outputs, replay_bag
 from bifr_bench.ros.messages import message_to_dict
 
@@ -30,7 +30,7 @@ def _bits(value: object) -> object:
                                           ('oscillatory', 'A'), ('oscillatory', 'B')])
 def test_sample_bag_replayed_offline_equals_live(setup: str, model: str) -> None:
     bag = BAGS / f'{setup}_{model}'
-    offline = replay_bag(bag, load_model_config(default_config_path(model)), setup)
+    offline = replay_bag(bag, load_model_config(bench_config_path(model)), setup)
     live = recorded_outputs(bag)
     live_cycles, offline_cycles = by_start(live.cycles), by_start(offline.cycles)
     # The recorder and the live estimator did not start at the same sample: the first
@@ -72,7 +72,7 @@ def test_the_final_mean_and_its_budget_replay_identically(setup: str, model: str
     # The tare protocol's zeros are in the bag (/load_cell/zero): the drift-corrected mean,
     # its budget and its zeros come out of the offline path as they were published live.
     bag = BAGS / f'{setup}_{model}'
-    offline = replay_bag(bag, load_model_config(default_config_path(model)), setup)
+    offline = replay_bag(bag, load_model_config(bench_config_path(model)), setup)
     live, replayed = recorded_outputs(bag).mean_thrust[-1], offline.mean_thrust[-1]
     assert live.drift_corrected == replayed.drift_corrected == (setup == 'fixed')
     for field in ('thrust', 'thrust_uncertainty', 'thrust_statistical_uncertainty',
@@ -91,7 +91,7 @@ def test_bulk_decoding_replays_bit_for_bit_as_message_by_message(setup: str, mod
     """The bulk path (raw records, numpy decoding) publishes the messages of the path that
     deserializes and feeds one message object at a time, every float to the bit."""
     bag = BAGS / f'{setup}_{model}'
-    config = load_model_config(default_config_path(model))
+    config = load_model_config(bench_config_path(model))
     bulk = replay_bag(bag, config, setup)
     reference = replay_bag(bag, config, setup, bulk=False)
     for name in ('cycles', 'mean_thrust', 'predictions'):

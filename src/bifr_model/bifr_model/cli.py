@@ -114,8 +114,10 @@ def _evaluate(args: argparse.Namespace) -> int:
     if config.aerodynamics.inflow != 'none':
         print(f'induced inflow v_i = {prediction.inflow0:.4f} m/s (with the vibration '
               f'{prediction.inflowv:.4f} m/s; {prediction.inflow_iterations} evaluations)')
-    print(f'mean C_T0 = {prediction.mean_ct0:.6f}   (mean thrust {prediction.thrust0.mean():.6g} N)')
-    print(f'mean C_Tv = {prediction.mean_ctv:.6f}   (mean thrust {prediction.thrustv.mean():.6g} N)')
+    print(f'mean C_T0 = {prediction.mean_ct0:.6f}   '
+          f'(mean thrust {prediction.thrust0.mean():.6g} N)')
+    print(f'mean C_Tv = {prediction.mean_ctv:.6f}   '
+          f'(mean thrust {prediction.thrustv.mean():.6g} N)')
     print(f'change (C_Tv - C_T0)/C_T0 = {100.0 * prediction.relative_change:+.4f} %')
     if args.output is not None:
         write_columns(args.output, {'phase': prediction.phase, 'delta_v': delta_v,

@@ -52,7 +52,7 @@ ROD_GRAVITY = 3.0 / 8.0           # ∫ψ dξ
 def rod_shape(position: Array | float) -> Array:
     """ψ(ξ) = (3ξ² − ξ³)/2, the rod's deflection at ξ = s/l per unit tip deflection q."""
     xi = np.asarray(position, dtype=float)
-    return 0.5 * xi * xi * (3.0 - xi)
+    return np.asarray(0.5 * xi * xi * (3.0 - xi), dtype=np.float64)
 
 
 @dataclass(frozen=True)
@@ -120,7 +120,7 @@ class MountMechanics:
         potential = (self.weight * self.length * (1.0 - np.cos(g))
                      + self.gravity * self.gravity_mass * q * np.sin(g)
                      + 0.5 * self.stiffness * q * q)
-        return kinetic + potential
+        return np.asarray(kinetic + potential, dtype=np.float64)
 
 
 @dataclass(frozen=True)
@@ -239,7 +239,8 @@ def stiffness_for_frequency(config: BenchModelConfig, natural_frequency: float) 
         raise InputError(f'natural frequency {natural_frequency!r} Hz is not above the '
                          f'swing mode ({math.sqrt(k11 / mech.swing_inertia) / 2 / math.pi:.3g} '
                          f'Hz)')
-    return lam * mech.modal_mass + (k12 - lam * mech.coupling)**2 / (k11 - lam * mech.swing_inertia)
+    return (lam * mech.modal_mass
+            + (k12 - lam * mech.coupling)**2 / (k11 - lam * mech.swing_inertia))
 
 
 def with_natural_frequency(config: BenchModelConfig, natural_frequency: float

@@ -267,7 +267,7 @@ def test_potential_flow_added_mass_is_minus_the_rate_of_the_momentum_along_the_t
                           accel, theta, omega)
     got = loads.added_mass_per_span(dv, dv_rate)
     step = 1e-6
-    for i, (r, c) in enumerate(zip(elements.radius, elements.chord)):
+    for i, (r, c) in enumerate(zip(elements.radius, elements.chord, strict=True)):
         expected = -(_momentum_along_thrust(config, r, c, time + step, amplitude)
                      - _momentum_along_thrust(config, r, c, time - step, amplitude)) / (2 * step)
         assert np.max(np.abs(got[i] - expected)) <= 1e-6 * np.max(np.abs(expected))

@@ -22,7 +22,8 @@ from numpy.typing import NDArray
 from bifr_bench.analysis.averaging import AverageCycle, average_cycles
 from bifr_bench.analysis.bagdata import BagCycles, read_cycles
 from bifr_bench.analysis.errors import AnalysisError
-from bifr_bench.analysis.load_cell_response import LoadCellSettings, undo_load_cell
+from bifr_bench.analysis.load_cell_response import undo_load_cell
+from bifr_bench.sensors.load_cell import LoadCellSettings
 
 Array = NDArray[np.float64]
 
@@ -99,7 +100,8 @@ def write_parameters(fit: BagFit, path: Path, source_config: Path | None = None)
     header = (f'Model {fit.data.robot_model} fitted by `bifr fit` to {fit.data.bag}\n'
               f'{fit.average.count} steady cycles phase-averaged, f = '
               f'{fit.average.frequency:.4f} Hz, {fit.average.phase.size} phase samples, '
-              f'load-cell response {"undone" if fit.thrust is not fit.average.thrust else "kept"}\n'
+              f'load-cell response '
+              f'{"undone" if fit.thrust is not fit.average.thrust else "kept"}\n'
               f'R² = {result.r_squared:.6f}, RMS residual = {result.rms:.3e} N, '
               f'{result.evaluations} model evaluations over {result.starts} starts\n'
               f'use: model_parameters:={path}')

@@ -22,7 +22,6 @@ from bifr_bench.bag.errors import BagError, UnknownTypeError
 from bifr_bench.bag.qos import subscription_qos, to_bag_qos
 from bifr_bench.ros.messages import MessageTypeError, get_message_class
 
-
 # Messages a subscription callback takes beyond the one it was called with, at most: a bound
 # that keeps the other topics and the timers served during a burst.
 _MAX_TAKES_PER_CALLBACK = 200
@@ -160,7 +159,10 @@ class Recorder:
                 self._fail(error)
 
         subscription = self.node.create_subscription(
-            message_class, topic, on_message, subscription_qos(offered), raw=True)
+            # rclpy also calls a callback of two parameters (message, message info); its
+            # annotation names only the one-parameter form.
+            message_class, topic, on_message, subscription_qos(offered),  # type: ignore[arg-type]
+            raw=True)
         taken.append(subscription)
         self._subscriptions[topic] = subscription
         self._logger.info(f"Subscribed to topic '{topic}' ({type_name})")

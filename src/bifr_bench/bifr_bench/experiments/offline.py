@@ -17,17 +17,21 @@ import numpy as np
 from bifr_model.config import BenchModelConfig
 from bifr_model.errors import BifrModelError
 
-from bifr_msgs.msg import CycleKinematics, CyclePrediction, MeanThrust
 from bifr_bench.bag.bulk import read_raw
 from bifr_bench.bag.errors import BagError
-from bifr_bench.bag.reader import checked_messages, open_bag, read_messages
-from bifr_bench.bag.typestore import bench_typestore, ensure_type
+from bifr_bench.bag.reader import read_messages
+from bifr_bench.bag.records import decoded_messages
 from bifr_bench.estimation import Estimator
 from bifr_bench.message_batches import CdrError, decode
-from bifr_bench.nodes.model import prediction_message
-from bifr_bench.ros.estimator_io import INPUT_TOPICS, EstimatorIO, config_uncertainty
-from bifr_bench.ros.estimator_io import estimator_settings
+from bifr_bench.ros.estimator_io import (
+    INPUT_TOPICS,
+    EstimatorIO,
+    config_uncertainty,
+    estimator_settings,
+)
+from bifr_bench.ros.model_io import prediction_message
 from bifr_bench.ros.time import to_nanoseconds
+from bifr_msgs.msg import CycleKinematics, CyclePrediction, MeanThrust
 
 
 @dataclass
@@ -60,9 +64,9 @@ def replay_bag(bag: Path | str, config: BenchModelConfig, setup: str,
             message object at a time (the reference the bulk path equals bit for bit).
         method: further estimator settings, as the node's parameters.
     """
-    from bifr_bench.config import default_config_path
+    from bifr_bench.config import bench_config_path
 
-    path = config_file if config_file is not None else default_config_path(config.robot.model)
+    path = config_file if config_file is not None else bench_config_path(config.robot.model)
     method = {**config_uncertainty(path, config), **method}
     prefix = '/' + namespace.strip('/') + '/' if namespace.strip('/') else '/'
     io = EstimatorIO(Estimator(estimator_settings(config, setup, **method)))
@@ -104,7 +108,7 @@ def _replay_bulk(bag: Path | str, prefix: str, io: EstimatorIO, run: OfflineRun,
     times = [io.times(s) for s in stamps]
     last_poll: float | None = None
     poll = io.estimator.poll
-    for kind, row in zip(raw.order_topic.tolist(), raw.order_row.tolist()):
+    for kind, row in zip(raw.order_topic.tolist(), raw.order_row.tolist(), strict=True):
         now = times[kind][row]
         feeders[kind](row, now)
         if last_poll is None:
@@ -121,18 +125,8 @@ def _sensor_messages(bag: Path | str, topics: list[str]) -> Iterator[tuple[str, 
     rosbags' generated deserializers take half the time of rclpy's, and their messages have
     the same field names, which is all EstimatorIO.feed reads.
     """
-    store = bench_typestore()
-    with open_bag(bag) as reader:
-        connections = [c for c in reader.connections if c.topic in topics]
-        if not connections:
-            return   # (rosbags reads every topic when given none)
-        for connection in connections:
-            ensure_type(store, connection.msgtype)
-        def decode(connection: Any, data: bytes) -> Any:
-            return store.deserialize_cdr(data, connection.msgtype)
-
-        for connection, _, message in checked_messages(bag, reader, connections, decode):
-            yield connection.topic, message
+    for item in decoded_messages(bag, topics, skip_missing=True):
+        yield item.topic, item.message
 
 
 def _collect(io: EstimatorIO, output: Any, run: OfflineRun, config: BenchModelConfig,

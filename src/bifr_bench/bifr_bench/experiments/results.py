@@ -13,12 +13,17 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
+from bifr_model.errors import BifrModelError
+from bifr_model.prediction import predict_cycle
 
-from bifr_bench.bag.reader import read_messages
-from bifr_bench.estimation.uncertainty import (correlated_standard_error,
-                                               relative_change_uncertainty)
+from bifr_bench.bag.records import decoded_messages
+from bifr_bench.estimation.uncertainty import (
+    correlated_standard_error,
+    relative_change_uncertainty,
+)
 
 RESULT_TOPICS = ('/estimator/mean_thrust', '/estimator/cycles', '/model/prediction')
 _NAN = math.nan
@@ -116,8 +121,11 @@ def read_result(bag: Path | str, steady_cycles: int | None = None, seed: int | N
         BagError: the bag cannot be read.
     """
     bag = Path(bag)
-    means, cycles, predictions, seeds = [], {}, {}, []
-    for item in read_messages(bag, [*RESULT_TOPICS, '/diagnostics'], skip_missing=True):
+    means: list[Any] = []
+    cycles: dict[int, Any] = {}
+    predictions: dict[int, Any] = {}
+    seeds: list[int] = []
+    for item in decoded_messages(bag, [*RESULT_TOPICS, '/diagnostics'], skip_missing=True):
         if item.topic == '/estimator/mean_thrust':
             means.append(item.message)
         elif item.topic == '/estimator/cycles' and item.message.steady:
@@ -163,7 +171,7 @@ def read_result(bag: Path | str, steady_cycles: int | None = None, seed: int | N
             last, 'thrust_coefficient_statistical_uncertainty', _NAN),
         flapping_frequency_uncertainty=getattr(last, 'flapping_frequency_uncertainty', _NAN),
         budget=tuple(zip(getattr(last, 'budget_terms', ()),
-                         (float(v) for v in getattr(last, 'budget_values', ())))),
+                         (float(v) for v in getattr(last, 'budget_values', ())), strict=True)),
         first_cycle_index=first_index, last_cycle_index=last.last_cycle_index,
         gap_restarts=int(getattr(last, 'gap_restarts', 0)),
         drift_corrected=bool(getattr(last, 'drift_corrected', False)),
@@ -176,15 +184,14 @@ def read_result(bag: Path | str, steady_cycles: int | None = None, seed: int | N
 
 
 def _model_figures(robot_model: str, config_file: Path | str | None, frequency: float,
-                   cycles: list, predictions: list) -> tuple[float, float]:
+                   cycles: list[Any], predictions: list[Any]) -> tuple[float, float]:
     """(u of the predicted change, configured C̄_T0); NaN where they cannot be computed."""
     try:
         from bifr_model.prediction import model_cycle
 
-        from bifr_bench.config import default_config_path, load_model_config, node_section
-        from bifr_bench.nodes.model import prediction_message
+        from bifr_bench.config import bench_config_path, load_model_config, node_section
 
-        path = Path(config_file) if config_file else default_config_path(robot_model)
+        path = Path(config_file) if config_file else bench_config_path(robot_model)
         config = load_model_config(path)
         configured = float(model_cycle(config, frequency=frequency).mean_ct0) \
             if math.isfinite(frequency) else math.nan
@@ -203,17 +210,18 @@ def _model_figures(robot_model: str, config_file: Path | str | None, frequency: 
                       float(u.get('delta_v_gain', 0.0)))
     scaled = []
     for cycle in cycles:
-        copy = type(cycle)()
-        for name in ('header', 'robot_model', 'cycle_index', 'period', 'phase',
-                     'flapping_angle'):
-            setattr(copy, name, getattr(cycle, name))
-        copy.delta_v = [(1.0 + gain) * v for v in cycle.delta_v]
+        # The model node's computation (bifr_bench.ros.model_io.prediction_message) on the
+        # cycle with its Δv scaled by 1 + u.
+        delta_v = (1.0 + gain) * np.asarray(cycle.delta_v, dtype=float)
         try:
-            scaled.append(prediction_message(config, copy, 10))
-        except Exception:
+            scaled.append(predict_cycle(config, np.asarray(cycle.phase, dtype=float),
+                                        np.asarray(cycle.flapping_angle, dtype=float),
+                                        cycle.period, delta_v if delta_v.size else None,
+                                        max_harmonic=10))
+        except BifrModelError:
             return math.nan, configured
-    ct0_s = float(np.mean([p.mean_thrust_coefficient_no_vibration for p in scaled]))
-    ctv_s = float(np.mean([p.mean_thrust_coefficient_with_vibration for p in scaled]))
+    ct0_s = float(np.mean([p.mean_ct0 for p in scaled]))
+    ctv_s = float(np.mean([p.mean_ctv for p in scaled]))
     from_delta_v = abs((ctv_s - ct0_s) / ct0_s - (ctv - ct0) / ct0)
     return (math.hypot(statistical, from_delta_v) if math.isfinite(statistical)
             else from_delta_v), configured
@@ -288,7 +296,7 @@ def results_table(rows: list[ModelComparison]) -> str:
             f'{row.difference / row.difference_uncertainty:+.1f} | '
             f'{f.cycle_count} / {o.cycle_count}{gaps} | {f.seed} / {o.seed} |')
     lines.append('')
-    lines.append('± : combined standard uncertainty (k = 1, docs/estimator.md). C̄_T\'s '
+    lines.append("± : combined standard uncertainty (k = 1, docs/estimator.md). C̄_T's "
                  'includes the geometry (ρ, R, Φ, S), which both changes share and cancel; '
                  'difference / u: (measured − predicted change) in units of its u.')
     return '\n'.join(lines)

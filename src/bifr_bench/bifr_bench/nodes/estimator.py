@@ -1,7 +1,8 @@
 """estimator: Δv, the flapping cycles, the mean thrust and C_T, live.
 
 Reads ``load_cell/wrench``, ``pendulum/joint_states``, ``mocap/markers`` and
-``stroboscope/frequency`` and ``load_cell/zero`` (the tare protocol); publishes ``estimator/delta_v`` (bifr_msgs/VibrationVelocity),
+``stroboscope/frequency`` and ``load_cell/zero`` (the tare protocol); publishes
+``estimator/delta_v`` (bifr_msgs/VibrationVelocity),
 ``estimator/cycles`` (bifr_msgs/CycleKinematics, one per flapping cycle) and
 ``estimator/mean_thrust`` (bifr_msgs/MeanThrust, one per steady cycle). The methods are
 those of the pure core (bifr_bench.estimation, docs/estimator.md).
@@ -10,24 +11,31 @@ those of the pure core (bifr_bench.estimation, docs/estimator.md).
 from __future__ import annotations
 
 from collections import Counter
-from dataclasses import fields
 from functools import partial
 from typing import Any
 
+from bifr_model.bench_physics import SETUPS
 from rclpy.node import Node
 
 from bifr_bench.config import ROBOT_MODELS, load_model_config, resolve_config_path
-from bifr_bench.estimation import Estimator, SettingsError
-from bifr_bench.estimation.settings import SETUPS, EstimatorSettings
+from bifr_bench.errors import StartupError
+from bifr_bench.estimation import DiagnosticsSnapshot, Estimator, SettingsError
+from bifr_bench.estimation.settings import EstimatorSettings
 from bifr_bench.message_batches import CdrError, decode
+from bifr_bench.parameters import Parameter, parameters_of
 from bifr_bench.ros.diagnostics import OK, WARN, DiagnosticsPublisher, Status
-from bifr_bench.ros.estimator_io import INPUT_TOPICS, OUTPUT_TOPICS, EstimatorIO
-from bifr_bench.ros.estimator_io import config_uncertainty, estimator_settings
-from bifr_bench.ros.messages import type_name_of
-from bifr_bench.ros.node_main import StartupError, run_node
-from bifr_bench.ros.parameters import Parameter, declare_parameters
-from bifr_bench.ros.qos import SENSOR_QOS
+from bifr_bench.ros.estimator_io import (
+    INPUT_TOPICS,
+    OUTPUT_TOPICS,
+    EstimatorIO,
+    config_uncertainty,
+    estimator_settings,
+)
 from bifr_bench.ros.intake import PolledIntake
+from bifr_bench.ros.messages import type_name_of
+from bifr_bench.ros.node_main import run_node
+from bifr_bench.ros.parameters import declare_parameters
+from bifr_bench.ros.qos import SENSOR_QOS
 
 # Messages of one topic a poll takes at most: 1 s of a 1 kHz stream (after a stall, the
 # backlog is cleared over a few polls, and the timer keeps its turn).
@@ -40,32 +48,15 @@ PARAMETERS = [
               choices=ROBOT_MODELS),
     Parameter('config_file', '', 'per-robot configuration file (empty: the installed one of '
               'robot_model): rod length, masses, normalization'),
-    Parameter('joint_name', 'pendulum_hinge', 'the encoder\'s joint in the JointState'),
+    Parameter('joint_name', 'pendulum_hinge', "the encoder's joint in the JointState"),
     Parameter('poll_period', 0.02, 'time between two publications of the outputs, s',
               minimum=0.001, maximum=1.0),
 ]
-# Method parameters: passed to EstimatorSettings under the same names, with its defaults.
-_CORE_DEFAULTS = {f.name: f.default for f in fields(EstimatorSettings)}
-METHOD_PARAMETERS = [
-    Parameter('phase_grid_size', _CORE_DEFAULTS['phase_grid_size'],
-              'points of the phase grid t/tau = k/n', minimum=8, maximum=4096),
-    Parameter('differentiator_window', _CORE_DEFAULTS['differentiator_window'],
-              'Savitzky-Golay window of the differentiator, encoder samples (odd); latency '
-              '(N-1)/2 samples', minimum=5, maximum=201),
-    Parameter('differentiator_order', _CORE_DEFAULTS['differentiator_order'],
-              'polynomial order of the differentiator', minimum=2, maximum=6),
-    Parameter('steady_cycles', _CORE_DEFAULTS['steady_cycles'],
-              'cycles the steady-state rule looks at', minimum=2, maximum=1000),
-    Parameter('steady_angle_tolerance', _CORE_DEFAULTS['steady_angle_tolerance'],
-              'largest spread of the per-cycle mean pendulum angle over steady_cycles, rad',
-              minimum=1e-6, maximum=1.0),
-    Parameter('steady_frequency_tolerance', _CORE_DEFAULTS['steady_frequency_tolerance'],
-              'largest relative spread of the per-cycle frequency over steady_cycles',
-              minimum=1e-6, maximum=1.0),
-    Parameter('staleness_timeout', 2.0, 'how far a sensor stream may lag the newest one '
-              'before it counts as stale and cycles close without it, s',
-              minimum=0.01, maximum=60.0),
-]
+# Method parameters: every field of EstimatorSettings that is not a bench constant (those
+# come from config_file), generated from the fields' metadata: the same names, defaults,
+# units and ranges as the core. The uncertainties' defaults are the configuration file's
+# uncertainty section (a -p overrides them).
+METHOD_PARAMETERS = parameters_of(EstimatorSettings)
 
 
 class EstimatorNode(Node):
@@ -74,12 +65,12 @@ class EstimatorNode(Node):
     def __init__(self) -> None:
         super().__init__('estimator')
         s = declare_parameters(self, PARAMETERS)
-        method = declare_parameters(self, METHOD_PARAMETERS)
         path = resolve_config_path(s['robot_model'], s['config_file'])
         config = load_model_config(path)
+        method = declare_parameters(self, METHOD_PARAMETERS,
+                                    defaults=config_uncertainty(path, config))
         try:
-            settings = estimator_settings(config, s['setup'], **config_uncertainty(path, config),
-                                          **method)
+            settings = estimator_settings(config, s['setup'], **method)
         except SettingsError as error:
             raise StartupError(str(error)) from error
         self.estimator_settings = settings
@@ -101,7 +92,7 @@ class EstimatorNode(Node):
         self.types = {topic: type_name_of(cls) for topic, cls in INPUT_TOPICS.items()}
         self.malformed = 0
         self.received = 0
-        self.snapshot = None
+        self.snapshot: DiagnosticsSnapshot | None = None
         self.create_timer(s['poll_period'], self._poll)
         DiagnosticsPublisher(self, self._status)
         self.get_logger().info(

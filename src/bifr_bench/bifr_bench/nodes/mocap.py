@@ -12,9 +12,9 @@ from pathlib import Path
 
 import numpy as np
 
-from bifr_msgs.msg import Marker, MarkerFrame
 from bifr_bench.config import load_model_config
-from bifr_bench.ros.node_main import StartupError, run_node
+from bifr_bench.errors import StartupError
+from bifr_bench.ros.node_main import run_node
 from bifr_bench.ros.parameters import Parameter
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.ros.sensor_node import SensorNode, TruthState
@@ -24,6 +24,7 @@ from bifr_bench.sensors.sampling import TruthSampler
 from bifr_bench.sources.lab_files import read_mocap
 from bifr_bench.sources.natnet_acquisition import NatNetAcquisition, NatNetSettings
 from bifr_bench.sources.natnet_link import NatNetLink
+from bifr_msgs.msg import Marker, MarkerFrame
 
 # How often the NatNet sockets are read, s: the kernel stamps each datagram's arrival, so
 # this only bounds the publishing delay.
@@ -55,7 +56,7 @@ PARAMETERS = [
     Parameter('tracker_offset', list(_DEFAULTS.tracker_offset),
               'position of the hinge in the tracker frame, m', minimum=-100.0, maximum=100.0,
               length=3),
-    Parameter('frame_id', 'mocap', 'the tracker\'s frame'),
+    Parameter('frame_id', 'mocap', "the tracker's frame"),
 ] + settings_parameters(NatNetSettings, 'natnet_')
 
 
@@ -135,12 +136,13 @@ class MocapNode(SensorNode):
 
     def _publish(self, stamps: np.ndarray, positions: np.ndarray, visible: np.ndarray) -> int:
         self.occluded += np.count_nonzero(~visible, axis=0)
-        for stamp, frame_positions, frame_visible in zip(stamps, positions, visible):
+        for stamp, frame_positions, frame_visible in zip(stamps, positions, visible, strict=True):
             message = MarkerFrame()
             message.header.stamp = self.stamp(float(stamp))
             message.header.frame_id = self.settings['frame_id']
             markers = []
-            for marker_id, position, seen in zip(MARKER_IDS, frame_positions, frame_visible):
+            for marker_id, position, seen in zip(MARKER_IDS, frame_positions, frame_visible,
+                                                 strict=True):
                 marker = Marker(id=int(marker_id), visible=bool(seen))
                 marker.position.x, marker.position.y, marker.position.z = map(float, position)
                 markers.append(marker)
@@ -164,7 +166,7 @@ class MocapNode(SensorNode):
 
     def extra_status(self) -> dict[str, object]:
         values: dict[str, object] = {f'occluded_frames_marker_{i}': int(n)
-                                     for i, n in zip(MARKER_IDS, self.occluded)}
+                                     for i, n in zip(MARKER_IDS, self.occluded, strict=True)}
         a = self.acquisition
         if a is not None:
             server = a.server

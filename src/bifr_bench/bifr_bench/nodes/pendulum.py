@@ -68,7 +68,11 @@ class PendulumNode(SensorNode):
 
     def _setup_daqmx(self) -> None:
         from bifr_bench.sources.daqmx_adapter import (
-            DaqmxUnavailable, check_driver, encoder_pulses, encoder_reader)
+            DaqmxUnavailable,
+            check_driver,
+            encoder_pulses,
+            encoder_reader,
+        )
 
         settings = settings_from(DaqmxEncoderSettings, self.settings, 'daqmx_')
         cpr = self.settings['counts_per_revolution']
@@ -113,7 +117,7 @@ class PendulumNode(SensorNode):
 
     def _publish(self, stamps: np.ndarray, angles: np.ndarray) -> int:
         name = [self.settings['joint_name']]
-        for stamp, angle in zip(stamps, angles):
+        for stamp, angle in zip(stamps, angles, strict=True):
             message = JointState(name=name, position=[float(angle)])
             message.header.stamp = self.stamp(float(stamp))
             self.publisher.publish(message)

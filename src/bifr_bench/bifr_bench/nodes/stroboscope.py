@@ -12,8 +12,6 @@ from pathlib import Path
 
 import numpy as np
 
-from bifr_msgs.msg import StroboscopeFrequency
-from bifr_msgs.srv import EnterStroboscopeReading
 from bifr_bench.ros.node_main import run_node
 from bifr_bench.ros.parameters import Parameter
 from bifr_bench.ros.qos import SENSOR_QOS
@@ -25,6 +23,8 @@ from bifr_bench.sources.lab_files import read_stroboscope
 from bifr_bench.sources.manual_reading import ManualReading
 from bifr_bench.sources.serial_lines import SerialStroboscopeSettings
 from bifr_bench.sources.serial_link import SerialInstrument
+from bifr_msgs.msg import StroboscopeFrequency
+from bifr_msgs.srv import EnterStroboscopeReading
 
 SERIAL_POLL_PERIOD = 0.02   # s; the readings carry their arrival times
 
@@ -66,7 +66,7 @@ class StroboscopeNode(SensorNode):
         try:
             response.message = self.manual.enter(request.frequency, time.time())
             response.success = True
-            self.get_logger().info(f'operator\'s reading: {response.message}')
+            self.get_logger().info(f"operator's reading: {response.message}")
         except ValueError as error:
             response.success, response.message = False, str(error)
         return response
@@ -114,7 +114,7 @@ class StroboscopeNode(SensorNode):
 
     def _publish(self, stamps: np.ndarray, frequencies: np.ndarray) -> int:
         resolution = self.settings['resolution']
-        for stamp, frequency in zip(stamps, frequencies):
+        for stamp, frequency in zip(stamps, frequencies, strict=True):
             message = StroboscopeFrequency(
                 frequency=read_frequency(float(frequency), resolution), resolution=resolution)
             message.header.stamp = self.stamp(float(stamp))

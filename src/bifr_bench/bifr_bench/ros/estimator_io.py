@@ -18,13 +18,23 @@ from bifr_model.normalization import thrust_coefficient
 from geometry_msgs.msg import WrenchStamped
 from sensor_msgs.msg import JointState
 
-from bifr_msgs.msg import CycleKinematics, LoadCellZero, MarkerFrame, MeanThrust
-from bifr_msgs.msg import StroboscopeFrequency
-from bifr_msgs.msg import VibrationVelocity
-from bifr_bench.estimation import Cycle, DeltaVBatch, Estimator, EstimatorSettings
-from bifr_bench.estimation import MeanThrustEstimate
+from bifr_bench.estimation import (
+    Cycle,
+    DeltaVBatch,
+    Estimator,
+    EstimatorSettings,
+    MeanThrustEstimate,
+)
 from bifr_bench.message_batches import JointStateBatch
 from bifr_bench.ros.time import to_nanoseconds, to_stamp
+from bifr_msgs.msg import (
+    CycleKinematics,
+    LoadCellZero,
+    MarkerFrame,
+    MeanThrust,
+    StroboscopeFrequency,
+    VibrationVelocity,
+)
 
 _HOUR_NS = 3600 * 1_000_000_000
 
@@ -100,7 +110,7 @@ def config_uncertainty(path: Any, config: BenchModelConfig) -> dict[str, float]:
         StartupError: the file cannot be read, or a value of the section is invalid.
     """
     from bifr_bench.config import node_section
-    from bifr_bench.ros.node_main import StartupError
+    from bifr_bench.errors import StartupError
 
     counts = node_section(path, 'sensors', 'pendulum').get('counts_per_revolution')
     try:

@@ -12,18 +12,27 @@ from typing import Any
 import numpy as np
 from builtin_interfaces.msg import Time
 from rclpy.node import Node
+from rclpy.publisher import Publisher
 
-from bifr_msgs.msg import BenchState
 from bifr_bench.config import ROBOT_MODELS, node_section, resolve_config_path
 from bifr_bench.message_batches import BENCH_STATE_ARRAYS, CdrError, decode
-from bifr_bench.ros.diagnostics import ERROR, OK, STALE, WARN, DiagnosticsPublisher, RateCounter, Status
+from bifr_bench.ros.diagnostics import (
+    ERROR,
+    OK,
+    STALE,
+    WARN,
+    DiagnosticsPublisher,
+    RateCounter,
+    Status,
+)
+from bifr_bench.ros.intake import PolledIntake
 from bifr_bench.ros.node_main import StartupError
 from bifr_bench.ros.parameters import Parameter, declare_parameters
-from bifr_bench.ros.intake import PolledIntake
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.ros.queued import queued_messages
 from bifr_bench.ros.time import to_stamp
 from bifr_bench.sources.errors import LabFileError
+from bifr_msgs.msg import BenchState
 
 SOURCES = ('sim', 'csv', 'natnet', 'serial', 'daqmx', 'manual')
 # Ground-truth messages one callback takes at most (1 s of /bench/state at 100 msg/s).
@@ -40,9 +49,9 @@ COMMON_PARAMETERS = [
     Parameter('robot_model', 'A', 'robot on the bench, selects the default config_file',
               choices=ROBOT_MODELS),
     Parameter('config_file', '', 'per-robot configuration file (empty: the installed one of '
-              'robot_model); its sensors.<node> section gives this node\'s defaults'),
+              "robot_model); its sensors.<node> section gives this node's defaults"),
     Parameter('csv_file', '', 'lab export replayed when source is "csv"'),
-    Parameter('seed', 0, 'seed of the sensor\'s noise', minimum=0),
+    Parameter('seed', 0, "seed of the sensor's noise", minimum=0),
     Parameter('wait_for_subscribers', 0, 'with source "csv": start the replay once this many '
               'subscribers are matched (0: at once)', minimum=0, maximum=1000),
 ]
@@ -90,6 +99,8 @@ class SensorNode(Node):
 
     #: The BenchState arrays ``publish_truth`` reads (bifr_bench.message_batches names).
     TRUTH_ARRAYS: tuple[str, ...] = BENCH_STATE_ARRAYS
+    #: The sensor's readings' publisher (each subclass makes it in ``setup_sensor``).
+    publisher: Publisher
 
     def __init__(self, name: str, parameters: list[Parameter]):
         super().__init__(name)
@@ -130,7 +141,7 @@ class SensorNode(Node):
             self.setup_live_source(common['source'])
         else:
             if not common['csv_file']:
-                raise StartupError('parameter \'csv_file\' must name a file when source is '
+                raise StartupError("parameter 'csv_file' must name a file when source is "
                                    '"csv"')
             try:
                 self._replay_times = self.load_file(Path(common['csv_file']))

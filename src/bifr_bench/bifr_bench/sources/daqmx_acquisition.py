@@ -34,7 +34,7 @@ class DaqmxTaskSettings:
 
     block: float = setting(0.05, 'length of one read, s (rate × block samples)', 's',
                            minimum=0.001, maximum=10.0)
-    buffer: float = setting(10.0, 'length of the driver\'s buffer, s (room for a busy '
+    buffer: float = setting(10.0, "length of the driver's buffer, s (room for a busy "
                             'host before an overrun)', 's', minimum=0.1, maximum=600.0)
     max_clock_drift: float = setting(0.002, 'realign t0 when the DAQ clock and the host '
                                      'clock differ by more, s', 's', minimum=1e-5,
@@ -90,7 +90,7 @@ class DaqmxEncoderSettings(DaqmxTaskSettings):
                                    minimum=-7.0, maximum=7.0)
     sample_clock: str = setting('', 'terminal of the sample clock (a counter has none of '
                                 'its own: e.g. /Dev1/ai/SampleClock of a running AI task, '
-                                'or a counter output); empty: the driver\'s default')
+                                "or a counter output); empty: the driver's default")
 
     def __post_init__(self) -> None:
         check_ranges(self, 'daqmx')

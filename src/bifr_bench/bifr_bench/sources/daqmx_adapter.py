@@ -19,7 +19,10 @@ from typing import Any
 import numpy as np
 
 from bifr_bench.sources.daqmx_acquisition import (
-    DaqmxEncoderSettings, DaqmxLoadCellSettings, DaqmxTaskSettings)
+    DaqmxEncoderSettings,
+    DaqmxLoadCellSettings,
+    DaqmxTaskSettings,
+)
 
 INSTALL_HINT = ('install NI-DAQmx (NI\'s driver, "ni-daqmx" from NI\'s Linux repository or '
                 'the Windows installer) on the DAQ computer; docs/instruments.md')
@@ -50,8 +53,12 @@ def check_driver() -> str:
 
 
 def _load_cell_channel(task: Any, settings: DaqmxLoadCellSettings) -> None:
-    from nidaqmx.constants import BridgeConfiguration, BridgeUnits, ExcitationSource
-    from nidaqmx.constants import TerminalConfiguration
+    from nidaqmx.constants import (
+        BridgeConfiguration,
+        BridgeUnits,
+        ExcitationSource,
+        TerminalConfiguration,
+    )
 
     if settings.measurement == 'voltage':
         terminal = {'differential': 'DIFF', 'rse': 'RSE', 'nrse': 'NRSE',

@@ -10,7 +10,12 @@ import pytest
 
 from bifr_bench.sources.serial_emulator import PtySerialDevice
 from bifr_bench.sources.serial_lines import (
-    LineReader, SerialEncoderSettings, SerialSettings, SerialStroboscopeSettings, encoder_angle)
+    LineReader,
+    SerialEncoderSettings,
+    SerialSettings,
+    SerialStroboscopeSettings,
+    encoder_angle,
+)
 from bifr_bench.sources.serial_link import SerialInstrument
 
 
