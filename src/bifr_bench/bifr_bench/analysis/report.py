@@ -11,6 +11,9 @@ From any mix of robots, setups and frequencies (one test per bag):
 * ``thrust_<M>.png``: the fixed test's phase-averaged load-cell thrust beside the model
   node's T0 on the same cycles, with R²;
 * ``change_table.md`` / ``.csv``: (C̄_Tv − C̄_T0)/C̄_T0, measured and modelled;
+* ``variants.md`` / ``.csv`` (only with ``variants``): the model variants beyond the paper
+  fitted to the fixed test, with their predicted change for the oscillatory test's Δv
+  (``analysis.variants``);
 * ``report.html``: all of it on one self-contained page.
 
 The per-cycle figures are drawn at one frequency per robot (``frequency``; default the
@@ -19,6 +22,7 @@ test nearest the paper's 6 Hz).
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -26,6 +30,7 @@ from pathlib import Path
 
 import numpy as np
 from bifr_model.fit import r_squared
+from bifr_model.variants import VARIANTS
 from bifr_model.normalization import reference_speed, thrust_scale
 
 from bifr_bench.analysis import figures
@@ -35,8 +40,11 @@ from bifr_bench.analysis.change_table import (CHANGE_TABLE_NOTE, budget_table, c
                                               csv_table, markdown_table)
 from bifr_bench.analysis.errors import AnalysisError
 from bifr_bench.analysis.html import Section, report_page
-from bifr_bench.analysis.robots import robot_config
+from bifr_bench.analysis.robots import config_path, robot_config
 from bifr_bench.analysis.runs import group_runs, pick_group, read_runs
+from bifr_bench.analysis.variants import (VARIANTS_NOTE, VariantComparison,
+                                          compare_bag_variants, variants_csv,
+                                          variants_markdown)
 
 PAPER_STATIONS: Mapping[str, tuple[float, ...]] = {'A': (0.25, 0.35), 'B': (0.15,)}
 
@@ -52,6 +60,9 @@ class ReportOptions:
         steady_cycles: each test's mean over this many steady cycles (None: the last
             running mean recorded).
         configs: robot configuration files by model (default: the installed ones).
+        variants: the model variants to fit to each robot's fixed test (names of
+            ``bifr_model.variants.VARIANTS``; empty: all); None: no variants table (the
+            fits take minutes, docs/report.md).
     """
 
     stations: Mapping[str, tuple[float, ...]] = field(default_factory=lambda:
@@ -59,6 +70,7 @@ class ReportOptions:
     frequency: float | None = None
     steady_cycles: int | None = None
     configs: Mapping[str, Path] = field(default_factory=dict)
+    variants: tuple[str, ...] | None = None
 
 
 @dataclass(frozen=True)
@@ -69,6 +81,8 @@ class Report:
         directory: where they are. html: the page. figures: the PNGs by name.
         markdown: the change table (Markdown). csv: the change table (CSV).
         table: the Markdown text. seconds: wall time of the build.
+        variants: the variants table (Markdown; ``variants.csv`` beside it), None without
+            ``ReportOptions.variants``.
     """
 
     directory: Path
@@ -78,6 +92,7 @@ class Report:
     csv: Path
     table: str
     seconds: float
+    variants: Path | None = None
 
 
 def _check_stations(stations: Mapping[str, Sequence[float]]) -> None:
@@ -102,6 +117,10 @@ def build_report(bags: Sequence[Path | str], output: Path,
     start = time.perf_counter()
     options = options or ReportOptions()
     _check_stations(options.stations)
+    unknown = [n for n in options.variants or () if n not in VARIANTS]
+    if unknown:
+        raise AnalysisError(f'variant {unknown[0]!r} is not allowed (allowed: '
+                            f'{", ".join(VARIANTS)})')
     say = progress or (lambda line: None)
     results = read_runs(bags, options.steady_cycles)
     groups = group_runs(results)
@@ -110,6 +129,7 @@ def build_report(bags: Sequence[Path | str], output: Path,
     output.mkdir(parents=True, exist_ok=True)
     figure_dir = output / 'figures'
     sections: list[Section] = []
+    comparisons: list[VariantComparison] = []
 
     def add(name: str, figure: object, title: str, caption: str) -> None:
         path = figure_dir / name
@@ -131,8 +151,9 @@ def build_report(bags: Sequence[Path | str], output: Path,
             '(pendulum); error bars the combined standard uncertainty (k = 1), the thick part '
             'its statistical part (docs/estimator.md).')
         osc_group = pick_group(groups, model, options.frequency, 'oscillatory')
+        oscillatory = None
         if osc_group is not None and osc_group.oscillatory is not None:
-            data = read_cycles(osc_group.oscillatory.bag)
+            data = oscillatory = read_cycles(osc_group.oscillatory.bag)
             average = average_cycles(data.cycles)
             v_ref = reference_speed(config.robot, average.frequency)
             stations = tuple(options.stations.get(model, PAPER_STATIONS.get(model, (0.25,))))
@@ -170,6 +191,14 @@ def build_report(bags: Sequence[Path | str], output: Path,
                     'Phase-averaged load-cell thrust of the fixed test beside the model '
                     'node\'s T0 on the same cycles (its configured coefficients; bifr fit '
                     'refits them).')
+            if options.variants is not None:
+                measured = next((r.measured_change for r in rows if r.fixed is not None
+                                 and r.fixed.bag == fixed_group.fixed.bag
+                                 and oscillatory is not None
+                                 and r.oscillatory.bag == oscillatory.bag), math.nan)
+                comparisons.append(compare_bag_variants(
+                    fixed_group.fixed.bag, config, config_path(model, options.configs),
+                    oscillatory, measured, options.variants, progress=say))
     (output / 'change_table.md').write_text(table + '\n', encoding='utf-8')
     (output / 'change_table.csv').write_text(csv_table(rows), encoding='utf-8')
     intro = [f'{len(results)} tests: ' + ', '.join(
@@ -183,10 +212,22 @@ def build_report(bags: Sequence[Path | str], output: Path,
     tables = [('Change of the mean thrust coefficient', table)] if rows else []
     tables.append(('Uncertainty budget of the mean thrust (standard uncertainties, k = 1)',
                    budget_table(results)))
+    variants_path = None
+    if comparisons:
+        variants = variants_markdown(comparisons)
+        variants_path = output / 'variants.md'
+        variants_path.write_text(variants + '\n', encoding='utf-8')
+        (output / 'variants.csv').write_text(variants_csv(comparisons), encoding='utf-8')
+        intro.append(VARIANTS_NOTE)
+        tables.append(('Model variants fitted to the fixed test: ' + '; '.join(
+            f'Model {c.robot_model}: {c.fixed_bag.name} ({c.fixed_cycles} cycles, load-cell '
+            f'response {"undone" if c.load_cell_undone else "kept: no sensors.load_cell"})'
+            + (f', Δv of {c.oscillatory_bag.name}' if c.oscillatory_bag else '')
+            for c in comparisons), variants))
     page = report_page('bifr report: thrust with and without self-induced vibration', intro,
                        tables, sections, [str(r.bag) for r in results])
     html_path = output / 'report.html'
     html_path.write_text(page, encoding='utf-8')
     return Report(output, html_path, {s.name: output / s.name for s in sections},
                   output / 'change_table.md', output / 'change_table.csv', table,
-                  time.perf_counter() - start)
+                  time.perf_counter() - start, variants_path)

@@ -8,6 +8,8 @@ import sys
 import time
 from pathlib import Path
 
+from bifr_model.variants import VARIANTS
+
 from bifr_bench.analysis.errors import AnalysisError
 from bifr_bench.cli.errors import CliError
 
@@ -28,6 +30,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         "cell's frequency response (sensors.load_cell of the configuration)")
     parser.add_argument('--max-harmonic', type=int,
                         help='low-pass the measured φ to this harmonic first (default: all)')
+    parser.add_argument('--variant', choices=list(VARIANTS), metavar='NAME',
+                        help='fit this model variant (its aerodynamics options set on the '
+                        'configuration, the coefficients fitted; docs/model.md): '
+                        + ', '.join(VARIANTS))
     parser.set_defaults(run=run)
 
 
@@ -35,11 +41,9 @@ def run(args: argparse.Namespace) -> int:
     """Fit, write the YAML, the figure and the CSV, print R² and the paths."""
     from bifr_bench.analysis.bagdata import read_cycles
     from bifr_bench.analysis.figures import fit_figure, save_png
-    from bifr_bench.analysis.fitting import fit_bag, write_parameters
-    from bifr_bench.analysis.load_cell_response import load_cell_settings
+    from bifr_bench.analysis.fitting import configured_load_cell, fit_bag, write_parameters
     from bifr_bench.analysis.robots import config_path, robot_config
-    from bifr_model.config import read_section
-    from bifr_model.errors import ConfigError
+    from bifr_model.variants import variant_config
 
     if args.starts < 1:
         raise CliError(f'--starts {args.starts}: at least 1')
@@ -49,16 +53,14 @@ def run(args: argparse.Namespace) -> int:
         overrides = {model: args.config} if args.config else None
         source = config_path(model, overrides)
         config = robot_config(model, overrides)
+        if args.variant:
+            config = variant_config(config, args.variant)
         load_cell = None
         if not args.raw_load_cell:
-            try:
-                section = read_section(source, 'sensors').get('load_cell')
-            except ConfigError as error:
-                raise AnalysisError(str(error)) from error
-            if not isinstance(section, dict):
+            load_cell = configured_load_cell(source)
+            if load_cell is None:
                 raise AnalysisError(f'{source} has no sensors.load_cell section to undo the '
                                     "load cell's response with; give --raw-load-cell")
-            load_cell = load_cell_settings(section)
         fit = fit_bag(args.bag, config, starts=args.starts, max_harmonic=args.max_harmonic,
                       load_cell=load_cell,
                       progress=lambda line: print(f'  {line}', file=sys.stderr, flush=True))
@@ -67,11 +69,13 @@ def run(args: argparse.Namespace) -> int:
     output = args.output or Path('output') / f'fit_{args.bag.resolve().name}'
     output.mkdir(parents=True, exist_ok=True)
     parameters = output / 'model_parameters.yaml'
-    write_parameters(fit, parameters, source)
+    write_parameters(fit, parameters, source, args.variant)
     average, result = fit.average, fit.result
     save_png(fit_figure(average.phase, average.thrust, average.thrust_spread,
                         result.model_thrust, result.r_squared,
-                        f'Model {fit.data.robot_model}: model fitted to the load cell, '
+                        f'Model {fit.data.robot_model}: model'
+                        + (f' ({args.variant})' if args.variant else '')
+                        + ' fitted to the load cell, '
                         f'f = {average.frequency:.2f} Hz, {average.count} cycles',
                         corrected=None if load_cell is None else fit.thrust),
              output / 'fit.png')
@@ -85,6 +89,8 @@ def run(args: argparse.Namespace) -> int:
     print(f'Model {fit.data.robot_model}, {average.count} steady cycles of {args.bag}, '
           f'f = {average.frequency:.4f} Hz, {average.phase.size} phase samples, load-cell '
           f'response {"kept (--raw-load-cell)" if load_cell is None else "undone"}')
+    if args.variant:
+        print(f'model variant {args.variant}: {VARIANTS[args.variant][1]}')
     print(f'R² = {result.r_squared:.6f}, RMS residual = {1e3 * result.rms:.4f} mN, '
           f'{result.evaluations} model evaluations, {time.perf_counter() - start:.1f} s')
     for name, value in result.parameters.items():

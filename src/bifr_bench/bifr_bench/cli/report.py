@@ -6,6 +6,8 @@ import argparse
 import time
 from pathlib import Path
 
+from bifr_model.variants import VARIANTS
+
 from bifr_bench.analysis.errors import AnalysisError
 from bifr_bench.cli.errors import CliError
 
@@ -36,6 +38,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--config', action='append', metavar='MODEL=FILE',
                         help='robot configuration of MODEL (default: the installed one); '
                         'repeatable')
+    parser.add_argument('--variants', action='store_true',
+                        help='add the table of the model variants fitted to each robot\'s '
+                        'fixed test, with their predicted change for the oscillatory test\'s '
+                        'Δv (minutes: every variant is fitted; docs/report.md)')
+    parser.add_argument('--variant', action='append', choices=list(VARIANTS), metavar='NAME',
+                        help='only this variant in that table (repeatable; implies '
+                        '--variants): ' + ', '.join(VARIANTS))
     parser.set_defaults(run=run)
 
 
@@ -51,12 +60,17 @@ def run(args: argparse.Namespace) -> int:
         options = ReportOptions(stations={'A': tuple(args.stations_a),
                                           'B': tuple(args.stations_b)},
                                 frequency=args.frequency, steady_cycles=args.cycles,
-                                configs=parse_config_overrides(args.config))
+                                configs=parse_config_overrides(args.config),
+                                variants=tuple(args.variant or ()) if args.variants
+                                or args.variant else None)
         report = build_report(args.bags, output, options, progress=print)
     except AnalysisError as error:
         raise CliError(str(error)) from error
     print(f'\n{report.table}\n')
     print(f'table: {report.markdown} and {report.csv}')
+    if report.variants is not None:
+        print(f'\n{report.variants.read_text(encoding="utf-8")}')
+        print(f'variants: {report.variants} and {report.variants.with_suffix(".csv")}')
     print(f'report: {report.html.resolve()} ({len(report.figures)} figures, built in '
           f'{report.seconds:.1f} s)')
     return 0
