@@ -30,8 +30,8 @@ from pathlib import Path
 
 import numpy as np
 from bifr_model.fit import r_squared
-from bifr_model.variants import VARIANTS
 from bifr_model.normalization import reference_speed, thrust_scale
+from bifr_model.variants import VARIANTS
 
 from bifr_bench.analysis import figures
 from bifr_bench.analysis.averaging import average_cycles, average_predictions
