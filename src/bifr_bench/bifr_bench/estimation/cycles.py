@@ -15,10 +15,18 @@ on the cycle's fitted stroke so that the caller can remove it.
 
 from __future__ import annotations
 
-from collections import deque
+import math
+
+from collections import Counter, deque
+from statistics import median
 from typing import NamedTuple
 
 import numpy as np
+
+from bifr_bench.estimation.diagnostics import CycleDropReason
+
+# Periods remembered to judge a new one (median: robust to one false maximum).
+PERIOD_MEMORY = 5
 
 
 def refine_maximum(times: np.ndarray, values: np.ndarray) -> float:
@@ -161,6 +169,88 @@ class CycleSegmenter:
         times = np.array([t for t, _ in around])
         values = np.array([v for _, v in around])
         return Maximum(refine_maximum(times, values), times)
+
+
+class PendingCycle(NamedTuple):
+    """A cycle the period gate accepted, waiting for the data it needs.
+
+    Attributes:
+        index: its index, counted from the estimator's start (dropped cycles included).
+        start: the maximum of φ it starts at.
+        end: s, the time of the next maximum.
+    """
+
+    index: int
+    start: Maximum
+    end: float
+
+
+class PeriodGate:
+    """The rules that accept or drop a period between consecutive maxima of φ.
+
+    A period is accepted when it lies in [1/max_frequency, 1/min_frequency] and, once three
+    periods are known, deviates from the median of the last ``PERIOD_MEMORY`` by at most
+    ``max_period_deviation`` of it (a missed or false maximum); else the cycle is dropped
+    as ``irregular_period``. Maxima of different segmentation epochs (φ was interrupted)
+    are not consecutive: the cycles in between are dropped as ``phase_gap``, their count
+    estimated from the recent period so that the indices stay on time.
+
+    Args:
+        min_frequency, max_frequency: Hz.
+        max_period_deviation: relative.
+
+    Attributes:
+        pending: accepted cycles in order, for the caller to close.
+        dropped: cycles dropped, by CycleDropReason value.
+    """
+
+    def __init__(self, min_frequency: float, max_frequency: float,
+                 max_period_deviation: float):
+        self.min_frequency = min_frequency
+        self.max_frequency = max_frequency
+        self.max_period_deviation = max_period_deviation
+        self.pending: deque[PendingCycle] = deque()
+        self.dropped: Counter[str] = Counter()
+        self.last_maximum: Maximum | None = None
+        self._last_epoch = -1
+        self._next_index = 0
+        self._periods: deque[float] = deque(maxlen=PERIOD_MEMORY)
+
+    def add(self, maximum: Maximum, epoch: int) -> None:
+        """Judge the period that ends at a new maximum of φ of segmentation ``epoch``."""
+        time = maximum.time
+        last = self.last_maximum.time if self.last_maximum is not None else None
+        if last is not None and epoch != self._last_epoch:
+            # φ was interrupted since the last maximum: the cycles in between are lost;
+            # their count (from the recent period) keeps the indices on time.
+            skipped = max(1, round((time - last) / median(self._periods))) if self._periods \
+                else 1
+            self.dropped[CycleDropReason.PHASE_GAP.value] += skipped
+            self._next_index += skipped
+        elif last is not None:
+            assert self.last_maximum is not None
+            period = time - last
+            typical = median(self._periods) if len(self._periods) >= 3 else None
+            # Every period is remembered, so that a real change of frequency is accepted
+            # after a few cycles while a single false maximum is not.
+            self._periods.append(period)
+            if (1.0 / self.max_frequency <= period <= 1.0 / self.min_frequency
+                    and (typical is None
+                         or abs(period - typical) <= self.max_period_deviation * typical)):
+                self.pending.append(PendingCycle(self._next_index, self.last_maximum, time))
+            else:
+                self.dropped[CycleDropReason.IRREGULAR_PERIOD.value] += 1
+            self._next_index += 1
+        self.last_maximum = maximum
+        self._last_epoch = epoch
+
+    @property
+    def oldest_needed(self) -> float:
+        """s: the earliest time a cycle still to close can need (inf: none)."""
+        oldest = self.pending[0].start.time if self.pending else math.inf
+        if self.last_maximum is not None:
+            oldest = min(oldest, self.last_maximum.time)
+        return oldest
 
 
 def phase_grid(size: int) -> np.ndarray:
