@@ -5,8 +5,9 @@ the series as `bifr experiments` runs them (tare protocol included) and recorded
 /bench/state thrust integrated over exactly the cycles the estimate used. Every run must
 close within 3 u_c, and every robot and frequency's measured change must agree with the
 model-predicted change within 3 u of their difference. The pendulum is the rigid one
-(`mount:=rigid`): on the compliant mount the paper's formula reads the mount's static
-deflection as a 2 % bias that the estimator does not correct yet (docs/bench.md).
+(`mount:=rigid`), whose path through the estimator this keeps testing; the compliant
+preset (the launch files' default) is tested in test_estimator_graph.py and
+test_estimation_compliant.py.
 """
 
 from __future__ import annotations

@@ -25,14 +25,16 @@ pytestmark = pytest.mark.slow
 
 
 def _run(log_dir: Path, setup: str, model: str, steady_cycles: int,
-         cpu_hogs: int = 0) -> dict[str, list]:
+         cpu_hogs: int = 0, mount: str = 'rigid') -> dict[str, list]:
     """Run the whole graph until the estimator has ``steady_cycles`` steady cycles.
 
-    ``cpu_hogs`` busy processes (one core each) run beside the graph.
+    ``cpu_hogs`` busy processes (one core each) run beside the graph; ``mount`` is given to
+    bench_sim and the estimator alike ('': the config's compliant preset).
     """
     sensor = 'load_cell' if setup == 'fixed' else 'pendulum'
-    nodes = {sensor: {}, 'mocap': {}, 'stroboscope': {}, 'estimator': {'setup': setup},
-             'model': {}, 'bench_sim': {'setup': setup, 'autostart': False, 'mount': 'rigid'}}
+    nodes = {sensor: {}, 'mocap': {}, 'stroboscope': {},
+             'estimator': {'setup': setup, 'mount': mount}, 'model': {},
+             'bench_sim': {'setup': setup, 'autostart': False, 'mount': mount}}
     with GraphProbe() as probe, contextlib.ExitStack() as stack:
         state = probe.subscribe('/bench/state', BenchState, raw=True)
         cycles = probe.subscribe('/estimator/cycles', CycleKinematics)
@@ -153,6 +155,33 @@ def test_oscillatory_test_estimates(log_dir: Path, model: str) -> None:
     disagreement = float(_diagnostic(run['diagnostics'], 'estimator',
                                      'pendulum_angle.disagreement_rms'))
     assert disagreement < 2e-3
+    _check_model_node(run, model)
+
+
+@pytest.mark.parametrize('model', ['A', 'B'])
+def test_oscillatory_test_on_the_compliant_mount(log_dir: Path, model: str) -> None:
+    """The config's compliant preset: Δv from markers 1 & 2 is the robot's (within 5 % RMS
+    of the true (l·γ̇ + q̇)·cos β over the steady cycles), the bending part is reported, and
+    T̄ (corrected for the static deflection) is within its stated uncertainty of the truth."""
+    run = _run(log_dir, 'oscillatory', model, steady_cycles=12, mount='')
+    mean, steady, true_thrust = _last_mean_and_truth(run, 'thrust')
+    assert mean.cycle_count == len(steady) >= 12
+    assert 'mount_stiffness' in list(mean.budget_terms)
+    assert abs(mean.thrust - true_thrust) <= mean.thrust_uncertainty, (
+        f'T̄ {mean.thrust:.6g} N, truth {true_thrust:.6g} N, u {mean.thrust_uncertainty:.3g} N')
+    times, delta_v = _truth(run['state'], 'delta_v')
+    errors, truths = [], []
+    for cycle in steady:
+        grid = to_seconds(cycle.header.stamp) + np.asarray(cycle.phase) * cycle.period
+        true = np.interp(grid, times, delta_v)
+        errors.append(np.asarray(cycle.delta_v) - true)
+        truths.append(true)
+    rms = float(np.sqrt(np.mean(np.square(truths))))
+    error = float(np.sqrt(np.mean(np.square(errors))))
+    assert error < 0.05 * rms, f'Δv error {error / rms:.2%} of its RMS'
+    # The mount's own part, which the hinge encoder misses, is reported and is large.
+    bending = float(_diagnostic(run['diagnostics'], 'estimator', 'delta_v.bending_rms'))
+    assert bending > 0.5 * rms
     _check_model_node(run, model)
 
 

@@ -91,7 +91,7 @@ def _estimator_fed_by_probe(log_dir: Path, model: str, **parameters: object) -> 
     it, and the probe's collectors of its means, cycles and diagnostics."""
     with GraphProbe() as probe, ManagedProcess(
             node_command('estimator', {'setup': 'oscillatory', 'robot_model': model,
-                                       **parameters}),
+                                       'mount': 'rigid', **parameters}),   # the recording's
             log_dir / 'estimator.log') as estimator:
         encoder = probe.node.create_publisher(JointState, '/pendulum/joint_states', SENSOR_QOS)
         mocap = probe.node.create_publisher(MarkerFrame, '/mocap/markers', SENSOR_QOS)

@@ -29,10 +29,10 @@ def _estimator_reports(messages: list[DiagnosticArray]) -> list[dict[str, str]]:
 
 @contextlib.contextmanager
 def _oscillatory_graph(log_dir: Path) -> Iterator[dict[str, ManagedProcess]]:
-    # The rigid pendulum, as the experiments run by default (docs/bench.md: on the compliant
-    # mount the estimator does not yet measure the robot's vibration).
+    # The rigid pendulum (`mount:=rigid`, bench and estimator alike): the faults' handling
+    # does not depend on the mount, and the rigid bench's numbers are the ones pinned here.
     params = {'bench_sim': {'setup': 'oscillatory', 'start_delay': 0.0, 'mount': 'rigid'},
-              'estimator': {'setup': 'oscillatory'}}
+              'estimator': {'setup': 'oscillatory', 'mount': 'rigid'}}
     with contextlib.ExitStack() as stack:
         yield {name: stack.enter_context(ManagedProcess(
             node_command(name, {'robot_model': 'A', **params.get(name, {})}),

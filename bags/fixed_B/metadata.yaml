@@ -3,23 +3,23 @@ rosbag2_bagfile_information:
   compression_mode: ''
   custom_data: null
   duration:
-    nanoseconds: 24081335517
+    nanoseconds: 23970156755
   files:
   - duration:
-      nanoseconds: 24081335517
-    message_count: 30942
+      nanoseconds: 23970156755
+    message_count: 30666
     path: fixed_B_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797772101576944962
-  message_count: 30942
+      nanoseconds_since_epoch: 1797933154209763124
+  message_count: 30666
   relative_file_paths:
   - fixed_B_0.mcap
   ros_distro: rosbags
   starting_time:
-    nanoseconds_since_epoch: 1797772101576944962
+    nanoseconds_since_epoch: 1797933154209763124
   storage_identifier: mcap
   topics_with_message_count:
-  - message_count: 2407
+  - message_count: 2398
     topic_metadata:
       name: /bench/state
       offered_qos_profiles:
@@ -41,11 +41,26 @@ rosbag2_bagfile_information:
       serialization_format: cdr
       type: bifr_msgs/msg/BenchState
       type_description_hash: 
-        RIHS01_0b3ef3ce4af51780bc539c39c1303b1020cb46c0004dba48f53ea63e13ff7a38
-  - message_count: 142
+        RIHS01_902cdfdbda7bb1966db1afe7835221584d060edcb67af03f5a5868f3e96d3375
+  - message_count: 139
     topic_metadata:
       name: /diagnostics
       offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 854775807
+          sec: 9223372036
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 854775807
+          sec: 9223372036
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 854775807
+          sec: 9223372036
+        reliability: reliable
       - avoid_ros_namespace_conventions: false
         deadline:
           nsec: 854775807
@@ -194,7 +209,7 @@ rosbag2_bagfile_information:
       type: bifr_msgs/msg/MeanThrust
       type_description_hash: 
         RIHS01_8a96ba856acd729efa82eb5f7c6d95f1de90124a4d5bf702d8d00c9ffe462daa
-  - message_count: 23970
+  - message_count: 23360
     topic_metadata:
       name: /load_cell/wrench
       offered_qos_profiles:
@@ -240,6 +255,29 @@ rosbag2_bagfile_information:
       type: bifr_msgs/msg/LoadCellZero
       type_description_hash: 
         RIHS01_445a9a86e801b8f1a453bd1333f22ddfe8298f32ad419d76e67e6da30f296cc6
+  - message_count: 4664
+    topic_metadata:
+      name: /mocap/markers
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 854775807
+          sec: 9223372036
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 854775807
+          sec: 9223372036
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 854775807
+          sec: 9223372036
+        reliability: reliable
+      serialization_format: cdr
+      type: bifr_msgs/msg/MarkerFrame
+      type_description_hash: 
+        RIHS01_47849004849f7f998feb87c76e8f698ec30886ab2fd6de5e7fc7a3e5088a7a64
   - message_count: 21
     topic_metadata:
       name: /model/prediction
@@ -263,7 +301,7 @@ rosbag2_bagfile_information:
       type: bifr_msgs/msg/CyclePrediction
       type_description_hash: 
         RIHS01_4f9d0532a76512230cd735a14444a10776be7e6f8b22b9a0a88cb8180a6a1a05
-  - message_count: 48
+  - message_count: 46
     topic_metadata:
       name: /stroboscope/frequency
       offered_qos_profiles:
@@ -286,27 +324,4 @@ rosbag2_bagfile_information:
       type: bifr_msgs/msg/StroboscopeFrequency
       type_description_hash: 
         RIHS01_93601c563ca739331870fdf945a9e414f8aedee2f3c612c23f081a79adc65202
-  - message_count: 4316
-    topic_metadata:
-      name: /mocap/markers
-      offered_qos_profiles:
-      - avoid_ros_namespace_conventions: false
-        deadline:
-          nsec: 854775807
-          sec: 9223372036
-        depth: 0
-        durability: volatile
-        history: unknown
-        lifespan:
-          nsec: 854775807
-          sec: 9223372036
-        liveliness: automatic
-        liveliness_lease_duration:
-          nsec: 854775807
-          sec: 9223372036
-        reliability: reliable
-      serialization_format: cdr
-      type: bifr_msgs/msg/MarkerFrame
-      type_description_hash: 
-        RIHS01_47849004849f7f998feb87c76e8f698ec30886ab2fd6de5e7fc7a3e5088a7a64
   version: 9

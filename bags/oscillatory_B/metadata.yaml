@@ -3,25 +3,25 @@ rosbag2_bagfile_information:
   compression_mode: ''
   custom_data: null
   duration:
-    nanoseconds: 10967082856
+    nanoseconds: 9510798560
   files:
   - duration:
-      nanoseconds: 10967082856
-    message_count: 11969
+      nanoseconds: 9510798560
+    message_count: 9716
     path: oscillatory_B_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797772135614416511
-  message_count: 11969
+      nanoseconds_since_epoch: 1797933188758024348
+  message_count: 9716
   relative_file_paths:
   - oscillatory_B_0.mcap
   ros_distro: rosbags
   starting_time:
-    nanoseconds_since_epoch: 1797772135614416511
+    nanoseconds_since_epoch: 1797933188758024348
   storage_identifier: mcap
   topics_with_message_count:
-  - message_count: 1095
+  - message_count: 51
     topic_metadata:
-      name: /bench/state
+      name: /diagnostics
       offered_qos_profiles:
       - avoid_ros_namespace_conventions: false
         deadline:
@@ -38,14 +38,21 @@ rosbag2_bagfile_information:
           nsec: 854775807
           sec: 9223372036
         reliability: reliable
-      serialization_format: cdr
-      type: bifr_msgs/msg/BenchState
-      type_description_hash: 
-        RIHS01_0b3ef3ce4af51780bc539c39c1303b1020cb46c0004dba48f53ea63e13ff7a38
-  - message_count: 53
-    topic_metadata:
-      name: /diagnostics
-      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 854775807
+          sec: 9223372036
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 854775807
+          sec: 9223372036
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 854775807
+          sec: 9223372036
+        reliability: reliable
       - avoid_ros_namespace_conventions: false
         deadline:
           nsec: 854775807
@@ -65,7 +72,7 @@ rosbag2_bagfile_information:
       type: diagnostic_msgs/msg/DiagnosticArray
       type_description_hash: 
         RIHS01_5a8a36efb05fb25070fa0fb3810290c0e6cd4862b54a8fb975a1ee8dc55a333e
-  - message_count: 44
+  - message_count: 41
     topic_metadata:
       name: /estimator/cycles
       offered_qos_profiles:
@@ -88,7 +95,7 @@ rosbag2_bagfile_information:
       type: bifr_msgs/msg/CycleKinematics
       type_description_hash: 
         RIHS01_b8ae0661d9a5aacf8b06e9838846ed2328b54962c2ed72dac29b997a97639f6a
-  - message_count: 432
+  - message_count: 475
     topic_metadata:
       name: /estimator/delta_v
       offered_qos_profiles:
@@ -111,7 +118,7 @@ rosbag2_bagfile_information:
       type: bifr_msgs/msg/VibrationVelocity
       type_description_hash: 
         RIHS01_f09da6ae6e19dbe7ddda42f5b99dd279bdc37805b82cb14a1b31b6dd0292b3ff
-  - message_count: 14
+  - message_count: 13
     topic_metadata:
       name: /estimator/mean_thrust
       offered_qos_profiles:
@@ -134,7 +141,7 @@ rosbag2_bagfile_information:
       type: bifr_msgs/msg/MeanThrust
       type_description_hash: 
         RIHS01_8a96ba856acd729efa82eb5f7c6d95f1de90124a4d5bf702d8d00c9ffe462daa
-  - message_count: 1730
+  - message_count: 1896
     topic_metadata:
       name: /mocap/markers
       offered_qos_profiles:
@@ -157,30 +164,7 @@ rosbag2_bagfile_information:
       type: bifr_msgs/msg/MarkerFrame
       type_description_hash: 
         RIHS01_47849004849f7f998feb87c76e8f698ec30886ab2fd6de5e7fc7a3e5088a7a64
-  - message_count: 8540
-    topic_metadata:
-      name: /pendulum/joint_states
-      offered_qos_profiles:
-      - avoid_ros_namespace_conventions: false
-        deadline:
-          nsec: 854775807
-          sec: 9223372036
-        depth: 0
-        durability: volatile
-        history: unknown
-        lifespan:
-          nsec: 854775807
-          sec: 9223372036
-        liveliness: automatic
-        liveliness_lease_duration:
-          nsec: 854775807
-          sec: 9223372036
-        reliability: reliable
-      serialization_format: cdr
-      type: sensor_msgs/msg/JointState
-      type_description_hash: 
-        RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
-  - message_count: 17
+  - message_count: 18
     topic_metadata:
       name: /stroboscope/frequency
       offered_qos_profiles:
@@ -203,7 +187,30 @@ rosbag2_bagfile_information:
       type: bifr_msgs/msg/StroboscopeFrequency
       type_description_hash: 
         RIHS01_93601c563ca739331870fdf945a9e414f8aedee2f3c612c23f081a79adc65202
-  - message_count: 44
+  - message_count: 713
+    topic_metadata:
+      name: /bench/state
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 854775807
+          sec: 9223372036
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 854775807
+          sec: 9223372036
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 854775807
+          sec: 9223372036
+        reliability: reliable
+      serialization_format: cdr
+      type: bifr_msgs/msg/BenchState
+      type_description_hash: 
+        RIHS01_902cdfdbda7bb1966db1afe7835221584d060edcb67af03f5a5868f3e96d3375
+  - message_count: 39
     topic_metadata:
       name: /model/prediction
       offered_qos_profiles:
@@ -226,4 +233,27 @@ rosbag2_bagfile_information:
       type: bifr_msgs/msg/CyclePrediction
       type_description_hash: 
         RIHS01_4f9d0532a76512230cd735a14444a10776be7e6f8b22b9a0a88cb8180a6a1a05
+  - message_count: 6470
+    topic_metadata:
+      name: /pendulum/joint_states
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 854775807
+          sec: 9223372036
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 854775807
+          sec: 9223372036
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 854775807
+          sec: 9223372036
+        reliability: reliable
+      serialization_format: cdr
+      type: sensor_msgs/msg/JointState
+      type_description_hash: 
+        RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
   version: 9

@@ -93,6 +93,7 @@ uncertainty:                    # standard uncertainties u (k = 1) of the measur
   flapping_amplitude_deg: 0.5   # u(φ₀) [deg]: from the markers 3 & 4  ASSUMPTION
   load_cell_drift: 2.0e-6       # u of the drift rate while no zero after the run is read [N/s]  ASSUMPTION
   delta_v_gain: 0.005           # relative u of Δv's amplitude: differentiator pass band at 2f, 4f [1]  ASSUMPTION
+  mount_stiffness: 0.21          # u(k) [N/m]: 5 % of k: wire Ø ±1 % (k ∝ d⁴: 4 %), free length ±0.5 mm (1 %), E ±2 %  ASSUMPTION
 simulation:                     # bench_sim
   state_rate: 1000.0            # ground-truth samples [Hz]
   batch_size: 10                # samples per BenchState message

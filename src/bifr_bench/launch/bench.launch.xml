@@ -72,6 +72,7 @@
     <param name="setup" value="$(var setup)"/>
     <param name="robot_model" value="$(var robot_model)"/>
     <param name="config_file" value="$(var config_file)"/>
+    <param name="mount" value="$(var mount)"/>
   </node>
 
   <node pkg="bifr_bench" exec="model" name="model" on_exit="shutdown">

@@ -1,8 +1,10 @@
 <!--
   The oscillatory test: the robot at the end of the free pendulum. Mean thrust from the
-  mean pendulum angle, T = (m + m_r/2) g sin(gamma_0); vibration from the encoder and mocap.
+  mean pendulum angle, T = (m + m_r/2) g sin(gamma_0) (corrected for the mount's static
+  deflection); the robot's vibration from the mocap markers 1 & 2 (the encoder's on a rigid mount).
     bifr launch bifr_bench oscillatory_test.launch.xml robot_model:=B frequency:=8.0
-  mount:=spring runs the config's compliant mount (a vibrating bench) instead of the rigid one.
+  The robot sits on the config's compliant mount (a vibrating bench, docs/bench.md);
+  mount:=rigid runs the rigid pendulum instead.
   record:=true also records every topic to the bag at bag:=PATH.
   view:=true serves every topic to Foxglove for live plots (bifr view; docs/foxglove_layout.json).
 -->
@@ -12,7 +14,7 @@
   <arg name="source" default="sim" description="sensor source: sim (virtual bench) or csv (lab files)"/>
   <arg name="config_file" default="$(find-pkg-share bifr_bench)/config/model_$(var robot_model).yaml"
        description="per-robot configuration"/>
-  <arg name="mount" default="rigid" description="rigid: the rigid pendulum; spring or rod: compliant; empty: the config's (a compliant preset). Rigid by default until the estimator measures the vibration at the robot on a compliant mount (docs/bench.md)"/>
+  <arg name="mount" default="" description="empty: the config's bench.mount (the compliant preset, the one default); rigid: the rigid pendulum; spring or rod: that mount with the config's parameters (passed to bench_sim and the estimator alike)"/>
   <arg name="seed" default="0" description="seed of the virtual bench and the sensor noise"/>
   <arg name="tare_window" default="1.0" description="window of each load-cell zero, s (no effect on the oscillatory test; accepted so that one argument list serves both tests)"/>
   <arg name="duration" default="0.0" description="bench time after which bench_sim stops, s (0: until stopped)"/>

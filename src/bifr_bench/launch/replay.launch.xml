@@ -10,6 +10,7 @@
   <arg name="robot_model" default="A" description="robot recorded in the bag: A or B"/>
   <arg name="config_file" default="$(find-pkg-share bifr_bench)/config/model_$(var robot_model).yaml"
        description="per-robot configuration"/>
+  <arg name="mount" default="" description="the pendulum's mount the bag was recorded with: empty (the config's), rigid, spring or rod"/>
   <arg name="model_parameters" default="" description="fitted model YAML (empty: config_file)"/>
   <arg name="rate" default="1.0" description="replay speed factor"/>
   <arg name="wait_for_subscribers" default="3" description="play once the played topics have this many subscriptions (the estimator's: 3 in an oscillatory bag, 3 in a fixed one; add the recorder's if record:=true)"/>
@@ -22,6 +23,7 @@
       <param name="setup" value="$(var setup)"/>
       <param name="robot_model" value="$(var robot_model)"/>
       <param name="config_file" value="$(var config_file)"/>
+      <param name="mount" value="$(var mount)"/>
       <remap from="load_cell/wrench" to="/load_cell/wrench"/>
       <remap from="pendulum/joint_states" to="/pendulum/joint_states"/>
       <remap from="mocap/markers" to="/mocap/markers"/>

@@ -20,5 +20,7 @@ float64[] pendulum_rate       # d(gamma)/dt, rad/s
 float64[] delta_v             # Delta v, m/s: vibration velocity of the robot along its thrust axis
                               # (l * d(gamma)/dt on the rigid pendulum; with the compliant mount of
                               # docs/bench.md (l * d(gamma)/dt + dq/dt) * cos(beta), q the mount's deflection)
+float64[] mount_deflection    # q, m: the robot's deflection along the swing's tangent from the rod's line
+                              # through the hinge (0 on the rigid mount; docs/bench.md)
 float64[] thrust              # T, N: instantaneous aerodynamic thrust of all wings
 float64[] mount_force         # N: force the rigid mount transmits to the load cell (fixed test; 0 otherwise)

@@ -71,6 +71,10 @@ class CycleCloser:
         self.means: list[MeanThrustEstimate] = []
         self.counts = {'completed': 0, 'steady': 0, 'incomplete': 0, 'mean_resets': 0,
                        'gap_restarts': 0}
+        # m/s, RMS over the last complete cycle of the robot's Δv and of its bending part
+        # (markers − encoder; NaN while Δv is the encoder's, on a rigid mount).
+        self.delta_v_rms = math.nan
+        self.bending_rms = math.nan
 
     def stroboscope_at(self, time: float) -> float:
         """Hz: the stroboscope's reading valid at ``time`` (s), NaN if none."""
@@ -117,6 +121,11 @@ class CycleCloser:
                                                                            cycle.end)
         signals = self.setup.signals(start, end, start + self._grid * period)
         complete = signals.complete and bool(np.all(np.isfinite(flapping_angle)))
+        if complete and s.setup == 'oscillatory':
+            self.delta_v_rms = float(np.sqrt(np.mean(signals.delta_v ** 2)))
+            if signals.hinge_delta_v.size:
+                self.bending_rms = float(np.sqrt(np.mean(
+                    (signals.delta_v - signals.hinge_delta_v) ** 2)))
         frequency = 1.0 / period
         verdict = None
         if complete:
@@ -135,7 +144,8 @@ class CycleCloser:
             robot_model=s.robot_model, mean_pendulum_angle=signals.pendulum_angle,
             mean_thrust=signals.mean_thrust, phase=self._grid.copy(),
             flapping_angle=flapping_angle, flapping_rate=flapping_rate,
-            delta_v=signals.delta_v, thrust=signals.thrust))
+            delta_v=signals.delta_v, thrust=signals.thrust,
+            hinge_delta_v=signals.hinge_delta_v if signals.hinge_delta_v.size else None))
         counts['completed'] += 1
         if not steady:
             return

@@ -120,6 +120,10 @@ class DiagnosticsSnapshot:
         gap_restarts: of those, the restarts at a hole in the steady cycles (a sensor gap,
             an incomplete or dropped cycle): a mean never spans a gap.
         buffered_samples: samples held in memory (bounded: a few seconds of data).
+        delta_v_rms: m/s, RMS of the robot's Δv over the last complete oscillatory cycle.
+        delta_v_bending_rms: m/s, RMS of its bending part over that cycle: Δv from the
+            markers (the robot) − l·γ̇ from the encoder (the rod's line at the hinge); NaN
+            on a rigid mount, where Δv is the encoder's.
         warnings: human-readable problems, empty when all is well.
     """
 
@@ -141,6 +145,8 @@ class DiagnosticsSnapshot:
     buffered_samples: int
     warnings: tuple[str, ...]
     gap_restarts: int = 0
+    delta_v_rms: float = math.nan
+    delta_v_bending_rms: float = math.nan
 
     @property
     def ok(self) -> bool:
@@ -179,4 +185,6 @@ class DiagnosticsSnapshot:
         values['mean_resets'] = str(self.mean_resets)
         values['gap_restarts'] = str(self.gap_restarts)
         values['buffered_samples'] = str(self.buffered_samples)
+        values['delta_v.rms'] = f'{self.delta_v_rms:.6g}'
+        values['delta_v.bending_rms'] = f'{self.delta_v_bending_rms:.6g}'
         return values

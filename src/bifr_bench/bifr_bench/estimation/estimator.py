@@ -182,6 +182,7 @@ class Estimator:
         if frame.pendulum_angle is not None:
             self._checks.add_marker_angle(frame.stamp, frame.pendulum_angle)
             self._checks.compare(self._encoder, self._intake.data_time)
+            self._setup.add_markers(frame.stamp, frame.positions)
         if frame.flapping_angle is not None:
             self._flapping.append(frame.stamp, frame.flapping_angle)
             maximum = self._segmenter.add(frame.stamp, frame.flapping_angle)
@@ -264,7 +265,8 @@ class Estimator:
             cycles_dropped=dict(self._gate.dropped), mean_resets=counts['mean_resets'],
             gap_restarts=counts['gap_restarts'],
             buffered_samples=sum(len(b) for b in self._buffers()) + checks.waiting,
-            warnings=tuple(warnings))
+            warnings=tuple(warnings), delta_v_rms=self._closer.delta_v_rms,
+            delta_v_bending_rms=self._closer.bending_rms)
 
     # ----------------------------------------------------------------- cycles
 

@@ -1,7 +1,8 @@
 """Running mean thrust, thrust coefficient and their standard errors across cycles.
 
 Oscillatory test (the paper's moment balance about the hinge):
-    T̄ = (m + m_r/2)·g·sin γ₀, with γ₀ the mean over the steady cycles of their mean γ.
+    T̄ = (m + m_r/2)·g·sin γ₀, with γ₀ the mean over the steady cycles of their mean γ;
+    on a compliant mount corrected for its static deflection q₀ (``hinge_thrust``).
 Fixed test:
     T̄ = the mean over the steady cycles of their (tare-corrected) mean load-cell force.
 Both: f̄ = N / Σ τ_k (the frequency of the cycle periods), C_T = C(T̄, f̄) with the
@@ -34,6 +35,38 @@ def pendulum_thrust(pendulum_angle: np.ndarray | float, robot_mass: float, rod_m
         gravity: g, m/s².
     """
     return (robot_mass + 0.5 * rod_mass) * gravity * np.sin(pendulum_angle)
+
+
+def hinge_thrust(pendulum_angle: float, settings: EstimatorSettings,
+                 stiffness: float | None = None) -> float:
+    """Mean thrust T̄ of the oscillatory test from the mean moment balance about the hinge, N.
+
+    Rigid mount: T̄ = (m + m_r/2)·g·sin γ₀ (the paper's). On a compliant mount the robot
+    sits at P = l·d̂ + q₀·t̂, deflected by its mean thrust against the mount's stiffness k,
+    and its weight's moment about the hinge gains g·μ_g·q₀·cos γ₀ (docs/bench.md). The two
+    mean balances (the wings' reaction and the dampers average to zero over a cycle),
+
+        l·T̄·cos β = W·l·sin γ₀ + g·μ_g·q₀·cos γ₀,    T̄·cos β = g·μ_g·sin γ₀ + k·q₀,
+
+    give T̄·cos β = sin γ₀·(W − g·μ_g·ε)/(1 − ε) with ε = g·μ_g·cos γ₀/(k·l) and
+    W = (m + m_r/2)·g: the paper's formula times ≈ 1 + ε·(m_r/2)/(m + m_r/2) for the
+    ``spring`` mount (μ_g = m), +2 % on the presets. Second-order terms of the vibration
+    (the cycle mean of sin γ against sin γ₀, of q·cos γ against q₀·cos γ₀) are neglected.
+
+    Args:
+        pendulum_angle: γ₀, rad.
+        settings: masses, g, l, the mount (k, μ_g, β).
+        stiffness: k, N/m, in place of the settings' (for the uncertainty's derivative).
+    """
+    s = settings
+    if not s.compliant:
+        return float(pendulum_thrust(pendulum_angle, s.robot_mass, s.rod_mass, s.gravity))
+    k = s.mount_stiffness if stiffness is None else stiffness
+    g_mu = s.gravity * s.mount_gravity_mass
+    epsilon = g_mu * math.cos(pendulum_angle) / (k * s.rod_length)
+    weight = s.effective_mass * s.gravity
+    return (math.sin(pendulum_angle) * (weight - g_mu * epsilon) / (1.0 - epsilon)
+            / math.cos(s.stroke_plane_angle))
 
 
 class RunningStatistics:
@@ -193,7 +226,7 @@ class MeanThrustAccumulator:
         terms: dict[str, float] = {'statistical': statistical}
         if s.setup == 'oscillatory':
             gamma_0 = self.pendulum_angle.mean
-            thrust = float(pendulum_thrust(gamma_0, s.robot_mass, s.rod_mass, s.gravity))
+            thrust = hinge_thrust(gamma_0, s)
             weight = s.effective_mass * s.gravity
             sin_g, cos_g = math.sin(gamma_0), math.cos(gamma_0)
             samples = total_time / s.encoder_sample_period
@@ -204,6 +237,14 @@ class MeanThrustAccumulator:
                 'pendulum_zero': weight * cos_g * s.pendulum_zero_uncertainty,
                 'encoder_quantization': weight * cos_g * s.encoder_resolution
                 / math.sqrt(12.0 * samples)})
+            if s.compliant:
+                # The static-deflection correction through u(k): a central difference.
+                u_k = s.mount_stiffness_uncertainty
+                terms['mount_stiffness'] = (0.5 * abs(hinge_thrust(gamma_0, s, s.mount_stiffness
+                                                                   - u_k)
+                                                      - hinge_thrust(gamma_0, s,
+                                                                     s.mount_stiffness + u_k))
+                                            if 0.0 < u_k < s.mount_stiffness else 0.0)
         else:
             assert correction is not None
             gamma_0 = 0.0

@@ -52,6 +52,9 @@ class Cycle:
         flapping_rate: φ̇, rad/s, shape (n,).
         delta_v: Δv, m/s, shape (n,) (zeros in the fixed test; NaN where not covered).
         thrust: load-cell thrust, N, shape (n,) (fixed test) or (0,) (oscillatory test).
+        hinge_delta_v: m/s, l·γ̇ from the hinge encoder on the grid, shape (n,), when
+            ``delta_v`` is the robot's from the markers (a compliant mount; the difference
+            is the mount's part); None when the two are the same (rigid mount, fixed test).
     """
 
     index: int
@@ -67,6 +70,7 @@ class Cycle:
     flapping_rate: np.ndarray
     delta_v: np.ndarray
     thrust: np.ndarray
+    hinge_delta_v: np.ndarray | None = None
 
     @property
     def frequency(self) -> float:

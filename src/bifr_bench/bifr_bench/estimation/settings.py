@@ -57,6 +57,15 @@ class EstimatorSettings:
             callable ``(thrust N, frequency Hz) -> C_T``; Φ, R, S, N, ρ are the caller's.
         gravity: g, m/s².
 
+    Mount (docs/bench.md; the robot at P = l·d̂ + q·t̂ on a compliant mount):
+        mount_stiffness: k, N/m, of the mount between the rod's end and the robot;
+            0: rigid (q ≡ 0).
+        mount_gravity_mass: μ_g, kg: the deflection's gravity force is g·μ_g·sin γ
+            (m for the ``spring`` mount).
+        stroke_plane_angle: β, rad: the thrust axis e_T = cos β·t̂ − sin β·d̂.
+        rod_marker_distance: s₂, m from the hinge to marker 2 along the rod (markers 1 &
+            2 ride on the robot's side of the mount); None: at the robot, s₂ = l.
+
     Differentiator (on the encoder's γ):
         encoder_sample_period: s: the uniform grid the encoder is resampled on.
         differentiator_window: N, samples of the Savitzky–Golay window (odd, <= 201);
@@ -66,6 +75,10 @@ class EstimatorSettings:
     Cycles:
         phase_grid_size: n: points of the phase grid t/τ = k/n, k = 0..n−1.
         flapping_harmonics: harmonics of the per-cycle Fourier fit of φ.
+        delta_v_harmonics: harmonics of the per-cycle fit of the markers' motion that gives
+            the robot's Δv on a compliant mount (each harmonic k adds noise ∝ k; the mount
+            passes little above 2f: harmonics 4 and up carry < 1.5 % of Δv's RMS on the
+            presets, measured noise-free).
         hysteresis_fraction: fraction of the last peak-to-peak φ a swing must exceed to
             confirm an extremum (noise cannot make false maxima).
         min_hysteresis: rad: floor of that hysteresis (before the amplitude is known).
@@ -95,6 +108,8 @@ class EstimatorSettings:
             S; shared by both tests of a robot), 1.
         load_cell_drift_uncertainty: N/s: the drift rate assumed (as a standard
             uncertainty) while no zero after the run is read.
+        mount_stiffness_uncertainty: u(k), N/m: of the compliant mount's stiffness (the
+            static-deflection correction of T̄).
 
     Robustness:
         encoder_max_gap, load_cell_max_gap, marker_max_gap: s: a longer interval between
@@ -117,11 +132,16 @@ class EstimatorSettings:
     rod_mass: float
     thrust_coefficient: ThrustCoefficient
     gravity: float = 9.80665
+    mount_stiffness: float = 0.0
+    mount_gravity_mass: float = 0.0
+    stroke_plane_angle: float = 0.0
+    rod_marker_distance: float | None = None
     encoder_sample_period: float = 1e-3
     differentiator_window: int = 31
     differentiator_order: int = 3
     phase_grid_size: int = 128
     flapping_harmonics: int = 5
+    delta_v_harmonics: int = 3
     hysteresis_fraction: float = 0.25
     min_hysteresis: float = 0.02
     min_frequency: float = 1.0
@@ -139,6 +159,7 @@ class EstimatorSettings:
     encoder_resolution: float = 0.0
     normalization_uncertainty: float = 0.0
     load_cell_drift_uncertainty: float = 0.0
+    mount_stiffness_uncertainty: float = 0.0
     encoder_max_gap: float = 0.005
     load_cell_max_gap: float = 0.005
     marker_max_gap: float = 0.03
@@ -161,6 +182,12 @@ class EstimatorSettings:
             raise SettingsError('thrust_coefficient', self.thrust_coefficient,
                                 'a callable (thrust N, frequency Hz) -> C_T')
         _positive('gravity', self.gravity, 'm/s²')
+        _non_negative('mount_stiffness', self.mount_stiffness, 'N/m')
+        _non_negative('mount_gravity_mass', self.mount_gravity_mass, 'kg')
+        _open_interval('stroke_plane_angle', self.stroke_plane_angle, -0.5 * math.pi,
+                       0.5 * math.pi)
+        if self.rod_marker_distance is not None:
+            _positive('rod_marker_distance', self.rod_marker_distance, 'm')
         _positive('encoder_sample_period', self.encoder_sample_period, 's')
         _integer('differentiator_order', self.differentiator_order, 2, 6)
         # The window bounds the latency ((N − 1)/2 samples) and sets the noise gain.
@@ -171,6 +198,7 @@ class EstimatorSettings:
                                 'an odd number of samples')
         _integer('phase_grid_size', self.phase_grid_size, 8)
         _integer('flapping_harmonics', self.flapping_harmonics, 1, 20)
+        _integer('delta_v_harmonics', self.delta_v_harmonics, 1, 20)
         _open_interval('hysteresis_fraction', self.hysteresis_fraction, 0.0, 0.5)
         _positive('min_hysteresis', self.min_hysteresis, 'rad')
         _positive('min_frequency', self.min_frequency, 'Hz')
@@ -188,7 +216,8 @@ class EstimatorSettings:
         for name, unit in (('robot_mass_uncertainty', 'kg'), ('rod_mass_uncertainty', 'kg'),
                            ('gravity_uncertainty', 'm/s²'), ('pendulum_zero_uncertainty', 'rad'),
                            ('encoder_resolution', 'rad'), ('normalization_uncertainty', ''),
-                           ('load_cell_drift_uncertainty', 'N/s')):
+                           ('load_cell_drift_uncertainty', 'N/s'),
+                           ('mount_stiffness_uncertainty', 'N/m')):
             _non_negative(name, getattr(self, name), unit)
         for name in ('encoder_max_gap', 'load_cell_max_gap', 'marker_max_gap'):
             _positive(name, getattr(self, name), 's')
@@ -201,6 +230,11 @@ class EstimatorSettings:
         _positive('angle_disagreement_tolerance', self.angle_disagreement_tolerance, 'rad')
         _positive('frequency_disagreement_tolerance', self.frequency_disagreement_tolerance,
                   '')
+
+    @property
+    def compliant(self) -> bool:
+        """Whether the robot sits on a compliant mount (k > 0): q is a degree of freedom."""
+        return self.mount_stiffness > 0.0
 
     @property
     def effective_mass(self) -> float:

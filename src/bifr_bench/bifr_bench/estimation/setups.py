@@ -5,8 +5,15 @@
   a zero read after the run completes the tare protocol (:class:`LoadCellTare`).
 - Oscillatory test (:class:`PendulumSetup`): the robot on the pendulum; a cycle needs the
   Δv stream (the encoder's γ differentiated) past its end; its signals are the mean γ and
-  Δv = l·γ̇ on the phase grid; its thrust is the moment balance about the hinge,
-  T_k = (m + m_r/2)·g·sin γ̄_k. The load cell is unused.
+  the robot's Δv on the phase grid; its thrust is the moment balance about the hinge,
+  T_k = (m + m_r/2)·g·sin γ̄_k (corrected for a compliant mount's static deflection,
+  ``mean_thrust.hinge_thrust``). The load cell is unused.
+
+  Which sensor gives Δv: on a rigid mount the robot is rigidly at l·d̂, so the encoder's
+  Δv = l·γ̇ (1 kHz, quantized finely) *is* the robot's; on a compliant mount the encoder
+  sees only the rod's line, and the robot's Δv comes from markers 1 & 2, which ride with
+  it (:mod:`bifr_bench.estimation.robot_velocity`); the difference, markers − encoder, is
+  the mount's part ("bending part") and is reported per cycle.
 """
 
 from __future__ import annotations
@@ -17,7 +24,8 @@ from typing import NamedTuple, Protocol
 import numpy as np
 
 from bifr_bench.estimation.differentiator import SavitzkyGolayDifferentiator
-from bifr_bench.estimation.mean_thrust import MeanThrustAccumulator, pendulum_thrust
+from bifr_bench.estimation.mean_thrust import MeanThrustAccumulator, hinge_thrust
+from bifr_bench.estimation.robot_velocity import MarkerDeltaV
 from bifr_bench.estimation.settings import EstimatorSettings
 from bifr_bench.estimation.signals import SampleBuffer, interval_mean, resample
 from bifr_bench.estimation.uncertainty import (LoadCellZero, ZeroCorrection, zero_correction,
@@ -31,8 +39,11 @@ class CycleSignals(NamedTuple):
         pendulum_angle: rad, mean encoder γ over the cycle (0 in the fixed test).
         mean_thrust: N, mean tare-corrected load-cell force (NaN in the oscillatory test).
         thrust: N, load-cell thrust on the phase grid, shape (n,) (fixed) or (0,).
-        delta_v: m/s, Δv on the phase grid, shape (n,) (zeros in the fixed test).
+        delta_v: m/s, the robot's Δv on the phase grid, shape (n,) (zeros in the fixed
+            test).
         complete: every value is finite (no stream had a hole in the cycle).
+        hinge_delta_v: m/s, l·γ̇ from the encoder on the grid, shape (n,), when Δv is
+            from the markers (a compliant mount); else shape (0,).
     """
 
     pendulum_angle: float
@@ -40,6 +51,7 @@ class CycleSignals(NamedTuple):
     thrust: np.ndarray
     delta_v: np.ndarray
     complete: bool
+    hinge_delta_v: np.ndarray = np.empty(0)
 
 
 class Setup(Protocol):
@@ -52,6 +64,9 @@ class Setup(Protocol):
 
     def add_load_cell(self, stamp: float, force: float) -> bool:
         """Keep a (screened) load-cell sample; whether cycles may close on it."""
+
+    def add_markers(self, stamp: float, positions: np.ndarray) -> None:
+        """Keep a frame (s; (6, 3) m by id) whose markers 1, 2, 5, 6 are usable."""
 
     def ready(self, end: float) -> bool:
         """Whether this setup's stream has delivered past ``end`` (s)."""
@@ -150,6 +165,9 @@ class FixedSetup:
         self.load_cell.append(stamp, force)
         return True
 
+    def add_markers(self, stamp: float, positions: np.ndarray) -> None:
+        return None
+
     def ready(self, end: float) -> bool:
         return self.load_cell.last_time >= end
 
@@ -189,9 +207,14 @@ class PendulumSetup:
         self.steady_angle_tolerance = settings.steady_angle_tolerance
         self.encoder = encoder
         self.differentiator = differentiator
+        self.markers = MarkerDeltaV(settings) if settings.compliant else None
 
     def add_load_cell(self, stamp: float, force: float) -> bool:
         return False   # the pendulum's thrust is from γ: the cell is unused
+
+    def add_markers(self, stamp: float, positions: np.ndarray) -> None:
+        if self.markers is not None:
+            self.markers.add(stamp, positions)
 
     def ready(self, end: float) -> bool:
         return self.differentiator.output.last_time >= end
@@ -204,15 +227,17 @@ class PendulumSetup:
         delta_v = s.rod_length * resample(times, rates, grid_times,
                                           1.5 * s.encoder_sample_period)
         complete = math.isfinite(pendulum_angle) and bool(np.all(np.isfinite(delta_v)))
-        return CycleSignals(pendulum_angle, math.nan, np.empty(0), delta_v, complete)
+        if self.markers is None:
+            return CycleSignals(pendulum_angle, math.nan, np.empty(0), delta_v, complete)
+        robot = self.markers.cycle(start, end, (grid_times - start) / (end - start))
+        complete = complete and bool(np.all(np.isfinite(robot)))
+        return CycleSignals(pendulum_angle, math.nan, np.empty(0), robot, complete, delta_v)
 
     def cycle_thrust(self, signals: CycleSignals) -> float:
-        s = self.settings
-        return float(pendulum_thrust(signals.pendulum_angle, s.robot_mass, s.rod_mass,
-                                     s.gravity))
+        return hinge_thrust(signals.pendulum_angle, self.settings)
 
     def zero_correction(self, accumulator: MeanThrustAccumulator) -> None:
         return None
 
     def buffers(self) -> tuple[SampleBuffer, ...]:
-        return ()
+        return () if self.markers is None else (self.markers.frames,)

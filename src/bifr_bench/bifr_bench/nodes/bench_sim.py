@@ -104,7 +104,8 @@ class BenchSimNode(Node):
         # At rest the wings stand at the start of a cycle (the crank at θ = 0).
         rest_angle = float(flapping_state(flapping_profile(config.robot), 0.0, 0.0)[0])
         self.rest = {'flapping_angle': rest_angle, 'flapping_rate': 0.0, 'pendulum_angle': 0.0,
-                     'pendulum_rate': 0.0, 'delta_v': 0.0, 'thrust': 0.0, 'mount_force': 0.0}
+                     'pendulum_rate': 0.0, 'delta_v': 0.0, 'mount_deflection': 0.0, 'thrust': 0.0,
+                     'mount_force': 0.0}
         self.publisher = self.create_publisher(BenchState, 'bench/state', SENSOR_QOS)
         self.clock_publisher = (self.create_publisher(Clock, '/clock', 10)
                                 if s['time_scale'] != 1.0 else None)

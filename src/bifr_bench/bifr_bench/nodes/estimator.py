@@ -10,10 +10,11 @@ those of the pure core (bifr_bench.estimation, docs/estimator.md).
 from __future__ import annotations
 
 from collections import Counter
-from dataclasses import fields
+from dataclasses import fields, replace
 from functools import partial
 from typing import Any
 
+from bifr_model.config import MOUNT_KINDS
 from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 
@@ -39,6 +40,8 @@ PARAMETERS = [
     Parameter('config_file', '', 'per-robot configuration file (empty: the installed one of '
               'robot_model): rod length, masses, normalization'),
     Parameter('joint_name', 'pendulum_hinge', 'the encoder\'s joint in the JointState'),
+    Parameter('mount', '', 'how the robot sits on the rod\'s end, as bench_sim\'s: rigid, spring '
+              'or rod (empty: the config\'s bench.mount)', choices=('', *MOUNT_KINDS)),
     Parameter('poll_period', 0.02, 'time between two publications of the outputs, s',
               minimum=0.001, maximum=1.0),
 ]
@@ -75,6 +78,8 @@ class EstimatorNode(Node):
         method = declare_parameters(self, METHOD_PARAMETERS)
         path = resolve_config_path(s['robot_model'], s['config_file'])
         config = load_model_config(path)
+        if s['mount']:   # the same override as bench_sim's: Δv's sensor and T̄ depend on it
+            config = config.replace(bench=replace(config.bench, mount=s['mount']))
         try:
             settings = estimator_settings(config, s['setup'], **config_uncertainty(path, config),
                                           **method)

@@ -93,9 +93,13 @@ class MocapNode(SensorNode):
         return len(stamps)
 
     def publish_truth(self, times: np.ndarray, state: BenchState) -> int:
+        # The markers ride with the robot's mount deflection q (0 on a rigid mount).
+        deflection = (state.mount_deflection if len(state.mount_deflection) == len(times)
+                      else np.zeros(len(times)))
         stamps, values = self.sampler.sample(
-            times, np.column_stack([state.pendulum_angle, state.flapping_angle]))
-        positions, visible = self.model.frames(stamps, values[:, 0], values[:, 1])
+            times, np.column_stack([state.pendulum_angle, state.flapping_angle, deflection]))
+        positions, visible = self.model.frames(stamps, values[:, 0], values[:, 1],
+                                               values[:, 2])
         return self._publish(stamps, positions, visible)
 
     def load_file(self, path: Path) -> np.ndarray:

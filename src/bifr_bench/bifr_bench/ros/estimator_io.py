@@ -14,6 +14,7 @@ from typing import Any
 
 import numpy as np
 from bifr_model.config import BenchModelConfig
+from bifr_model.mount import mount_mechanics
 from bifr_model.normalization import thrust_coefficient
 from geometry_msgs.msg import WrenchStamped
 from sensor_msgs.msg import JointState
@@ -45,7 +46,7 @@ OUTPUT_TOPICS = {
 #: The keys of a configuration file's ``uncertainty`` section (standard uncertainties).
 UNCERTAINTY_KEYS = ('robot_mass', 'rod_mass', 'rod_length', 'gravity', 'pendulum_zero',
                     'air_density', 'wing_length', 'wing_area', 'flapping_amplitude_deg',
-                    'load_cell_drift', 'delta_v_gain')
+                    'load_cell_drift', 'delta_v_gain', 'mount_stiffness')
 
 
 def uncertainty_settings(config: BenchModelConfig, uncertainty: Mapping[str, Any],
@@ -85,7 +86,8 @@ def uncertainty_settings(config: BenchModelConfig, uncertainty: Mapping[str, Any
             'encoder_resolution': (2 * math.pi / counts_per_revolution
                                    if counts_per_revolution else 0.0),
             'normalization_uncertainty': geometry,
-            'load_cell_drift_uncertainty': u['load_cell_drift']}
+            'load_cell_drift_uncertainty': u['load_cell_drift'],
+            'mount_stiffness_uncertainty': u['mount_stiffness']}
 
 
 def config_uncertainty(path: Any, config: BenchModelConfig) -> dict[str, float]:
@@ -99,10 +101,15 @@ def config_uncertainty(path: Any, config: BenchModelConfig) -> dict[str, float]:
     from bifr_bench.ros.node_main import StartupError
 
     counts = node_section(path, 'sensors', 'pendulum').get('counts_per_revolution')
+    # Marker 2's place on the rod: the robot's Δv from the markers is extrapolated from it.
+    distances = node_section(path, 'sensors', 'mocap').get('rod_marker_distances')
     try:
-        return uncertainty_settings(config, node_section(path, 'uncertainty'), counts)
+        settings = uncertainty_settings(config, node_section(path, 'uncertainty'), counts)
     except ValueError as error:
         raise StartupError(f'config_file {str(path)!r}: {error}') from error
+    if distances is not None:
+        settings['rod_marker_distance'] = float(distances[1])
+    return settings
 
 
 def estimator_settings(config: BenchModelConfig, setup: str, **method: Any
@@ -116,6 +123,7 @@ def estimator_settings(config: BenchModelConfig, setup: str, **method: Any
             uncertainties of :func:`uncertainty_settings`, ...).
     """
     robot, bench = config.robot, config.bench
+    mount = mount_mechanics(config)
 
     def normalize(thrust: float, frequency: float) -> float:
         return float(thrust_coefficient(thrust, robot, bench.air_density, frequency))
@@ -123,7 +131,9 @@ def estimator_settings(config: BenchModelConfig, setup: str, **method: Any
     return EstimatorSettings(
         setup=setup, robot_model=robot.model, rod_length=bench.rod_length,
         robot_mass=robot.mass, rod_mass=bench.rod_mass, gravity=bench.gravity,
-        thrust_coefficient=normalize, **method)
+        thrust_coefficient=normalize, mount_stiffness=mount.stiffness,
+        mount_gravity_mass=mount.gravity_mass if mount.compliant else 0.0,
+        stroke_plane_angle=bench.stroke_plane_angle, **method)
 
 
 class EstimatorIO:

@@ -2,9 +2,14 @@
 
 Geometry (docs/interfaces.md): in the bench frame B (origin at the hinge, x̂ horizontal
 towards where the robot rises, ẑ up, ŷ = ẑ × x̂) the rod points along
-d̂(γ) = (sin γ, 0, −cos γ); markers 1 and 2 sit on it; markers 3 and 4 on the tracked
-wing's leading edge ê(φ) = cos φ·ŷ − sin φ·d̂, from its root at l·d̂ + w·ŷ; markers 5
-and 6 are fixed to the stand, 5 → 6 along +x̂. The tracker sees p_T = R·p_B + o.
+d̂(γ) = (sin γ, 0, −cos γ), the swing's tangent is t̂ = (cos γ, 0, sin γ). The robot sits at
+P = l·d̂ + q·t̂, q the deflection of a compliant mount (docs/bench.md; 0 on the rigid mount).
+Markers 1 and 2 sit on the robot's side of the mount, on its line along the rod, at
+s₁·d̂ + q·t̂ and s₂·d̂ + q·t̂: they move with the robot (ASSUMPTION: the parallelogram
+flexure translates the robot without turning it, so the part that carries it stays
+parallel to the rod); markers 3 and 4 on the tracked wing's leading edge
+ê(φ) = cos φ·ŷ − sin φ·d̂, from its root at P + w·ŷ; markers 5 and 6 are fixed to the
+stand, 5 → 6 along +x̂. The tracker sees p_T = R·p_B + o.
 """
 
 from __future__ import annotations
@@ -33,7 +38,8 @@ class MocapSettings:
 
     Attributes:
         rate: frame rate, Hz.
-        rod_marker_distances: (s₁, s₂), m from the hinge along the rod, s₁ < s₂.
+        rod_marker_distances: (s₁, s₂), m from the hinge along the rod, s₁ < s₂ (on the
+            robot's side of the mount: they move with its deflection q).
         wing_root_offset: w, m: the wing root's lateral offset from the rod's end.
         wing_marker_distances: (ρ₃, ρ₄), m from the wing root along the leading edge.
         horizon_markers: positions of markers 5 and 6 in the bench frame, m, shape (2, 3).
@@ -74,7 +80,8 @@ class MocapSettings:
 
 
 def marker_positions_bench(rod_length: float, pendulum_angle: np.ndarray,
-                           flapping_angle: np.ndarray, settings: MocapSettings) -> np.ndarray:
+                           flapping_angle: np.ndarray, settings: MocapSettings,
+                           mount_deflection: np.ndarray | None = None) -> np.ndarray:
     """Exact marker positions in the bench frame, m, shape (n, 6, 3).
 
     Args:
@@ -82,6 +89,8 @@ def marker_positions_bench(rod_length: float, pendulum_angle: np.ndarray,
         pendulum_angle: γ, rad, shape (n,).
         flapping_angle: φ, rad, shape (n,).
         settings: marker placement.
+        mount_deflection: q, m, shape (n,): the robot's deflection along t̂ (None: a rigid
+            mount, q ≡ 0).
     """
     gamma = np.asarray(pendulum_angle, dtype=float)
     phi = np.asarray(flapping_angle, dtype=float)
@@ -95,6 +104,13 @@ def marker_positions_bench(rod_length: float, pendulum_angle: np.ndarray,
     positions = np.empty((n, 6, 3))
     positions[:, 0] = s1 * rod
     positions[:, 1] = s2 * rod
+    if mount_deflection is not None:
+        # The robot and the part that carries markers 1 & 2 are displaced by q·t̂.
+        q = np.asarray(mount_deflection, dtype=float)[:, None]
+        tangent = np.stack([np.cos(gamma), np.zeros(n), np.sin(gamma)], axis=-1)
+        positions[:, 0] += q * tangent
+        positions[:, 1] += q * tangent
+        root = root + q * tangent
     positions[:, 2] = root + r3 * edge
     positions[:, 3] = root + r4 * edge
     positions[:, 4:] = np.asarray(settings.horizon_markers)
@@ -124,14 +140,17 @@ class MocapModel:
         self.offset = np.asarray(self.settings.tracker_offset, dtype=float)
 
     def frames(self, times: np.ndarray, pendulum_angle: np.ndarray,
-               flapping_angle: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+               flapping_angle: np.ndarray, mount_deflection: np.ndarray | None = None
+               ) -> tuple[np.ndarray, np.ndarray]:
         """Return (positions (n, 6, 3) in the tracker frame, m; visible (n, 6) bool).
 
-        Occluded markers have NaN positions.
+        ``mount_deflection``: q, m, shape (n,) (None: rigid mount). Occluded markers have
+        NaN positions.
         """
         times = np.asarray(times, dtype=float)
         positions = marker_positions_bench(self.rod_length, pendulum_angle, flapping_angle,
-                                           self.settings) @ self.rotation.T + self.offset
+                                           self.settings, mount_deflection
+                                           ) @ self.rotation.T + self.offset
         if self.settings.noise > 0:
             positions += self._rng.normal(0.0, self.settings.noise, positions.shape)
         visible = np.ones((len(times), 6), dtype=bool)

@@ -3,9 +3,15 @@
 ``python -m`` this file (or ``python src/bifr_bench/test/estimation/offline_fingerprint.py``)
 prints the fingerprints as JSON: every number of every cycle, mean-thrust and prediction
 message the cores give on each bag of ``bags/``, written exactly (float.hex) and hashed.
-The expected values in ``offline_fingerprints.json`` were computed on the code before the
-estimator was split into parts, so the test that compares them proves the split changed no
-bit.
+The expected values in ``offline_fingerprints.json`` guard the offline numbers against a
+change that should change none (a refactoring): they were first computed on the code before
+the estimator was split into parts, and the split reproduced them bit for bit; when the
+compliant preset became the experiments' default the sample bags were recorded again
+(tools/make_sample_bags.sh) and the fingerprints computed again on them — after checking that
+the former rigid-pendulum bags, replayed with ``mount='rigid'`` (``python
+offline_fingerprint.py rigid``), still gave the fingerprints of before the split. Recompute
+them (``python offline_fingerprint.py > offline_fingerprints.json``) only with new bags or a
+change meant to change numbers.
 """
 
 from __future__ import annotations
@@ -44,13 +50,21 @@ def _words(value: Any, out: list[str]) -> None:
         raise TypeError(f'cannot fingerprint {type(value).__name__}')
 
 
-def fingerprint(bag: str) -> dict[str, Any]:
-    """Hashes and a few readable figures of the offline run of one sample bag."""
+def fingerprint(bag: str, directory: Path = BAGS, mount: str | None = None) -> dict[str, Any]:
+    """Hashes and a few readable figures of the offline run of one sample bag.
+
+    ``mount``: the pendulum's mount the bag was recorded with (None: the config's).
+    """
+    from dataclasses import replace
+
     from bifr_bench.config import default_config_path, load_model_config
     from bifr_bench.experiments.offline import replay_bag
 
     setup, robot = bag.rsplit('_', 1)
-    run = replay_bag(BAGS / bag, load_model_config(default_config_path(robot)), setup)
+    config = load_model_config(default_config_path(robot))
+    if mount is not None:
+        config = config.replace(bench=replace(config.bench, mount=mount))
+    run = replay_bag(directory / bag, config, setup)
     result: dict[str, Any] = {}
     for name, messages in (('cycles', run.cycles), ('mean_thrust', run.mean_thrust),
                            ('predictions', run.predictions)):
@@ -66,7 +80,9 @@ def fingerprint(bag: str) -> dict[str, Any]:
 
 
 def main() -> int:
-    json.dump({bag: fingerprint(bag) for bag in SAMPLE_BAGS}, sys.stdout, indent=1)
+    mount = sys.argv[1] if len(sys.argv) > 1 else None
+    json.dump({bag: fingerprint(bag, mount=mount) for bag in SAMPLE_BAGS}, sys.stdout,
+              indent=1)
     print()
     return 0
 

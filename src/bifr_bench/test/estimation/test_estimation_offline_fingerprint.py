@@ -1,8 +1,9 @@
-"""The offline path gives the same bits as before the estimator was split into parts.
+"""The offline path gives the same bits as when the fingerprints were taken.
 
-``offline_fingerprints.json`` holds the fingerprints (offline_fingerprint.py) of the
-sample bags computed on the code before the split; the estimator must reproduce every
-number of every cycle, mean-thrust and prediction message exactly.
+``offline_fingerprints.json`` holds the fingerprints (offline_fingerprint.py) of the sample
+bags; the estimator must reproduce every number of every cycle, mean-thrust and prediction
+message exactly (first taken before the estimator was split into parts, which reproduced
+them; see offline_fingerprint.py for when they were taken again).
 """
 
 from __future__ import annotations

@@ -15,7 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-from bifr_bench.estimation import EstimatorSettings, MeanThrustEstimate, run_offline
+from bifr_bench.estimation import Cycle, EstimatorSettings, MeanThrustEstimate, run_offline
+from bifr_bench.config import node_section
 from bifr_bench.estimation.signals import interval_mean
 from bifr_bench.estimation.uncertainty import zero_standard_uncertainty
 from bifr_bench.ros.estimator_io import config_uncertainty, estimator_settings
@@ -52,17 +53,17 @@ class Physics:
 
 
 def integrate(model: str, setup: str, duration: float, spin_up_time: float = 1.0,
-              frequency: float | None = None) -> Physics:
+              frequency: float | None = None, mount: str = 'rigid') -> Physics:
     """Integrate ``duration`` s of the bench physics (motor starting at t = 0).
 
-    The pendulum is the rigid one: on a compliant mount the paper's T̄ = (m + m_r/2)·g·sin γ₀
-    reads the mount's static deflection as a bias (2 %, docs/bench.md) that the estimator
-    does not correct yet, and markers 1 & 2 see the rod's end, not the robot.
+    ``mount``: the pendulum's (``rigid``, or the config's compliant ``spring``); the
+    estimator is given the same.
     """
     path = config_path(model)
     config = load_config(path)
-    bench = Bench(config, setup, frequency=frequency, dt=DT, spin_up_time=spin_up_time,
-                  **({'mount': 'rigid'} if setup == 'oscillatory' else {}))
+    if setup == 'oscillatory':
+        config = config.replace(bench=replace(config.bench, mount=mount))
+    bench = Bench(config, setup, frequency=frequency, dt=DT, spin_up_time=spin_up_time)
     samples = bench.advance(int(round(duration / DT)))
     settings = estimator_settings(config, setup, **config_uncertainty(path, config))
     return Physics(config, setup, samples, settings)
@@ -74,6 +75,7 @@ class RunResult:
 
     estimate: MeanThrustEstimate
     truth: float
+    cycles: tuple[Cycle, ...] = ()
 
     @property
     def error(self) -> float:
@@ -95,10 +97,15 @@ def _truth(samples: BenchSamples, offset: float, estimate: MeanThrustEstimate) -
 
 
 def _markers(physics: Physics, time: np.ndarray, pendulum: np.ndarray, flapping: np.ndarray,
-             seed: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    mocap = MocapModel(MocapSettings(), physics.config.bench.rod_length, seed=seed)
+             seed: int, deflection: np.ndarray | None = None
+             ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    # Markers 1 & 2 where the configuration puts them (the estimator extrapolates from 2).
+    distances = node_section(config_path(physics.config.robot.model), 'sensors', 'mocap')
+    mocap = MocapModel(MocapSettings(rod_marker_distances=tuple(
+        distances['rod_marker_distances'])), physics.config.bench.rod_length, seed=seed)
     frames = slice(None, None, MOCAP_EVERY)
-    positions, visible = mocap.frames(time[frames], pendulum[frames], flapping[frames])
+    positions, visible = mocap.frames(time[frames], pendulum[frames], flapping[frames],
+                                      None if deflection is None else deflection[frames])
     return time[frames], positions, visible
 
 
@@ -166,7 +173,8 @@ def oscillatory_run(physics: Physics, seed: int, feed_from: float = 3.0) -> RunR
     counts = round(2 * np.pi / s.encoder_resolution)
     encoder = quantize_angle(samples.pendulum_angle[feed] + zero_error, counts)
     markers = _markers(physics, time, samples.pendulum_angle[feed],
-                       samples.flapping_angle[feed], seed)
+                       samples.flapping_angle[feed], seed, samples.mount_deflection[feed])
     outputs = run_offline(settings, encoder=(time, encoder), markers=markers)
     estimate = [m for output in outputs for m in output.mean_thrust][-1]
-    return RunResult(estimate, _truth(samples, 0.0, estimate))
+    return RunResult(estimate, _truth(samples, 0.0, estimate),
+                     tuple(c for output in outputs for c in output.cycles))
