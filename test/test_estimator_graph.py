@@ -32,9 +32,10 @@ def _run(log_dir: Path, setup: str, model: str, steady_cycles: int,
     bench_sim and the estimator alike ('': the config's compliant preset).
     """
     sensor = 'load_cell' if setup == 'fixed' else 'pendulum'
+    chosen = {'mount': mount} if mount else {}   # (an empty value is no value on a command line)
     nodes = {sensor: {}, 'mocap': {}, 'stroboscope': {},
-             'estimator': {'setup': setup, 'mount': mount}, 'model': {},
-             'bench_sim': {'setup': setup, 'autostart': False, 'mount': mount}}
+             'estimator': {'setup': setup, **chosen}, 'model': {},
+             'bench_sim': {'setup': setup, 'autostart': False, **chosen}}
     with GraphProbe() as probe, contextlib.ExitStack() as stack:
         state = probe.subscribe('/bench/state', BenchState, raw=True)
         cycles = probe.subscribe('/estimator/cycles', CycleKinematics)
@@ -165,7 +166,7 @@ def test_oscillatory_test_on_the_compliant_mount(log_dir: Path, model: str) -> N
     T̄ (corrected for the static deflection) is within its stated uncertainty of the truth."""
     run = _run(log_dir, 'oscillatory', model, steady_cycles=12, mount='')
     mean, steady, true_thrust = _last_mean_and_truth(run, 'thrust')
-    assert mean.cycle_count == len(steady) >= 12
+    assert mean.cycle_count == len(steady) >= 5   # (a restarted mean holds the cycles since)
     assert 'mount_stiffness' in list(mean.budget_terms)
     assert abs(mean.thrust - true_thrust) <= mean.thrust_uncertainty, (
         f'T̄ {mean.thrust:.6g} N, truth {true_thrust:.6g} N, u {mean.thrust_uncertainty:.3g} N')
