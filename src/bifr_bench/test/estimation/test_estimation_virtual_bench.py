@@ -22,8 +22,8 @@ CONFIG = Path(__file__).resolve().parents[3] / 'bifr_model/bifr_model/config/mod
 @pytest.fixture(scope='module')
 def bench():
     config = load_config(CONFIG)
-    # the rigid pendulum: markers 1 & 2 on the rod then see the robot's own motion (on the
-    # compliant preset's flexure they see the rod's end, not the robot; docs/bench.md)
+    # the rigid pendulum, whose Δv is the encoder's l·γ̇ (the compliant preset's estimator
+    # is tested in test_estimation_compliant.py)
     samples = Bench(config, 'oscillatory', mount='rigid').advance(10_000)   # 10 s at 1 ms
     rng = np.random.default_rng(5)
     frames = slice(None, None, 5)                            # 200 Hz
