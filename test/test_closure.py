@@ -19,8 +19,9 @@ constants are drawn from their uncertainties. The changes' agreements share the 
 uncertainty, so they are not independent draws and only the first check applies. The budget's
 calibration itself is proven on 100 seeded runs of the pure cores
 (src/bifr_bench/test/estimation/test_estimation_budget.py). The pendulum is the rigid one
-(`mount:=rigid`): on the compliant mount the paper's formula reads the mount's static
-deflection as a 2 % bias that the estimator does not correct yet (docs/bench.md).
+(`mount:=rigid`), whose path through the estimator this keeps testing; the compliant
+preset (the launch files' default) is tested in test_estimator_graph.py and
+test_estimation_compliant.py.
 """
 
 from __future__ import annotations

@@ -32,6 +32,11 @@ def _non_negative(name: str, value: float, unit: str) -> None:
         raise SettingsError(name, value, f'a finite number >= 0 {unit}'.rstrip())
 
 
+def _open_interval(name: str, value: float, low: float, high: float) -> None:
+    if not (_is_real(value) and low < value < high):
+        raise SettingsError(name, value, f'in ({low}, {high})')
+
+
 @dataclass(frozen=True)
 class EstimatorSettings:
     """Everything the estimator needs to know; validated on construction.
@@ -51,6 +56,15 @@ class EstimatorSettings:
             callable ``(thrust N, frequency Hz) -> C_T``; Φ, R, S, N, ρ are the caller's.
         gravity: g, m/s².
 
+    Mount (docs/bench.md; the robot at P = l·d̂ + q·t̂ on a compliant mount):
+        mount_stiffness: k, N/m, of the mount between the rod's end and the robot;
+            0: rigid (q ≡ 0).
+        mount_gravity_mass: μ_g, kg: the deflection's gravity force is g·μ_g·sin γ
+            (m for the ``spring`` mount).
+        stroke_plane_angle: β, rad: the thrust axis e_T = cos β·t̂ − sin β·d̂.
+        rod_marker_distance: s₂, m from the hinge to marker 2 along the rod (markers 1 &
+            2 ride on the robot's side of the mount); None: at the robot, s₂ = l.
+
     Differentiator (on the encoder's γ):
         encoder_sample_period: s: the uniform grid the encoder is resampled on.
         differentiator_window: N, samples of the Savitzky–Golay window (odd, <= 201);
@@ -60,6 +74,10 @@ class EstimatorSettings:
     Cycles:
         phase_grid_size: n: points of the phase grid t/τ = k/n, k = 0..n−1.
         flapping_harmonics: harmonics of the per-cycle Fourier fit of φ.
+        delta_v_harmonics: harmonics of the per-cycle fit of the markers' motion that gives
+            the robot's Δv on a compliant mount (each harmonic k adds noise ∝ k; the mount
+            passes little above 2f: harmonics 4 and up carry < 1.5 % of Δv's RMS on the
+            presets, measured noise-free).
         hysteresis_fraction: fraction of the last peak-to-peak φ a swing must exceed to
             confirm an extremum (noise cannot make false maxima).
         min_hysteresis: rad: floor of that hysteresis (before the amplitude is known).
@@ -89,6 +107,8 @@ class EstimatorSettings:
             S; shared by both tests of a robot), 1.
         load_cell_drift_uncertainty: N/s: the drift rate assumed (as a standard
             uncertainty) while no zero after the run is read.
+        mount_stiffness_uncertainty: u(k), N/m: of the compliant mount's stiffness (the
+            static-deflection correction of T̄).
 
     Robustness:
         encoder_max_gap, load_cell_max_gap, marker_max_gap: s: a longer interval between
@@ -112,6 +132,10 @@ class EstimatorSettings:
     rod_mass: float
     thrust_coefficient: ThrustCoefficient
     gravity: float = 9.80665
+    mount_stiffness: float = 0.0
+    mount_gravity_mass: float = 0.0
+    stroke_plane_angle: float = 0.0
+    rod_marker_distance: float | None = None
     # Differentiator (on the encoder's γ).
     encoder_sample_period: float = setting(
         1e-3, 'the uniform grid the encoder is resampled on', 's', minimum=1e-5, maximum=0.1)
@@ -125,6 +149,9 @@ class EstimatorSettings:
                                    maximum=4096)
     flapping_harmonics: int = setting(5, 'harmonics of the per-cycle Fourier fit of phi',
                                       minimum=1, maximum=20)
+    delta_v_harmonics: int = setting(
+        3, "harmonics of the per-cycle fit of the markers' motion that gives the robot's "
+        'delta_v on a compliant mount', minimum=1, maximum=20)
     hysteresis_fraction: float = setting(
         0.25, 'fraction of the last peak-to-peak phi a swing must exceed to confirm an '
         'extremum', minimum=0.01, maximum=0.49)
@@ -171,6 +198,9 @@ class EstimatorSettings:
     load_cell_drift_uncertainty: float = setting(
         0.0, 'the drift rate assumed (as a standard uncertainty) while no zero after the '
         'run is read', 'N/s', minimum=0.0, maximum=1.0)
+    mount_stiffness_uncertainty: float = setting(
+        0.0, "u(k) of the compliant mount's stiffness (the static-deflection correction of "
+        'the mean thrust)', 'N/m', minimum=0.0, maximum=1e6)
     # Robustness.
     encoder_max_gap: float = setting(
         0.005, 'longest interval between accepted encoder samples (longer: a gap, the '
@@ -209,6 +239,12 @@ class EstimatorSettings:
             raise SettingsError('thrust_coefficient', self.thrust_coefficient,
                                 'a callable (thrust N, frequency Hz) -> C_T')
         _positive('gravity', self.gravity, 'm/s²')
+        _non_negative('mount_stiffness', self.mount_stiffness, 'N/m')
+        _non_negative('mount_gravity_mass', self.mount_gravity_mass, 'kg')
+        _open_interval('stroke_plane_angle', self.stroke_plane_angle, -0.5 * math.pi,
+                       0.5 * math.pi)
+        if self.rod_marker_distance is not None:
+            _positive('rod_marker_distance', self.rod_marker_distance, 'm')
         # Each method field's own range: its metadata, one source with the node's parameters.
         check_fields(self, SettingsError)
         # What one field allows depends on another.
@@ -231,3 +267,8 @@ class EstimatorSettings:
     def effective_mass(self) -> float:
         """m + m_r/2, kg: the mass the moment balance about the hinge sees."""
         return self.robot_mass + 0.5 * self.rod_mass
+
+    @property
+    def compliant(self) -> bool:
+        """Whether the robot sits on a compliant mount (k > 0): q is a degree of freedom."""
+        return self.mount_stiffness > 0.0

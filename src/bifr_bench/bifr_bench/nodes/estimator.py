@@ -15,6 +15,8 @@ from functools import partial
 from typing import Any
 
 from bifr_model.bench_physics import SETUPS
+from dataclasses import replace
+from bifr_model.config import MOUNT_KINDS
 from rclpy.node import Node
 
 from bifr_bench.config import ROBOT_MODELS, load_model_config, resolve_config_path
@@ -49,6 +51,8 @@ PARAMETERS = [
     Parameter('config_file', '', 'per-robot configuration file (empty: the installed one of '
               'robot_model): rod length, masses, normalization'),
     Parameter('joint_name', 'pendulum_hinge', "the encoder's joint in the JointState"),
+    Parameter('mount', '', 'how the robot sits on the rod\'s end, as bench_sim\'s: rigid, spring '
+              'or rod (empty: the config\'s bench.mount)', choices=('', *MOUNT_KINDS)),
     Parameter('poll_period', 0.02, 'time between two publications of the outputs, s',
               minimum=0.001, maximum=1.0),
 ]
@@ -67,6 +71,8 @@ class EstimatorNode(Node):
         s = declare_parameters(self, PARAMETERS)
         path = resolve_config_path(s['robot_model'], s['config_file'])
         config = load_model_config(path)
+        if s['mount']:   # the same override as bench_sim's: Δv's sensor and T̄ depend on it
+            config = config.replace(bench=replace(config.bench, mount=s['mount']))
         method = declare_parameters(self, METHOD_PARAMETERS,
                                     defaults=config_uncertainty(path, config))
         try:

@@ -66,7 +66,7 @@ class MocapNode(SensorNode):
 
     LIVE_SOURCES = ('natnet',)
 
-    TRUTH_ARRAYS = ('pendulum_angle', 'flapping_angle')
+    TRUTH_ARRAYS = ('pendulum_angle', 'flapping_angle', 'mount_deflection')
 
     def __init__(self) -> None:
         self.acquisition: NatNetAcquisition | None = None
@@ -151,9 +151,12 @@ class MocapNode(SensorNode):
         return len(stamps)
 
     def publish_truth(self, times: np.ndarray, state: TruthState) -> int:
+        # The markers ride with the robot's mount deflection q (0 on a rigid mount).
+        deflection = state.arrays['mount_deflection']
         stamps, values = self.sampler.sample(
-            times, np.column_stack([state.pendulum_angle, state.flapping_angle]))
-        positions, visible = self.model.frames(stamps, values[:, 0], values[:, 1])
+            times, np.column_stack([state.pendulum_angle, state.flapping_angle, deflection]))
+        positions, visible = self.model.frames(stamps, values[:, 0], values[:, 1],
+                                               values[:, 2])
         return self._publish(stamps, positions, visible)
 
     def load_file(self, path: Path) -> np.ndarray:
