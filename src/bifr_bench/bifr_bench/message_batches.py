@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -18,7 +19,7 @@ from bifr_bench.decoding import CdrBatch, CdrError, Ragged
 
 __all__ = ['BenchStateBatch', 'CdrError', 'DECODERS', 'HeaderBatch', 'JointStateBatch',
            'LoadCellZeroBatch', 'MarkerFrameBatch', 'Ragged', 'StroboscopeBatch',
-           'WrenchBatch', 'decode']
+           'WrenchBatch']
 
 Raw = Sequence[bytes | bytearray | memoryview]
 F64 = NDArray[np.float64]
@@ -139,16 +140,34 @@ class LoadCellZeroBatch:
 def decode_load_cell_zero(messages: Raw) -> LoadCellZeroBatch:
     cursor = CdrBatch(messages, 'bifr_msgs/msg/LoadCellZero')
     header = _header(cursor)
-    values = [cursor.float64() for _ in range(5)]
-    batch = LoadCellZeroBatch(header, *values, cursor.uint32(), cursor.boolean())
+    zero, zero_u, published, residual, window = (cursor.float64() for _ in range(5))
+    batch = LoadCellZeroBatch(header, zero, zero_u, published, residual, window,
+                              cursor.uint32(), cursor.boolean())
     return batch
 
 
 def _bench_state_fields() -> dict[str, str]:
     """BenchState's fields and their types, in order, from the installed definition (the
-    message grows with the bench; its layout is read, not copied)."""
-    from bifr_msgs.msg import BenchState
-    return dict(BenchState.get_fields_and_field_types())
+    message grows with the bench; its layout is read, not copied), through rosbags'
+    parser of the .msg file (no ROS): each type named as rclpy names it."""
+    from rosbags.typesys.base import Nodetype
+
+    from bifr_bench.bag.typestore import bench_typestore
+
+    names = {'float64': 'double', 'string': 'string', 'uint32': 'uint32', 'bool': 'boolean'}
+    fields: dict[str, str] = {}
+    definition: Any = bench_typestore().fielddefs['bifr_msgs/msg/BenchState'][1]
+    for name, (kind, detail) in definition:
+        if kind == Nodetype.NAME:
+            fields[name] = str(detail).replace('/msg/', '/')
+        elif kind == Nodetype.BASE:
+            fields[name] = names.get(str(detail[0]), str(detail[0]))
+        elif kind == Nodetype.SEQUENCE and detail[0][0] == Nodetype.BASE:
+            element = str(detail[0][1][0])
+            fields[name] = f'sequence<{names.get(element, element)}>'
+        else:
+            fields[name] = f'{kind}:{detail}'
+    return fields
 
 
 _BENCH_STATE_FIELDS = _bench_state_fields()
@@ -221,28 +240,3 @@ DECODERS = {
     'bifr_msgs/msg/LoadCellZero': decode_load_cell_zero,
     'bifr_msgs/msg/BenchState': decode_bench_state,
 }
-
-#: Below this many messages, a numpy pass per field costs more than rclpy's deserializer
-#: (measured with bench/bench_decoding.py): ``decode`` then deserializes each message
-#: with rclpy and gathers the same arrays from the objects.
-BULK_FROM = 16
-
-
-def decode(type_name: str, messages: Raw, **options: object) -> object:
-    """Decode serialized messages of ``type_name`` (a key of DECODERS) into one batch.
-
-    Large batches are decoded in bulk with numpy, small ones (fewer than BULK_FROM) by
-    rclpy message by message; both give the same arrays, value for value.
-
-    Args:
-        type_name: ``pkg/msg/Type``.
-        messages: the serialized messages.
-        options: of the type's decoder (``arrays`` of decode_bench_state).
-
-    Raises:
-        KeyError: no bulk decoder for the type. CdrError: malformed bytes.
-    """
-    if len(messages) >= BULK_FROM:
-        return DECODERS[type_name](messages, **options)
-    from bifr_bench.small_batches import from_objects
-    return from_objects(type_name, messages, **options)

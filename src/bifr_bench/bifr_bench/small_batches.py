@@ -1,13 +1,15 @@
-"""Small batches of the bench's messages through rclpy's deserializer, as the bulk arrays.
+"""Decoding batches of the bench's messages: in bulk (bifr_bench.message_batches), or, for
+small batches, through rclpy's deserializer, as the same arrays.
 
-``bifr_bench.message_batches.decode`` uses this below ``BULK_FROM`` messages, where a numpy
-pass per field costs more than rclpy's deserialization of each message; the arrays are
-those the bulk decoder gives (tests compare both with rclpy field by field).
+``decode`` uses rclpy below ``BULK_FROM`` messages, where a numpy pass per field costs more
+than rclpy's deserialization of each message; the arrays are those the bulk decoder gives
+(tests compare both with rclpy field by field). This module is the ROS side of the
+decoding; message_batches needs no ROS.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
@@ -15,6 +17,7 @@ from rclpy.serialization import deserialize_message
 
 from bifr_bench.message_batches import (
     BENCH_STATE_ARRAYS,
+    DECODERS,
     BenchStateBatch,
     CdrError,
     HeaderBatch,
@@ -77,10 +80,11 @@ def _stroboscope(m: Sequence[Any], **_: Any) -> StroboscopeBatch:
 
 
 def _zero(m: Sequence[Any], **_: Any) -> LoadCellZeroBatch:
+    zero, zero_u, published, residual, window = (
+        _floats([getattr(x, f) for x in m]) for f in
+        ('zero', 'zero_standard_uncertainty', 'published_zero', 'residual', 'window'))
     return LoadCellZeroBatch(
-        _header(m), *(_floats([getattr(x, f) for x in m]) for f in
-                      ('zero', 'zero_standard_uncertainty', 'published_zero', 'residual',
-                       'window')),
+        _header(m), zero, zero_u, published, residual, window,
         np.array([x.sample_count for x in m], dtype=np.uint32),
         np.array([x.applied for x in m], dtype=bool))
 
@@ -99,7 +103,7 @@ def _bench_state(m: Sequence[Any], arrays: Sequence[str] = BENCH_STATE_ARRAYS
         {name: _ragged([getattr(x, name) for x in m]) for name in arrays})
 
 
-_FROM_OBJECTS = {
+_FROM_OBJECTS: dict[str, Callable[..., object]] = {
     'geometry_msgs/msg/WrenchStamped': _wrench,
     'sensor_msgs/msg/JointState': _joint_state,
     'bifr_msgs/msg/MarkerFrame': _marker_frame,
@@ -126,3 +130,28 @@ def from_objects(type_name: str, messages: Raw, **options: Any) -> object:
         raise CdrError(f'{type_name}: a message of the batch cannot be deserialized '
                        f'({type(error).__name__})') from error
     return gather(objects, **options)
+
+
+#: Below this many messages, a numpy pass per field costs more than rclpy's deserializer
+#: (measured with bench/bench_decoding.py): ``decode`` then deserializes each message
+#: with rclpy and gathers the same arrays from the objects.
+BULK_FROM = 16
+
+
+def decode(type_name: str, messages: Raw, **options: object) -> object:
+    """Decode serialized messages of ``type_name`` (a key of DECODERS) into one batch.
+
+    Large batches are decoded in bulk with numpy, small ones (fewer than BULK_FROM) by
+    rclpy message by message; both give the same arrays, value for value.
+
+    Args:
+        type_name: ``pkg/msg/Type``.
+        messages: the serialized messages.
+        options: of the type's decoder (``arrays`` of decode_bench_state).
+
+    Raises:
+        KeyError: no bulk decoder for the type. CdrError: malformed bytes.
+    """
+    if len(messages) >= BULK_FROM:
+        return DECODERS[type_name](messages, **options)
+    return from_objects(type_name, messages, **options)

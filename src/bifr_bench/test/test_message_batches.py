@@ -15,13 +15,12 @@ from sensor_msgs.msg import JointState
 
 from bifr_bench.message_batches import (
     BENCH_STATE_ARRAYS,
-    BULK_FROM,
     CdrError,
-    decode,
     decode_marker_frame,
     decode_wrench,
 )
 from bifr_bench.ros.time import to_nanoseconds
+from bifr_bench.small_batches import BULK_FROM, decode
 from bifr_msgs.msg import BenchState, LoadCellZero, Marker, MarkerFrame, StroboscopeFrequency
 
 _ALPHABET = list('abcXYZ_/019 ') + ['é', 'γ', 'Δ', '🙂']

@@ -169,9 +169,10 @@ class _Problem:
         residual = (self.thrust(self.aerodynamics(x)) - self.measured) / self.scale
         if not jacobian:
             return residual, None
-        count = x.size - (2 if self.fit_peel else 0)
+        # Every column, φ_int and κ too: the closed form of _peel_columns is the paper
+        # model's.
         columns = []
-        for index in range(count):
+        for index in range(x.size):
             step = 1e-6 * max(1.0, abs(float(x[index])))
             high, low = x.copy(), x.copy()
             high[index] += step
@@ -179,10 +180,7 @@ class _Problem:
             self.evaluations += 2
             columns.append((self.thrust(self.aerodynamics(high))
                             - self.thrust(self.aerodynamics(low))) / (2.0 * step))
-        jac = np.stack(columns, axis=1)
-        if self.fit_peel:
-            jac = np.concatenate([jac, self._peel_columns(x)], axis=1)
-        return residual, jac / self.scale
+        return residual, np.stack(columns, axis=1) / self.scale
 
     def _evaluate(self, x: Array, jacobian: bool) -> tuple[Array, Array | None]:
         key = x.tobytes()

@@ -122,14 +122,12 @@ def test_every_option_value_loads_and_round_trips() -> None:
             assert config_from_dict(config_to_dict(config)) == config
 
 
-def test_shipped_files_state_the_paper_options_and_the_bench_copies_agree() -> None:
+def test_shipped_files_state_the_paper_options() -> None:
+    # (The bench's configuration files are overlays of these: they hold no aerodynamics.)
     for model in ('A', 'B'):
         shipped = yaml.safe_load(default_config_path(model).read_text())['aerodynamics']
         for key, values in MODEL_OPTIONS.items():
             assert shipped[key] == values[0]
-        bench = HERE.parents[1] / 'bifr_bench' / 'config' / f'model_{model}.yaml'
-        if bench.exists():      # the bench package's copy (tools/sync_configs.py)
-            assert yaml.safe_load(bench.read_text())['aerodynamics'] == shipped
 
 
 def test_unknown_variant_is_a_one_line_error() -> None:

@@ -22,11 +22,8 @@ from numpy.typing import NDArray
 from bifr_bench.analysis.averaging import AverageCycle, average_cycles
 from bifr_bench.analysis.bagdata import BagCycles, read_cycles
 from bifr_bench.analysis.errors import AnalysisError
-from bifr_bench.analysis.load_cell_response import (
-    LoadCellSettings,
-    load_cell_settings,
-    undo_load_cell,
-)
+from bifr_bench.analysis.load_cell_response import load_cell_settings, undo_load_cell
+from bifr_bench.sensors.load_cell import LoadCellSettings
 
 Array = NDArray[np.float64]
 

@@ -133,7 +133,8 @@ def compare_bag_variants(fixed_bag: Path, config: BenchModelConfig, source: Path
                                      cycle.thrust, average.period, names=[name],
                                      vibration=vibration, starts=starts)
             u = math.nan
-            if found and vibration is not None and oscillatory is not None:
+            if (found and vibration is not None and oscillatory is not None
+                    and found[0].relative_change is not None):
                 u = _change_uncertainty(found[0].fit.config, oscillatory, vibration,
                                         float(found[0].relative_change), source)
         except BifrModelError as error:

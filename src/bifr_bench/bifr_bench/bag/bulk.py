@@ -14,7 +14,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from bifr_bench.bag.errors import BagError
-from bifr_bench.bag.reader import checked_messages, open_bag
+from bifr_bench.bag.records import checked_messages, open_bag
 
 
 @dataclass(frozen=True)

@@ -16,8 +16,14 @@ import math
 import numpy as np
 
 from bifr_bench.estimation.cross_checks import CrossChecks
-from bifr_bench.estimation.cycles import (Maximum, PendingCycle, evaluate_periodic,
-                                          fit_periodic, parabola_bias, phase_grid)
+from bifr_bench.estimation.cycles import (
+    Maximum,
+    PendingCycle,
+    evaluate_periodic,
+    fit_periodic,
+    parabola_bias,
+    phase_grid,
+)
 from bifr_bench.estimation.mean_thrust import MeanThrustAccumulator
 from bifr_bench.estimation.results import Cycle, MeanThrustEstimate
 from bifr_bench.estimation.settings import EstimatorSettings

@@ -16,7 +16,6 @@ on the cycle's fitted stroke so that the caller can remove it.
 from __future__ import annotations
 
 import math
-
 from collections import Counter, deque
 from statistics import median
 from typing import NamedTuple
@@ -180,7 +179,7 @@ class PendingCycle(NamedTuple):
         end: s, the time of the next maximum.
     """
 
-    index: int
+    index: int  # type: ignore[assignment]  # (the field shadows tuple.index, by design)
     start: Maximum
     end: float
 

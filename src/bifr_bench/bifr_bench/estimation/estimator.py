@@ -29,8 +29,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from bifr_bench.estimation.cross_checks import CrossChecks
 from bifr_bench.estimation.closing import ORIGIN_SEARCH, CycleCloser
+from bifr_bench.estimation.cross_checks import CrossChecks
 from bifr_bench.estimation.cycles import CycleSegmenter, PendingCycle, PeriodGate
 from bifr_bench.estimation.diagnostics import DiagnosticsSnapshot, DropReason
 from bifr_bench.estimation.differentiator import SavitzkyGolayDifferentiator

@@ -16,8 +16,12 @@ from typing import NamedTuple
 import numpy as np
 
 from bifr_bench.estimation.diagnostics import STREAMS, DropReason, StreamCounters, StreamStatus
-from bifr_bench.estimation.markers import (FLAPPING_MARKERS, MARKER_IDS, PENDULUM_MARKERS,
-                                           marker_angles)
+from bifr_bench.estimation.markers import (
+    FLAPPING_MARKERS,
+    MARKER_IDS,
+    PENDULUM_MARKERS,
+    marker_angles,
+)
 from bifr_bench.estimation.settings import EstimatorSettings
 
 MARKER_COUNT = len(MARKER_IDS)
@@ -133,14 +137,15 @@ class StreamIntake:
         """Screen one motion-capture frame (see ``Estimator.add_markers``) and derive γ
         and φ from it; None when the frame is dropped."""
         frame = marker_frame(ids, positions, visible)
+        time_s = math.nan
         try:
-            stamp = float(stamp)  # type: ignore[arg-type]
+            time_s = float(stamp)  # type: ignore[arg-type]
         except (TypeError, ValueError):
             frame = None
         if frame is None:
             self.counters['markers'].drop(DropReason.MALFORMED)
             return None
-        if not self.screen('markers', stamp, True):
+        if not self.screen('markers', time_s, True):
             return None
         frame_positions, seen = frame
         finite = np.isfinite(frame_positions).all(axis=1)
@@ -151,11 +156,11 @@ class StreamIntake:
                 self.marker_invalid[k] += 1
         frame_positions[~(seen & finite)] = np.nan
         pendulum_angle, flapping_angle = (float(a) for a in marker_angles(frame_positions))
-        pendulum = (pendulum_angle if self.derive('marker_pendulum_angle', stamp, seen, finite,
+        pendulum = (pendulum_angle if self.derive('marker_pendulum_angle', time_s, seen, finite,
                                                   PENDULUM_MARKERS, pendulum_angle) else None)
-        flapping = (flapping_angle if self.derive('flapping_angle', stamp, seen, finite,
+        flapping = (flapping_angle if self.derive('flapping_angle', time_s, seen, finite,
                                                   FLAPPING_MARKERS, flapping_angle) else None)
-        return MarkerSignals(stamp, pendulum, flapping, frame_positions)
+        return MarkerSignals(time_s, pendulum, flapping, frame_positions)
 
     def derive(self, stream: str, stamp: float, seen: np.ndarray, finite: np.ndarray,
                needed: tuple[int, ...], value: float) -> bool:

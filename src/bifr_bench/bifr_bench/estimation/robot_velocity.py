@@ -31,7 +31,8 @@ from bifr_bench.estimation.signals import SampleBuffer
 
 
 def _unit(vectors: np.ndarray) -> np.ndarray:
-    return vectors / np.linalg.norm(vectors, axis=-1, keepdims=True)
+    unit: np.ndarray = vectors / np.linalg.norm(vectors, axis=-1, keepdims=True)
+    return unit
 
 
 def fit_trend_periodic(times: np.ndarray, values: np.ndarray, start: float, period: float,
@@ -48,7 +49,8 @@ def fit_trend_periodic(times: np.ndarray, values: np.ndarray, start: float, peri
     basis[:, -1] = theta
     coefficients, *_ = np.linalg.lstsq(basis, values, rcond=None)
     _, rates = evaluate_periodic(coefficients[:-1], phase, period)
-    return rates + coefficients[-1] / period
+    result: np.ndarray = rates + coefficients[-1] / period
+    return result
 
 
 class MarkerDeltaV:
@@ -101,8 +103,9 @@ class MarkerDeltaV:
             tangential = tangential + self.offset * rate(gamma)
         beta = s.stroke_plane_angle
         if beta:
-            return np.cos(beta) * tangential - np.sin(beta) * rate(marker @ along)
-        return tangential
+            tangential = np.cos(beta) * tangential - np.sin(beta) * rate(marker @ along)
+        result: np.ndarray = tangential
+        return result
 
     def trim(self, before: float) -> None:
         """Forget frames before ``before`` (s)."""

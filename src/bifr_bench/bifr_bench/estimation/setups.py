@@ -28,8 +28,12 @@ from bifr_bench.estimation.mean_thrust import MeanThrustAccumulator, hinge_thrus
 from bifr_bench.estimation.robot_velocity import MarkerDeltaV
 from bifr_bench.estimation.settings import EstimatorSettings
 from bifr_bench.estimation.signals import SampleBuffer, interval_mean, resample
-from bifr_bench.estimation.uncertainty import (LoadCellZero, ZeroCorrection, zero_correction,
-                                               zero_standard_uncertainty)
+from bifr_bench.estimation.uncertainty import (
+    LoadCellZero,
+    ZeroCorrection,
+    zero_correction,
+    zero_standard_uncertainty,
+)
 
 
 class CycleSignals(NamedTuple):
@@ -57,10 +61,13 @@ class CycleSignals(NamedTuple):
 class Setup(Protocol):
     """What the estimator asks of a setup."""
 
-    #: Streams a cycle of this setup cannot be closed without.
-    required: tuple[str, ...]
-    #: rad: the steady rule's γ tolerance (None: γ is not part of it).
-    steady_angle_tolerance: float | None
+    @property
+    def required(self) -> tuple[str, ...]:
+        """Streams a cycle of this setup cannot be closed without."""
+
+    @property
+    def steady_angle_tolerance(self) -> float | None:
+        """rad: the steady rule's γ tolerance (None: γ is not part of it)."""
 
     def add_load_cell(self, stamp: float, force: float) -> bool:
         """Keep a (screened) load-cell sample; whether cycles may close on it."""

@@ -22,7 +22,7 @@ from bifr_bench.bag.errors import BagError
 from bifr_bench.bag.reader import read_messages
 from bifr_bench.bag.records import decoded_messages
 from bifr_bench.estimation import Estimator
-from bifr_bench.message_batches import CdrError, decode
+from bifr_bench.message_batches import CdrError
 from bifr_bench.ros.estimator_io import (
     INPUT_TOPICS,
     EstimatorIO,
@@ -31,6 +31,7 @@ from bifr_bench.ros.estimator_io import (
 )
 from bifr_bench.ros.model_io import prediction_message
 from bifr_bench.ros.time import to_nanoseconds
+from bifr_bench.small_batches import decode
 from bifr_msgs.msg import CycleKinematics, CyclePrediction, MeanThrust
 
 

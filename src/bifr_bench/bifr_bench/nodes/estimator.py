@@ -11,11 +11,11 @@ those of the pure core (bifr_bench.estimation, docs/estimator.md).
 from __future__ import annotations
 
 from collections import Counter
+from dataclasses import replace
 from functools import partial
 from typing import Any
 
 from bifr_model.bench_physics import SETUPS
-from dataclasses import replace
 from bifr_model.config import MOUNT_KINDS
 from rclpy.node import Node
 
@@ -23,7 +23,7 @@ from bifr_bench.config import ROBOT_MODELS, load_model_config, resolve_config_pa
 from bifr_bench.errors import StartupError
 from bifr_bench.estimation import DiagnosticsSnapshot, Estimator, SettingsError
 from bifr_bench.estimation.settings import EstimatorSettings
-from bifr_bench.message_batches import CdrError, decode
+from bifr_bench.message_batches import CdrError
 from bifr_bench.parameters import Parameter, parameters_of
 from bifr_bench.ros.diagnostics import OK, WARN, DiagnosticsPublisher, Status
 from bifr_bench.ros.estimator_io import (
@@ -38,6 +38,7 @@ from bifr_bench.ros.messages import type_name_of
 from bifr_bench.ros.node_main import run_node
 from bifr_bench.ros.parameters import declare_parameters
 from bifr_bench.ros.qos import SENSOR_QOS
+from bifr_bench.small_batches import decode
 
 # Messages of one topic a poll takes at most: 1 s of a 1 kHz stream (after a stall, the
 # backlog is cleared over a few polls, and the timer keeps its turn).
@@ -51,8 +52,8 @@ PARAMETERS = [
     Parameter('config_file', '', 'per-robot configuration file (empty: the installed one of '
               'robot_model): rod length, masses, normalization'),
     Parameter('joint_name', 'pendulum_hinge', "the encoder's joint in the JointState"),
-    Parameter('mount', '', 'how the robot sits on the rod\'s end, as bench_sim\'s: rigid, spring '
-              'or rod (empty: the config\'s bench.mount)', choices=('', *MOUNT_KINDS)),
+    Parameter('mount', '', "how the robot sits on the rod's end, as bench_sim's: rigid, spring "
+              "or rod (empty: the config's bench.mount)", choices=('', *MOUNT_KINDS)),
     Parameter('poll_period', 0.02, 'time between two publications of the outputs, s',
               minimum=0.001, maximum=1.0),
 ]

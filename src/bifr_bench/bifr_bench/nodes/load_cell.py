@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from dataclasses import fields
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from geometry_msgs.msg import WrenchStamped
@@ -60,7 +61,7 @@ class LoadCellNode(SensorNode):
     TRUTH_ARRAYS = ('mount_force',)
 
     def __init__(self) -> None:
-        self.daqmx = None
+        self.daqmx: Any = None   # a DaqmxReader (its module loads NI's driver)
         self.blocks: BlockStream | None = None
         super().__init__('load_cell', PARAMETERS)
 

@@ -8,6 +8,7 @@ the encoder's counts. Sources: the virtual bench, a file, a serial encoder
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from sensor_msgs.msg import JointState
@@ -44,7 +45,7 @@ class PendulumNode(SensorNode):
 
     def __init__(self) -> None:
         self.serial: SerialInstrument | None = None
-        self.daqmx = None
+        self.daqmx: Any = None   # a DaqmxReader (its module loads NI's driver)
         self.blocks: BlockStream | None = None
         super().__init__('pendulum', PARAMETERS)
 

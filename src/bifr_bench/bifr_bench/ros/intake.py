@@ -68,7 +68,7 @@ class PolledIntake:
                 event = handler._EventHandler__event
                 with event:
                     info = event.take_event()
-                if info is not None and getattr(info, 'total_count_change', 0):
+                if info is not None and getattr(info, 'total_count_change', None):
                     on_lost(info)
         return list(queued_messages(subscription, limit))
 

@@ -7,7 +7,7 @@ import time
 from abc import abstractmethod
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from builtin_interfaces.msg import Time
@@ -15,7 +15,7 @@ from rclpy.node import Node
 from rclpy.publisher import Publisher
 
 from bifr_bench.config import ROBOT_MODELS, node_section, resolve_config_path
-from bifr_bench.message_batches import BENCH_STATE_ARRAYS, CdrError, decode
+from bifr_bench.message_batches import BENCH_STATE_ARRAYS, BenchStateBatch, CdrError
 from bifr_bench.ros.diagnostics import (
     ERROR,
     OK,
@@ -31,6 +31,7 @@ from bifr_bench.ros.parameters import Parameter, declare_parameters
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.ros.queued import queued_messages
 from bifr_bench.ros.time import to_stamp
+from bifr_bench.small_batches import decode
 from bifr_bench.sources.errors import LabFileError
 from bifr_msgs.msg import BenchState
 
@@ -227,7 +228,8 @@ class SensorNode(Node):
 
     def _truth_batch(self, raw: list[bytes]) -> None:
         try:
-            batch = decode('bifr_msgs/msg/BenchState', raw, arrays=self.TRUTH_ARRAYS)
+            batch = cast(BenchStateBatch,
+                         decode('bifr_msgs/msg/BenchState', raw, arrays=self.TRUTH_ARRAYS))
         except CdrError:
             self.invalid_samples += len(raw)   # not from bench_sim: nothing to measure
             return

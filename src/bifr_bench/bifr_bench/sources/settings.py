@@ -28,7 +28,12 @@ def field_metadata(settings_class: type) -> list[tuple[str, Any, dict[str, Any]]
     """(name, default, metadata) of every field of a settings dataclass, in order."""
     out = []
     for f in dataclasses.fields(settings_class):
-        default = f.default_factory() if f.default is dataclasses.MISSING else f.default
+        if f.default is not dataclasses.MISSING:
+            default = f.default
+        elif f.default_factory is not dataclasses.MISSING:
+            default = f.default_factory()
+        else:
+            raise TypeError(f'{settings_class.__name__}.{f.name} has no default')
         out.append((f.name, default, dict(f.metadata)))
     return out
 

@@ -15,8 +15,8 @@ import dataclasses
 
 import numpy as np
 import pytest
-
 import virtual_runs as vr
+
 from bifr_bench.estimation.mean_thrust import hinge_thrust, pendulum_thrust
 
 SEEDS = (1, 2)
@@ -61,7 +61,8 @@ def test_mean_thrust_closes_on_the_truth_within_its_uncertainty(physics: vr.Phys
     terms = dict(run.estimate.budget)
     assert terms['mount_stiffness'] > 0
     assert abs(run.normalized_error) <= 1.0, (
-        f'T̄ {run.estimate.thrust:.6g} N, truth {run.truth:.6g} N, u {run.estimate.thrust_uncertainty:.3g} N')
+        f'T̄ {run.estimate.thrust:.6g} N, truth {run.truth:.6g} N, '
+        f'u {run.estimate.thrust_uncertainty:.3g} N')
 
 
 def test_the_static_deflection_correction_is_what_the_truth_needs(physics: vr.Physics) -> None:

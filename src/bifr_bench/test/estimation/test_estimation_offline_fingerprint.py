@@ -12,7 +12,6 @@ import json
 from pathlib import Path
 
 import pytest
-
 from offline_fingerprint import SAMPLE_BAGS, fingerprint
 
 EXPECTED = json.loads((Path(__file__).parent / 'offline_fingerprints.json').read_text())

@@ -18,8 +18,8 @@ from bifr_model.bench_physics import Bench, BenchSamples
 from bifr_model.config import BenchModelConfig, load_config
 from bifr_model.kinematics import flapping_profile, flapping_state
 
-from bifr_bench.estimation import Cycle, EstimatorSettings, MeanThrustEstimate, run_offline
 from bifr_bench.config import node_section
+from bifr_bench.estimation import Cycle, EstimatorSettings, MeanThrustEstimate, run_offline
 from bifr_bench.estimation.signals import interval_mean
 from bifr_bench.estimation.uncertainty import zero_standard_uncertainty
 from bifr_bench.ros.estimator_io import config_uncertainty, estimator_settings
