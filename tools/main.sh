@@ -7,7 +7,9 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/tools/setup.sh"
 source "$root/tools/env.sh"
-# Keep discovery on this machine unless the user chose otherwise.
+# The user's ROS_DOMAIN_ID, ROS_AUTOMATIC_DISCOVERY_RANGE and ROS_STATIC_PEERS pass on
+# unchanged (a bench over several computers, docs/network.md); only an unset range becomes
+# LOCALHOST: no multicast, this computer plus the listed static peers.
 export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
 cd "$root"
 exec "$root/tools/bifr" experiments "$@"

@@ -9,6 +9,7 @@ from pathlib import Path
 from bifr_bench.bag.errors import BagError
 from bifr_bench.cli.errors import CliError
 from bifr_bench.experiments.results import ModelComparison, ResultError, results_table
+from bifr_bench.network import NetworkSettingsError, network_settings
 from bifr_bench.experiments.series import (ExperimentError, check_run_arguments,
                                            default_output_directory, plan_series,
                                            run_experiment)
@@ -34,11 +35,17 @@ def run(args: argparse.Namespace) -> int:
         check_run_arguments(args.cycles, args.launch_arguments)
     except ExperimentError as error:
         raise CliError(str(error)) from error
+    try:
+        # Every test runs in the user's ROS domain, discovery range and static peers.
+        network = network_settings(os.environ)
+    except NetworkSettingsError as error:
+        raise CliError(str(error)) from error
     output = args.output or default_output_directory(Path('output'))
     if output.exists() and any(output.iterdir()):
         raise CliError(f'{output} exists and is not empty; bifr never overwrites a bag')
     output.mkdir(parents=True, exist_ok=True)
     os.environ.setdefault('ROS_LOG_DIR', str(output / 'logs' / 'ros'))
+    print(network.describe(), flush=True)
     plans = plan_series(output, tuple(args.models), steady_cycles=args.cycles,
                         launch_arguments=tuple(args.launch_arguments))
     results = {}

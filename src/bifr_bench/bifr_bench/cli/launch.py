@@ -15,6 +15,7 @@ from bifr_bench.launching.errors import LaunchError
 from bifr_bench.launching.executables import find_launch_file
 from bifr_bench.launching.parser import load
 from bifr_bench.launching.runner import LaunchRunner
+from bifr_bench.network import NetworkSettingsError, network_settings
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -76,6 +77,11 @@ def run(args: argparse.Namespace) -> int:
         return 0
     if not plan.processes:
         raise CliError(f'{path} starts no process')
+    try:
+        # The user's domain, discovery range and static peers pass on to every process.
+        network_settings(os.environ)
+    except NetworkSettingsError as error:
+        raise CliError(str(error)) from error
     with StopRequest() as stop:
         runner = LaunchRunner(plan.processes, _log_path(), args.sigterm_timeout,
                               args.sigkill_timeout)

@@ -9,6 +9,7 @@ those of the pure core (bifr_bench.estimation, docs/estimator.md).
 
 from __future__ import annotations
 
+import math
 from collections import Counter
 from dataclasses import fields
 from functools import partial
@@ -20,6 +21,7 @@ from rclpy.node import Node
 from bifr_bench.config import ROBOT_MODELS, load_model_config, resolve_config_path
 from bifr_bench.estimation import Estimator, SettingsError
 from bifr_bench.estimation.settings import SETUPS, EstimatorSettings
+from bifr_bench.estimation import stream_clocks
 from bifr_bench.ros.diagnostics import OK, WARN, DiagnosticsPublisher, Status
 from bifr_bench.ros.estimator_io import INPUT_TOPICS, OUTPUT_TOPICS, EstimatorIO
 from bifr_bench.ros.estimator_io import config_uncertainty, estimator_settings
@@ -27,9 +29,14 @@ from bifr_bench.ros.node_main import StartupError, run_node
 from bifr_bench.ros.parameters import Parameter, declare_parameters
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.ros.queued import queued_messages
+from bifr_bench.ros.time import to_seconds
 
 # Messages one input callback takes at most: 0.25 s of the 1 kHz streams.
 _DRAIN_LIMIT = 250
+# The streams whose stamps enter the same cycles (their hosts' clocks must agree), and the
+# stroboscope, whose offsets are only reported (docs/network.md).
+_ALIGNED_STREAMS = ('load_cell/wrench', 'pendulum/joint_states', 'mocap/markers')
+_CLOCK_STREAMS = _ALIGNED_STREAMS + ('stroboscope/frequency',)
 
 PARAMETERS = [
     Parameter('setup', 'fixed', 'the test: "fixed" (load cell) or "oscillatory" (pendulum)',
@@ -96,15 +103,22 @@ class EstimatorNode(Node):
             for topic, cls in INPUT_TOPICS.items()}
         self.received = 0
         self.snapshot = None
+        self.stream_clocks = stream_clocks.StreamClocks()
         self.create_timer(s['poll_period'], self._poll)
         DiagnosticsPublisher(self, self._status)
         self.get_logger().info(
             f'{s["setup"]} test of Model {settings.robot_model}: Δv latency '
             f'{1e3 * self.io.estimator.latency:.1f} ms')
 
-    def _on_sample(self, topic: str, message: Any) -> None:
+    def _on_sample(self, topic: str, message: Any, info: dict[str, int]) -> None:
         # The core screens every sample (NaN, disorder, gaps) and counts what it drops.
         self.io.feed(topic, message)
+        if topic in _CLOCK_STREAMS:
+            # Receipt − stamp and the DDS times: how far each host's clock is off this one.
+            self.stream_clocks.add(topic, to_seconds(message.header.stamp),
+                                   self.get_clock().now().nanoseconds * 1e-9,
+                                   info['source_timestamp'] * 1e-9,
+                                   info['received_timestamp'] * 1e-9)
         self.received += 1
         # And whatever else of the topic is waiting (a sensor's burst, or a backlog after
         # a stall), bounded so that the other topics and the poll timer get their turn.
@@ -148,8 +162,18 @@ class EstimatorNode(Node):
             'estimator_restarts': self.restarts,
             **{f'lost_in_transport.{topic}': self.lost[topic] for topic in INPUT_TOPICS},
             **self.snapshot.key_values()}
-        if self.snapshot.warnings:
-            return Status(WARN, '; '.join(self.snapshot.warnings), values)
+        clocks = self.stream_clocks.report(self.get_clock().now().nanoseconds * 1e-9)
+        frequency = next((f for f in (self.snapshot.cycle_frequency,
+                                      self.snapshot.stroboscope_frequency)
+                          if math.isfinite(f) and f > 0), math.nan)
+        alignment = stream_clocks.check_alignment(clocks, _ALIGNED_STREAMS,
+                                                  stream_clocks.alignment_tolerance(
+                                                      frequency,
+                                                      self.estimator_settings.phase_grid_size))
+        values.update(stream_clocks.key_values(clocks, alignment))
+        warnings = self.snapshot.warnings + alignment.warnings
+        if warnings:
+            return Status(WARN, '; '.join(warnings), values)
         return Status(OK, 'ok', values)
 
 
