@@ -108,17 +108,21 @@ class StreamClocks:
         self._bins = bins
         self._streams: dict[str, deque[_Bin]] = {}
 
-    def add(self, stream: str, stamp: float, receipt: float,
+    def add(self, stream: str, stamp: float, receipt: float | None,
             source: float | None = None, received: float | None = None) -> None:
         """Take one sample's times (s); a non-finite time is ignored.
 
         Args:
             stream: the stream's name (its topic).
             stamp: t_s, the header stamp, on the clock of ``receipt``.
-            receipt: t_r, when this host took the sample, on this host's clock.
+            receipt: t_r, when this host took the sample, on this host's clock; None: the
+                DDS reception time ``received`` (when the stamps are this host's wall
+                clock: it is taken on arrival, not when a busy reader gets to it).
             source, received: the DDS source and reception times (one clock per host,
                 both s; None or 0: the middleware gave none).
         """
+        if receipt is None:
+            receipt = received if received else math.nan
         if not (math.isfinite(stamp) and math.isfinite(receipt)):
             return
         bins = self._streams.setdefault(stream, deque())

@@ -10,6 +10,7 @@ those of the pure core (bifr_bench.estimation, docs/estimator.md).
 from __future__ import annotations
 
 import math
+import time
 from collections import Counter
 from dataclasses import fields
 from functools import partial
@@ -28,7 +29,7 @@ from bifr_bench.ros.estimator_io import config_uncertainty, estimator_settings
 from bifr_bench.ros.node_main import StartupError, run_node
 from bifr_bench.ros.parameters import Parameter, declare_parameters
 from bifr_bench.ros.qos import SENSOR_QOS
-from bifr_bench.ros.queued import queued_messages
+from bifr_bench.ros.queued import queued_messages_with_info
 from bifr_bench.ros.time import to_seconds
 
 # Messages one input callback takes at most: 0.25 s of the 1 kHz streams.
@@ -110,21 +111,30 @@ class EstimatorNode(Node):
             f'{s["setup"]} test of Model {settings.robot_model}: Δv latency '
             f'{1e3 * self.io.estimator.latency:.1f} ms')
 
-    def _on_sample(self, topic: str, message: Any, info: dict[str, int]) -> None:
+    def _on_sample(self, topic: str, message: Any, info: dict[str, Any]) -> None:
         # The core screens every sample (NaN, disorder, gaps) and counts what it drops.
         self.io.feed(topic, message)
-        if topic in _CLOCK_STREAMS:
-            # Receipt − stamp and the DDS times: how far each host's clock is off this one.
-            self.stream_clocks.add(topic, to_seconds(message.header.stamp),
-                                   self.get_clock().now().nanoseconds * 1e-9,
-                                   info['source_timestamp'] * 1e-9,
-                                   info['received_timestamp'] * 1e-9)
+        self._observe_clock(topic, message, info)
         self.received += 1
         # And whatever else of the topic is waiting (a sensor's burst, or a backlog after
         # a stall), bounded so that the other topics and the poll timer get their turn.
-        for queued in queued_messages(self.inputs[topic], _DRAIN_LIMIT):
+        for queued, queued_info in queued_messages_with_info(self.inputs[topic], _DRAIN_LIMIT):
             self.io.feed(topic, queued)
+            self._observe_clock(topic, queued, queued_info)
             self.received += 1
+
+    def _observe_clock(self, topic: str, message: Any, info: dict[str, Any]) -> None:
+        # Receipt − stamp and the DDS times of every sample (the first one a wake-up hands
+        # over is often the late resend that unblocked the queue): how far each host's
+        # clock is off this one; received on arrival on the wall clock, or, on simulated
+        # time, the node's clock.
+        if topic in _CLOCK_STREAMS:
+            clock = self.get_clock()
+            self.stream_clocks.add(topic, to_seconds(message.header.stamp),
+                                   clock.now().nanoseconds * 1e-9
+                                   if clock.ros_time_is_active else None,
+                                   info['source_timestamp'] * 1e-9,
+                                   info['received_timestamp'] * 1e-9)
 
     def _on_lost(self, topic: str, info: Any) -> None:
         self.lost[topic] += info.total_count_change
@@ -162,7 +172,9 @@ class EstimatorNode(Node):
             'estimator_restarts': self.restarts,
             **{f'lost_in_transport.{topic}': self.lost[topic] for topic in INPUT_TOPICS},
             **self.snapshot.key_values()}
-        clocks = self.stream_clocks.report(self.get_clock().now().nanoseconds * 1e-9)
+        clock = self.get_clock()
+        clocks = self.stream_clocks.report(clock.now().nanoseconds * 1e-9
+                                           if clock.ros_time_is_active else time.time())
         frequency = next((f for f in (self.snapshot.cycle_frequency,
                                       self.snapshot.stroboscope_frequency)
                           if math.isfinite(f) and f > 0), math.nan)

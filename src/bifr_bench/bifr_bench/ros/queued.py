@@ -27,3 +27,15 @@ def queued_messages(subscription: Subscription, limit: int) -> Iterator[Any]:
             if taken is None:
                 return
             yield taken[0]
+
+
+def queued_messages_with_info(subscription: Subscription, limit: int
+                              ) -> Iterator[tuple[Any, dict[str, Any]]]:
+    """As :func:`queued_messages`, each with its message info (the DDS source and
+    reception times, ``source_timestamp`` and ``received_timestamp``, ns)."""
+    with subscription.handle:
+        for _ in range(limit):
+            taken = subscription.handle.take_message(subscription.msg_type, subscription.raw)
+            if taken is None:
+                return
+            yield taken[0], taken[1]

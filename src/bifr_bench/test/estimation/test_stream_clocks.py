@@ -131,3 +131,14 @@ def test_no_frequency_yet_judges_nothing_and_bad_times_are_ignored():
 def test_bad_settings_name_the_setting(window, bins):
     with pytest.raises(ValueError, match='window|bins'):
         StreamClocks(window=window, bins=bins)
+
+
+def test_without_a_receipt_the_dds_reception_time_is_the_receipt():
+    clocks = StreamClocks()
+    # A busy reader takes the sample 0.3 s after it arrived: the arrival counts.
+    clocks.add('mocap/markers', EPOCH - 0.02, None, EPOCH - 1e-4, EPOCH)
+    clocks.add('mocap/markers', EPOCH, None, 0, 0)   # neither: ignored
+    report = clocks.report(EPOCH + 0.3)['mocap/markers']
+    assert report.samples == 1
+    assert report.stamp_offset == pytest.approx(0.02, abs=1e-6)
+    assert report.clock_offset == pytest.approx(1e-4, abs=1e-6)
