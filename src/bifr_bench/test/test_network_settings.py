@@ -29,3 +29,21 @@ def test_bad_values_are_one_line_naming_the_variable(name, value, message):
     with pytest.raises(NetworkSettingsError, match=message) as error:
         network_settings({name: value})
     assert '\n' not in str(error.value)
+
+
+@pytest.mark.parametrize('verb', [['launch', 'bifr_bench', 'oscillatory_test.launch.xml'],
+                                  ['experiments', '--models', 'A']])
+def test_launch_and_the_series_refuse_discovery_off_in_one_line(verb, tmp_path):
+    import os
+    import subprocess
+
+    from bifr_bench.testing import executable
+
+    env = {**os.environ, 'ROS_AUTOMATIC_DISCOVERY_RANGE': 'OFF',
+           'ROS_STATIC_PEERS': '127.0.0.1'}
+    result = subprocess.run([executable('bifr_bench', 'bifr'), *verb], env=env, cwd=tmp_path,
+                            capture_output=True, text=True, timeout=120)
+    assert result.returncode == 2, result.stderr
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and 'ROS_AUTOMATIC_DISCOVERY_RANGE' in lines[0], result.stderr
+    assert not any(tmp_path.iterdir())   # nothing started, no output directory made

@@ -11,6 +11,14 @@ from typing import NoReturn
 class CliError(Exception):
     """A failure to report to the user as ``bifr VERB: message`` and exit status 1."""
 
+    status = 1
+
+
+class BadEnvironment(CliError):
+    """Bad input in an environment variable (e.g. ROS_AUTOMATIC_DISCOVERY_RANGE): exit 2."""
+
+    status = 2
+
 
 class OneLineParser(argparse.ArgumentParser):
     """An argument parser whose errors are one line, ``bifr VERB: error: ...``, exit 2.

@@ -7,7 +7,7 @@ import os
 from pathlib import Path
 
 from bifr_bench.bag.errors import BagError
-from bifr_bench.cli.errors import CliError
+from bifr_bench.cli.errors import BadEnvironment, CliError
 from bifr_bench.experiments.results import ModelComparison, ResultError, results_table
 from bifr_bench.network import NetworkSettingsError, network_settings
 from bifr_bench.experiments.series import (ExperimentError, check_run_arguments,
@@ -39,7 +39,7 @@ def run(args: argparse.Namespace) -> int:
         # Every test runs in the user's ROS domain, discovery range and static peers.
         network = network_settings(os.environ)
     except NetworkSettingsError as error:
-        raise CliError(str(error)) from error
+        raise BadEnvironment(str(error)) from error
     output = args.output or default_output_directory(Path('output'))
     if output.exists() and any(output.iterdir()):
         raise CliError(f'{output} exists and is not empty; bifr never overwrites a bag')

@@ -8,7 +8,7 @@ import shlex
 import time
 from pathlib import Path
 
-from bifr_bench.cli.errors import CliError, finite_float
+from bifr_bench.cli.errors import BadEnvironment, CliError, finite_float
 from bifr_bench.stopping import StopRequest
 from bifr_bench.launching.description import LaunchPlan
 from bifr_bench.launching.errors import LaunchError
@@ -81,7 +81,7 @@ def run(args: argparse.Namespace) -> int:
         # The user's domain, discovery range and static peers pass on to every process.
         network_settings(os.environ)
     except NetworkSettingsError as error:
-        raise CliError(str(error)) from error
+        raise BadEnvironment(str(error)) from error
     with StopRequest() as stop:
         runner = LaunchRunner(plan.processes, _log_path(), args.sigterm_timeout,
                               args.sigkill_timeout)

@@ -88,7 +88,7 @@ def main(args: list[str] | None = None) -> int:
         return int(parsed.run(parsed))
     except CliError as error:
         print(f'bifr {verb}: error: {error}', file=sys.stderr, flush=True)
-        return 1
+        return error.status
     except KeyboardInterrupt:
         return 130
     except BrokenPipeError:
