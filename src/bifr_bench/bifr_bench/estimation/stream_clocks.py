@@ -71,7 +71,7 @@ class StreamClock:
     """One stream's offsets over the window (s; NaN: no sample, or no DDS times).
 
     Attributes:
-        samples: samples in the window.
+        samples: samples in the window (with a stamp offset, a clock offset or both).
         stamp_offset: minimum of receipt − stamp: θ + the stream's latency floor.
         stamp_offset_mean: mean of receipt − stamp (mean − minimum: the delays' spread).
         clock_offset: minimum of receipt − DDS source time: θ + the network's floor.
@@ -108,13 +108,14 @@ class StreamClocks:
         self._bins = bins
         self._streams: dict[str, deque[_Bin]] = {}
 
-    def add(self, stream: str, stamp: float, receipt: float | None,
+    def add(self, stream: str, stamp: float | None, receipt: float | None,
             source: float | None = None, received: float | None = None) -> None:
-        """Take one sample's times (s); a non-finite time is ignored.
+        """Take one sample's times (s); a missing or non-finite time leaves its part out.
 
         Args:
             stream: the stream's name (its topic).
-            stamp: t_s, the header stamp, on the clock of ``receipt``.
+            stamp: t_s, the header stamp, on the clock of ``receipt`` (None: the stamps are
+                on another time base, e.g. simulated time: only the DDS times count).
             receipt: t_r, when this host took the sample, on this host's clock; None: the
                 DDS reception time ``received`` (when the stamps are this host's wall
                 clock: it is taken on arrival, not when a busy reader gets to it).
@@ -123,7 +124,12 @@ class StreamClocks:
         """
         if receipt is None:
             receipt = received if received else math.nan
-        if not (math.isfinite(stamp) and math.isfinite(receipt)):
+        if not math.isfinite(receipt):
+            return
+        has_stamp = stamp is not None and math.isfinite(stamp)
+        has_clock = bool(source and received and math.isfinite(source)
+                         and math.isfinite(received))
+        if not (has_stamp or has_clock):
             return
         bins = self._streams.setdefault(stream, deque())
         index = math.floor(receipt / self._width)
@@ -135,11 +141,14 @@ class StreamClocks:
             while bins[0].index <= index - self._bins:
                 bins.popleft()
         current = bins[-1]
-        delay = receipt - stamp
-        current.count += 1
-        current.stamp_min = min(current.stamp_min, delay)
-        current.stamp_sum += delay
-        if source and received and math.isfinite(source) and math.isfinite(received):
+        if has_stamp:
+            assert stamp is not None
+            delay = receipt - stamp
+            current.count += 1
+            current.stamp_min = min(current.stamp_min, delay)
+            current.stamp_sum += delay
+        if has_clock:
+            assert source is not None and received is not None
             transport = received - source
             current.clock_count += 1
             current.clock_min = min(current.clock_min, transport)
@@ -155,11 +164,10 @@ class StreamClocks:
             clock_count = sum(b.clock_count for b in inside)
             nan = math.nan
             result[stream] = StreamClock(
-                samples=count,
-                stamp_offset=min((b.stamp_min for b in inside), default=nan) if count else nan,
+                samples=max(count, clock_count),
+                stamp_offset=min((b.stamp_min for b in inside if b.count), default=nan),
                 stamp_offset_mean=sum(b.stamp_sum for b in inside) / count if count else nan,
-                clock_offset=(min((b.clock_min for b in inside if b.clock_count), default=nan)
-                              if clock_count else nan),
+                clock_offset=min((b.clock_min for b in inside if b.clock_count), default=nan),
                 clock_offset_mean=(sum(b.clock_sum for b in inside) / clock_count
                                    if clock_count else nan))
         return result

@@ -124,16 +124,14 @@ class EstimatorNode(Node):
             self.received += 1
 
     def _observe_clock(self, topic: str, message: Any, info: dict[str, Any]) -> None:
-        # Receipt − stamp and the DDS times of every sample (the first one a wake-up hands
-        # over is often the late resend that unblocked the queue): how far each host's
-        # clock is off this one; received on arrival on the wall clock, or, on simulated
-        # time, the node's clock.
+        # Arrival (DDS, wall clock) − stamp and − DDS source time, of every sample (the
+        # first one a wake-up hands over is often the late resend that unblocked the
+        # queue): how far each host's clock is off this one. Stamps on simulated time
+        # share no time base with the arrival: only the DDS times count then.
         if topic in _CLOCK_STREAMS:
-            clock = self.get_clock()
-            self.stream_clocks.add(topic, to_seconds(message.header.stamp),
-                                   clock.now().nanoseconds * 1e-9
-                                   if clock.ros_time_is_active else None,
-                                   info['source_timestamp'] * 1e-9,
+            stamp = None if self.get_clock().ros_time_is_active \
+                else to_seconds(message.header.stamp)
+            self.stream_clocks.add(topic, stamp, None, info['source_timestamp'] * 1e-9,
                                    info['received_timestamp'] * 1e-9)
 
     def _on_lost(self, topic: str, info: Any) -> None:
@@ -172,9 +170,7 @@ class EstimatorNode(Node):
             'estimator_restarts': self.restarts,
             **{f'lost_in_transport.{topic}': self.lost[topic] for topic in INPUT_TOPICS},
             **self.snapshot.key_values()}
-        clock = self.get_clock()
-        clocks = self.stream_clocks.report(clock.now().nanoseconds * 1e-9
-                                           if clock.ros_time_is_active else time.time())
+        clocks = self.stream_clocks.report(time.time())   # the DDS arrivals' clock
         frequency = next((f for f in (self.snapshot.cycle_frequency,
                                       self.snapshot.stroboscope_frequency)
                           if math.isfinite(f) and f > 0), math.nan)

@@ -142,3 +142,14 @@ def test_without_a_receipt_the_dds_reception_time_is_the_receipt():
     assert report.samples == 1
     assert report.stamp_offset == pytest.approx(0.02, abs=1e-6)
     assert report.clock_offset == pytest.approx(1e-4, abs=1e-6)
+
+
+def test_stamps_on_another_time_base_leave_only_the_clock_offsets():
+    clocks = StreamClocks()
+    clocks.add('mocap/markers', None, None, EPOCH - 2e-4, EPOCH)   # simulated time
+    report = clocks.report(EPOCH)['mocap/markers']
+    assert report.samples == 1 and math.isnan(report.stamp_offset)
+    assert report.clock_offset == pytest.approx(2e-4, abs=1e-6)
+    values = key_values({'mocap/markers': report},
+                        check_alignment({'mocap/markers': report}, ALIGNED, 1e-3))
+    assert values['stamp_offset_ms.mocap/markers'] == 'nan'
