@@ -3,12 +3,16 @@
     tools/setup.sh && source tools/env.sh && python bench/bench_offline.py [BAG ...]
 
 Default: the four sample bags in bags/. For each bag: its duration, the time to read its
-sensor topics and run both cores on them (best of 3), and the ratio; then the model node's
-per-cycle computation as a fraction of the flapping period.
+sensor topics and run both cores on them (best of 3), and the ratio (goal: >= 100x), for
+the bulk path (raw records decoded with numpy, the default) and, measured in the same run,
+the message-by-message path it equals bit for bit; then the model node's per-cycle
+computation as a fraction of the flapping period. The load average is printed: the times
+are wall times of this process.
 """
 
 from __future__ import annotations
 
+import os
 import sys
 import time
 from pathlib import Path
@@ -16,9 +20,9 @@ from pathlib import Path
 import numpy as np
 
 from bifr_bench.bag.reader import open_bag
-from bifr_bench.config import default_config_path, load_model_config
+from bifr_bench.config import bench_config_path, load_model_config
 from bifr_bench.experiments.offline import replay_bag
-from bifr_bench.nodes.model import prediction_message
+from bifr_bench.ros.model_io import prediction_message
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -26,19 +30,23 @@ ROOT = Path(__file__).resolve().parents[1]
 def main(bags: list[str]) -> int:
     paths = [Path(b) for b in bags] or sorted((ROOT / 'bags').glob('*_[AB]'))
     model_cost: dict[str, np.ndarray] = {}
-    print(f'{"bag":24} {"duration s":>10} {"offline s":>10} {"× real time":>12} {"cycles":>7}')
+    print(f'load average {os.getloadavg()[0]:.1f}')
+    print(f'{"bag":24} {"duration s":>10} {"bulk s":>8} {"× real time":>12} '
+          f'{"per message s":>14} {"× real time":>12} {"cycles":>7}  (goal >= 100x)')
     for path in paths:
         setup, model = path.name.split('_')[:2]
         with open_bag(path) as reader:
             duration = reader.duration * 1e-9
-        config = load_model_config(default_config_path(model))
-        best = float('inf')
+        config = load_model_config(bench_config_path(model))
+        best = {True: float('inf'), False: float('inf')}
         for _ in range(3):
-            start = time.perf_counter()
-            run = replay_bag(path, config, setup)
-            best = min(best, time.perf_counter() - start)
-        print(f'{path.name:24} {duration:10.2f} {best:10.3f} {duration / best:12.1f} '
-              f'{len(run.cycles):7d}')
+            for bulk in best:
+                start = time.perf_counter()
+                run = replay_bag(path, config, setup, bulk=bulk)
+                best[bulk] = min(best[bulk], time.perf_counter() - start)
+        print(f'{path.name:24} {duration:10.2f} {best[True]:8.3f} '
+              f'{duration / best[True]:12.1f} {best[False]:14.3f} '
+              f'{duration / best[False]:12.1f} {len(run.cycles):7d}')
         fractions = []
         for cycle in run.cycles:
             if cycle.steady:
@@ -47,7 +55,7 @@ def main(bags: list[str]) -> int:
                 fractions.append((time.perf_counter() - start) / cycle.period)
         if fractions:
             model_cost[path.name] = np.percentile(fractions, [50, 99, 100]) * 100
-    print('\nthe model node\'s per-cycle computation (prediction_message) as % of the period:')
+    print("\nthe model node's per-cycle computation (prediction_message) as % of the period:")
     for name, (p50, p99, worst) in model_cost.items():
         print(f'{name:24} p50 {p50:.2f} %   p99 {p99:.2f} %   max {worst:.2f} %')
     return 0

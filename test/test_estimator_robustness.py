@@ -22,13 +22,13 @@ from bifr_model.config import load_config
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from sensor_msgs.msg import JointState
 
-from bifr_bench.config import default_config_path
+from bifr_bench.config import bench_config_path
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.ros.time import to_seconds, to_stamp
 from bifr_bench.sensors.encoder import quantize_angle
 from bifr_bench.sensors.mocap import MARKER_IDS, MocapModel, MocapSettings
 from bifr_bench.testing import Collector, GraphProbe, ManagedProcess, node_command
-from bifr_msgs.msg import Marker, MarkerFrame, MeanThrust, CycleKinematics
+from bifr_msgs.msg import CycleKinematics, Marker, MarkerFrame, MeanThrust
 
 pytestmark = pytest.mark.slow
 
@@ -41,7 +41,7 @@ STOPPED = (11.0, 13.0)   # no sensor publishes, for 2 s of data and of wall time
 
 
 def _recording(model: str) -> dict[str, np.ndarray]:
-    config = load_config(default_config_path(model))
+    config = load_config(bench_config_path(model))
     samples = Bench(config, 'oscillatory', dt=1e-3, mount='rigid').advance(int(DURATION * 1000))
     mocap = MocapModel(MocapSettings(rod_marker_distances=(0.05, 0.30),
                                      wing_marker_distances=(0.01, 0.08),
@@ -65,7 +65,7 @@ def _frame(origin_ns: int, t: float, positions: np.ndarray, visible: np.ndarray)
     message = MarkerFrame()
     message.header.stamp = to_stamp(t, origin_ns)
     message.header.frame_id = 'mocap'
-    for marker_id, position, seen in zip(MARKER_IDS, positions, visible):
+    for marker_id, position, seen in zip(MARKER_IDS, positions, visible, strict=True):
         marker = Marker(id=int(marker_id), visible=bool(seen))
         if seen:
             marker.position.x, marker.position.y, marker.position.z = map(float, position)

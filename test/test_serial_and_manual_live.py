@@ -14,9 +14,9 @@ import pytest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from sensor_msgs.msg import JointState
 
-from bifr_msgs.msg import StroboscopeFrequency
 from bifr_bench.sources.serial_emulator import PtySerialDevice
 from bifr_bench.testing import GraphProbe, ManagedProcess, executable, node_command
+from bifr_msgs.msg import StroboscopeFrequency
 
 pytestmark = pytest.mark.slow
 

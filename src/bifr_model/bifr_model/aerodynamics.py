@@ -88,13 +88,14 @@ class SectionLoads:
                  + self.added_mass_per_span(dv, delta_v_rate))
         if self.rotational_dv is not None:
             total += self.rotational_dv * dv
-        return total
+        return np.asarray(total, dtype=np.float64)
 
     def added_mass_per_span(self, delta_v: ArrayLike = 0.0, delta_v_rate: ArrayLike = 0.0
                             ) -> Array:
         """The added-mass part of T′ (N/m), shape (n_r, n_t)."""
-        return (self.am_rest + self.am_dv * np.asarray(delta_v, dtype=float)
-                + self.am_dvdot * np.asarray(delta_v_rate, dtype=float))
+        return np.asarray(self.am_rest + self.am_dv * np.asarray(delta_v, dtype=float)
+                          + self.am_dvdot * np.asarray(delta_v_rate, dtype=float),
+                          dtype=np.float64)
 
 
 @dataclass(frozen=True)
@@ -158,11 +159,13 @@ class ThrustTerms:
         else:
             speed = np.sqrt(dv * dv + self.speed * self.speed)
             circulatory = np.einsum('rt,rt->t', speed, self.p * dv + self.q)
-        return circulatory + self.offset + self.slope * dv
+        return np.asarray(circulatory + self.offset + self.slope * dv, dtype=np.float64)
 
     def thrust(self, delta_v: ArrayLike = 0.0, delta_v_rate: ArrayLike = 0.0) -> Array:
         """T(t, Δv, Δv̇) (N), shape (n_t,)."""
-        return self.rest(delta_v) + self.added_mass * np.asarray(delta_v_rate, dtype=float)
+        return np.asarray(self.rest(delta_v)
+                          + self.added_mass * np.asarray(delta_v_rate, dtype=float),
+                          dtype=np.float64)
 
 
 def section_loads(robot: RobotConfig, aerodynamics: AerodynamicsConfig,

@@ -32,8 +32,8 @@ the thrust axis: T + F_T − m·(Δv̇ + g·sin(γ + β)) with the wings' reacti
 (T − m·(l·γ̈ + g·sin γ) on the first version's pendulum); on the fixed mount it equals T.
 
 Everything that does not depend on the state (kinematics, pitch, the thrust terms of every
-blade element, the wings' reaction) is precomputed in blocks of steps aligned to absolute step numbers, so the
-result is bitwise the same however :meth:`Bench.advance` is called.
+blade element, the wings' reaction) is precomputed in blocks of steps aligned to absolute
+step numbers, so the result is bitwise the same however :meth:`Bench.advance` is called.
 """
 
 from __future__ import annotations
@@ -233,7 +233,7 @@ class Bench:
     def _precompute(self, block: int) -> _Block:
         first = block * self._block_steps
         half = np.arange(2 * first, 2 * (first + self._block_steps) + 1)
-        time = half * (0.5 * self.dt)
+        time = np.asarray(half * (0.5 * self.dt), dtype=np.float64)
         phi, phi_rate, terms = _terms_at(self.config, self._profile, self._elements,
                                          self.clock, time, self._inflow)
         mech = self.mechanics
@@ -276,7 +276,7 @@ class Bench:
             # the section's velocity through the jet along e (M_a·v̇_i is in the offset)
             delta_v = delta_v + block.inflow[j]
         along, rest0 = (block.pq[j] @ np.sqrt(block.speed_sq[j] + delta_v * delta_v)).tolist()
-        return along * delta_v + rest0 + block.offset[j] + block.slope[j] * delta_v
+        return float(along * delta_v + rest0 + block.offset[j] + block.slope[j] * delta_v)
 
     def _accel(self, block: _Block, j: int, angle: float, rate: float) -> tuple[float, float]:
         """Rigid mount: γ̈ and T_rest at half-step j of the block for the state (γ, γ̇)."""
@@ -512,7 +512,7 @@ def pendulum_cycle(config: BenchModelConfig, samples: int = 256, cycles: int = 1
     run = bench.advance(samples * cycles)
 
     def average(values: Array) -> Array:
-        return values.reshape(cycles, samples).mean(axis=0)
+        return np.asarray(values.reshape(cycles, samples).mean(axis=0), dtype=np.float64)
 
     # In steady running θ = 2πf(t − T_spin/2): the grid of a cycle starting at a multiple of
     # n steps sits at phases k/n − δ; shift it back onto k/n.

@@ -16,7 +16,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('frequency', type=finite_float,
                         help='the flapping frequency read off the stroboscope, Hz')
     parser.add_argument('--service', default=SERVICE,
-                        help=f'the node\'s service (default {SERVICE})')
+                        help=f"the node's service (default {SERVICE})")
     parser.add_argument('--timeout', type=finite_float, default=10.0,
                         help='s to wait for the node (default 10)')
     parser.set_defaults(run=run)

@@ -39,7 +39,7 @@ class SampleBuffer:
     def append(self, time: float, *values: float) -> None:
         """Append one sample; the caller guarantees ``time`` > ``last_time``."""
         self.times.append(time)
-        for column, value in zip(self.columns, values):
+        for column, value in zip(self.columns, values, strict=True):
             column.append(value)
 
     def window(self, start: float, end: float) -> tuple[np.ndarray, list[np.ndarray]]:
@@ -147,4 +147,4 @@ def resample(times: np.ndarray, values: np.ndarray, query: np.ndarray,
     span = np.where(inside, times[np.minimum(right, times.size - 1)] - times[np.maximum(left, 0)],
                     np.inf)
     result[~(exact | (inside & (span <= max_gap)))] = np.nan
-    return result
+    return np.asarray(result)

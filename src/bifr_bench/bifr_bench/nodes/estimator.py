@@ -1,7 +1,8 @@
 """estimator: Δv, the flapping cycles, the mean thrust and C_T, live.
 
 Reads ``load_cell/wrench``, ``pendulum/joint_states``, ``mocap/markers`` and
-``stroboscope/frequency`` and ``load_cell/zero`` (the tare protocol); publishes ``estimator/delta_v`` (bifr_msgs/VibrationVelocity),
+``stroboscope/frequency`` and ``load_cell/zero`` (the tare protocol); publishes
+``estimator/delta_v`` (bifr_msgs/VibrationVelocity),
 ``estimator/cycles`` (bifr_msgs/CycleKinematics, one per flapping cycle) and
 ``estimator/mean_thrust`` (bifr_msgs/MeanThrust, one per steady cycle). The methods are
 those of the pure core (bifr_bench.estimation, docs/estimator.md).
@@ -12,28 +13,36 @@ from __future__ import annotations
 import math
 import time
 from collections import Counter
-from dataclasses import fields
 from functools import partial
 from typing import Any
 
-from rclpy.event_handler import SubscriptionEventCallbacks
+from bifr_model.bench_physics import SETUPS
 from rclpy.node import Node
 
 from bifr_bench.config import ROBOT_MODELS, load_model_config, resolve_config_path
-from bifr_bench.estimation import Estimator, SettingsError
-from bifr_bench.estimation.settings import SETUPS, EstimatorSettings
+from bifr_bench.errors import StartupError
+from bifr_bench.estimation import DiagnosticsSnapshot, Estimator, SettingsError
 from bifr_bench.estimation import stream_clocks
+from bifr_bench.estimation.settings import EstimatorSettings
+from bifr_bench.message_batches import CdrError, decode
+from bifr_bench.parameters import Parameter, parameters_of
 from bifr_bench.ros.diagnostics import OK, WARN, DiagnosticsPublisher, Status
-from bifr_bench.ros.estimator_io import INPUT_TOPICS, OUTPUT_TOPICS, EstimatorIO
-from bifr_bench.ros.estimator_io import config_uncertainty, estimator_settings
-from bifr_bench.ros.node_main import StartupError, run_node
-from bifr_bench.ros.parameters import Parameter, declare_parameters
+from bifr_bench.ros.estimator_io import (
+    INPUT_TOPICS,
+    OUTPUT_TOPICS,
+    EstimatorIO,
+    config_uncertainty,
+    estimator_settings,
+)
+from bifr_bench.ros.intake import PolledIntake
+from bifr_bench.ros.messages import type_name_of
+from bifr_bench.ros.node_main import run_node
+from bifr_bench.ros.parameters import declare_parameters
 from bifr_bench.ros.qos import SENSOR_QOS
-from bifr_bench.ros.queued import queued_messages_with_info
-from bifr_bench.ros.time import to_seconds
 
-# Messages one input callback takes at most: 0.25 s of the 1 kHz streams.
-_DRAIN_LIMIT = 250
+# Messages of one topic a poll takes at most: 1 s of a 1 kHz stream (after a stall, the
+# backlog is cleared over a few polls, and the timer keeps its turn).
+_TAKE_LIMIT = 1000
 # The streams whose stamps enter the same cycles (their hosts' clocks must agree), and the
 # stroboscope, whose offsets are only reported (docs/network.md).
 _ALIGNED_STREAMS = ('load_cell/wrench', 'pendulum/joint_states', 'mocap/markers')
@@ -46,32 +55,15 @@ PARAMETERS = [
               choices=ROBOT_MODELS),
     Parameter('config_file', '', 'per-robot configuration file (empty: the installed one of '
               'robot_model): rod length, masses, normalization'),
-    Parameter('joint_name', 'pendulum_hinge', 'the encoder\'s joint in the JointState'),
+    Parameter('joint_name', 'pendulum_hinge', "the encoder's joint in the JointState"),
     Parameter('poll_period', 0.02, 'time between two publications of the outputs, s',
               minimum=0.001, maximum=1.0),
 ]
-# Method parameters: passed to EstimatorSettings under the same names, with its defaults.
-_CORE_DEFAULTS = {f.name: f.default for f in fields(EstimatorSettings)}
-METHOD_PARAMETERS = [
-    Parameter('phase_grid_size', _CORE_DEFAULTS['phase_grid_size'],
-              'points of the phase grid t/tau = k/n', minimum=8, maximum=4096),
-    Parameter('differentiator_window', _CORE_DEFAULTS['differentiator_window'],
-              'Savitzky-Golay window of the differentiator, encoder samples (odd); latency '
-              '(N-1)/2 samples', minimum=5, maximum=201),
-    Parameter('differentiator_order', _CORE_DEFAULTS['differentiator_order'],
-              'polynomial order of the differentiator', minimum=2, maximum=6),
-    Parameter('steady_cycles', _CORE_DEFAULTS['steady_cycles'],
-              'cycles the steady-state rule looks at', minimum=2, maximum=1000),
-    Parameter('steady_angle_tolerance', _CORE_DEFAULTS['steady_angle_tolerance'],
-              'largest spread of the per-cycle mean pendulum angle over steady_cycles, rad',
-              minimum=1e-6, maximum=1.0),
-    Parameter('steady_frequency_tolerance', _CORE_DEFAULTS['steady_frequency_tolerance'],
-              'largest relative spread of the per-cycle frequency over steady_cycles',
-              minimum=1e-6, maximum=1.0),
-    Parameter('staleness_timeout', 2.0, 'how far a sensor stream may lag the newest one '
-              'before it counts as stale and cycles close without it, s',
-              minimum=0.01, maximum=60.0),
-]
+# Method parameters: every field of EstimatorSettings that is not a bench constant (those
+# come from config_file), generated from the fields' metadata: the same names, defaults,
+# units and ranges as the core. The uncertainties' defaults are the configuration file's
+# uncertainty section (a -p overrides them).
+METHOD_PARAMETERS = parameters_of(EstimatorSettings)
 
 
 class EstimatorNode(Node):
@@ -80,12 +72,12 @@ class EstimatorNode(Node):
     def __init__(self) -> None:
         super().__init__('estimator')
         s = declare_parameters(self, PARAMETERS)
-        method = declare_parameters(self, METHOD_PARAMETERS)
         path = resolve_config_path(s['robot_model'], s['config_file'])
         config = load_model_config(path)
+        method = declare_parameters(self, METHOD_PARAMETERS,
+                                    defaults=config_uncertainty(path, config))
         try:
-            settings = estimator_settings(config, s['setup'], **config_uncertainty(path, config),
-                                          **method)
+            settings = estimator_settings(config, s['setup'], **method)
         except SettingsError as error:
             raise StartupError(str(error)) from error
         self.estimator_settings = settings
@@ -97,13 +89,17 @@ class EstimatorNode(Node):
         # Samples DDS reports lost on the way (a stalled estimator whose publishers' history
         # overflowed): counted per topic, beside the core's own gap counts.
         self.lost: Counter[str] = Counter()
-        self.inputs = {topic: self.create_subscription(
-            cls, topic, partial(self._on_sample, topic), SENSOR_QOS,
-            event_callbacks=SubscriptionEventCallbacks(
-                message_lost=partial(self._on_lost, topic)))
-            for topic, cls in INPUT_TOPICS.items()}
+        # The inputs are taken at each poll, all that arrived since the last, decoded in
+        # bulk (bifr_bench.message_batches) and fed in order, instead of one executor
+        # wake-up and one Python message object per sample (≈ 2,200 a second at the default
+        # rates): the outputs are only computed at the poll anyway (ros/intake.py).
+        self.intake = PolledIntake(self, 'estimator_intake')
+        for topic, cls in INPUT_TOPICS.items():
+            self.intake.subscribe(topic, cls, SENSOR_QOS, partial(self._on_lost, topic))
+        self.types = {topic: type_name_of(cls) for topic, cls in INPUT_TOPICS.items()}
+        self.malformed = 0
         self.received = 0
-        self.snapshot = None
+        self.snapshot: DiagnosticsSnapshot | None = None
         self.stream_clocks = stream_clocks.StreamClocks()
         self.create_timer(s['poll_period'], self._poll)
         DiagnosticsPublisher(self, self._status)
@@ -111,33 +107,48 @@ class EstimatorNode(Node):
             f'{s["setup"]} test of Model {settings.robot_model}: Δv latency '
             f'{1e3 * self.io.estimator.latency:.1f} ms')
 
-    def _on_sample(self, topic: str, message: Any, info: dict[str, Any]) -> None:
-        # The core screens every sample (NaN, disorder, gaps) and counts what it drops.
-        self.io.feed(topic, message)
-        self._observe_clock(topic, message, info)
-        self.received += 1
-        # And whatever else of the topic is waiting (a sensor's burst, or a backlog after
-        # a stall), bounded so that the other topics and the poll timer get their turn.
-        for queued, queued_info in queued_messages_with_info(self.inputs[topic], _DRAIN_LIMIT):
-            self.io.feed(topic, queued)
-            self._observe_clock(topic, queued, queued_info)
-            self.received += 1
+    def _take_samples(self) -> None:
+        """Decode and feed what each input topic queued since the last poll."""
+        for topic in INPUT_TOPICS:
+            raw, infos = self.intake.take_with_info(topic, _TAKE_LIMIT)
+            if not raw:
+                continue
+            self.received += len(raw)
+            try:
+                batch = decode(self.types[topic], raw)
+            except CdrError:
+                # Not from a well-behaved publisher: decode each alone, count the bad ones.
+                for one in raw:
+                    try:
+                        self._feed_batch(topic, decode(self.types[topic], [one]))
+                    except CdrError:
+                        self.malformed += 1
+                continue
+            self._observe_clocks(topic, self._feed_batch(topic, batch), infos)
 
-    def _observe_clock(self, topic: str, message: Any, info: dict[str, Any]) -> None:
-        # Arrival (DDS, wall clock) − stamp and − DDS source time, of every sample (the
-        # first one a wake-up hands over is often the late resend that unblocked the
-        # queue): how far each host's clock is off this one. Stamps on simulated time
-        # share no time base with the arrival: only the DDS times count then.
-        if topic in _CLOCK_STREAMS:
-            stamp = None if self.get_clock().ros_time_is_active \
-                else to_seconds(message.header.stamp)
-            self.stream_clocks.add(topic, stamp, None, info['source_timestamp'] * 1e-9,
+    def _feed_batch(self, topic: str, batch: Any) -> Any:
+        stamps, feed = self.io.batch_feeder(topic, batch)
+        for row, t in enumerate(self.io.times(stamps)):
+            feed(row, t)
+        return stamps
+
+    def _observe_clocks(self, topic: str, stamps: Any, infos: list[dict[str, Any]]) -> None:
+        # Arrival (DDS, wall clock) − stamp and − DDS source time of every sample: how far
+        # each host's clock is off this one. Stamps on simulated time share no time base
+        # with the arrival: only the DDS times count then.
+        if topic not in _CLOCK_STREAMS or len(infos) != len(stamps):
+            return
+        simulated = self.get_clock().ros_time_is_active
+        for stamp, info in zip(stamps.tolist(), infos):
+            self.stream_clocks.add(topic, None if simulated else stamp * 1e-9, None,
+                                   info['source_timestamp'] * 1e-9,
                                    info['received_timestamp'] * 1e-9)
 
     def _on_lost(self, topic: str, info: Any) -> None:
         self.lost[topic] += info.total_count_change
 
     def _poll(self) -> None:
+        self._take_samples()
         if self.io.origin_ns is None:
             return
         # The stamps are capture times on this clock: a stream that stops grows old.
@@ -162,12 +173,18 @@ class EstimatorNode(Node):
                 f'(restart {self.restarts})')
             self.io = EstimatorIO(Estimator(self.estimator_settings), self.io.joint_name)
 
+    def destroy_node(self) -> None:
+        """Destroy the intake, then this node."""
+        self.intake.destroy()
+        super().destroy_node()
+
     def _status(self, period: float) -> Status:
         if self.snapshot is None:
             return Status(WARN, 'no sensor sample yet', {'received_messages': self.received})
         values: dict[str, object] = {
             'received_messages': self.received,
             'estimator_restarts': self.restarts,
+            'malformed_messages': self.malformed,
             **{f'lost_in_transport.{topic}': self.lost[topic] for topic in INPUT_TOPICS},
             **self.snapshot.key_values()}
         clocks = self.stream_clocks.report(time.time())   # the DDS arrivals' clock

@@ -17,16 +17,16 @@ import numpy as np
 from geometry_msgs.msg import WrenchStamped
 from std_srvs.srv import Trigger
 
-from bifr_msgs.msg import BenchState, LoadCellZero
 from bifr_bench.ros.node_main import StartupError, run_node
 from bifr_bench.ros.parameters import Parameter
 from bifr_bench.ros.qos import SENSOR_QOS
-from bifr_bench.ros.sensor_node import SensorNode
+from bifr_bench.ros.sensor_node import SensorNode, TruthState
 from bifr_bench.ros.settings_parameters import settings_from, settings_parameters
 from bifr_bench.sensors.load_cell import LoadCellModel, LoadCellSettings, Tare
 from bifr_bench.sensors.sampling import TruthSampler
 from bifr_bench.sources.daqmx_acquisition import BlockStream, DaqmxLoadCellSettings
 from bifr_bench.sources.lab_files import read_load_cell
+from bifr_msgs.msg import LoadCellZero
 
 DAQMX_POLL_PERIOD = 0.01   # s; the blocks carry their sample-clock stamps
 
@@ -48,8 +48,8 @@ PARAMETERS = [
     Parameter('tare_window', 1.0, 'length of the average each zero takes (tare, read_zero), s',
               minimum=1e-3, maximum=3600.0),
     Parameter('auto_tare', True, 'with source "sim": tare once by itself from the readings '
-              'taken while the virtual bench\'s motor is still off (as an operator would)'),
-    Parameter('frame_id', 'load_cell', 'frame of the wrench (x: the cell\'s axis)'),
+              "taken while the virtual bench's motor is still off (as an operator would)"),
+    Parameter('frame_id', 'load_cell', "frame of the wrench (x: the cell's axis)"),
 ] + settings_parameters(DaqmxLoadCellSettings, 'daqmx_')
 
 
@@ -57,6 +57,7 @@ class LoadCellNode(SensorNode):
     """The load cell, simulated from the mount force or replayed from a LabVIEW file."""
 
     LIVE_SOURCES = ('daqmx',)
+    TRUTH_ARRAYS = ('mount_force',)
 
     def __init__(self) -> None:
         self.daqmx = None
@@ -64,8 +65,11 @@ class LoadCellNode(SensorNode):
         super().__init__('load_cell', PARAMETERS)
 
     def setup_live_source(self, source: str) -> None:
-        from bifr_bench.sources.daqmx_adapter import DaqmxUnavailable, check_driver
-        from bifr_bench.sources.daqmx_adapter import load_cell_reader
+        from bifr_bench.sources.daqmx_adapter import (
+            DaqmxUnavailable,
+            check_driver,
+            load_cell_reader,
+        )
 
         self.daqmx_settings = settings_from(DaqmxLoadCellSettings, self.settings, 'daqmx_')
         try:
@@ -114,7 +118,7 @@ class LoadCellNode(SensorNode):
 
     def _publish(self, stamps: np.ndarray, readings: np.ndarray) -> int:
         self.tare.add(readings, stamps)
-        for stamp, force in zip(stamps, self.tare.apply(readings)):
+        for stamp, force in zip(stamps, self.tare.apply(readings), strict=True):
             message = WrenchStamped()
             message.header.stamp = self.stamp(float(stamp))
             message.header.frame_id = self.settings['frame_id']
@@ -122,7 +126,7 @@ class LoadCellNode(SensorNode):
             self.publisher.publish(message)
         return len(stamps)
 
-    def publish_truth(self, times: np.ndarray, state: BenchState) -> int:
+    def publish_truth(self, times: np.ndarray, state: TruthState) -> int:
         stamps, values = self.sampler.sample(times, np.asarray(state.mount_force))
         readings = self.model.read(stamps, values[:, 0])
         motor_off = state.flapping_frequency == 0.0

@@ -165,7 +165,8 @@ def parse_server_info(payload: bytes) -> ServerInfo:
     name = values[0].partition(b'\0')[0].decode('utf-8', errors='replace')
     return ServerInfo(application=name, natnet_version=tuple(values[5:9]),
                       clock_frequency=values[9], data_port=values[10],
-                      multicast=bool(values[11]), multicast_group='.'.join(map(str, values[12:16])))
+                      multicast=bool(values[11]),
+                      multicast_group='.'.join(map(str, values[12:16])))
 
 
 def _section(reader: _Reader, what: str, sized: bool) -> int:
@@ -259,7 +260,7 @@ def encode_frame(frame: Frame, version: tuple[int, int]) -> bytes:
                     for name, xyz in frame.marker_sets.items())
     labeled = b''.join(_LABELED.pack(int(i), *map(float, xyz), 0.01, int(p), 0.0002)
                        for i, xyz, p in zip(frame.labeled_ids, frame.labeled_positions,
-                                            frame.labeled_params))
+                                            frame.labeled_params, strict=True))
     body = (struct.pack('<i', frame.number) + section(len(frame.marker_sets), sets)
             + section(0, b'') + section(0, b'') + section(0, b''))
     if sized:

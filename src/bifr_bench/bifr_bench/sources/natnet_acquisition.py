@@ -34,17 +34,17 @@ class NatNetSettings:
     """How to reach the tracker and which of its markers are the bench's six."""
 
     server_address: str = setting('127.0.0.1', 'IPv4 address of the tracker host (Motive)')
-    local_address: str = setting('127.0.0.1', 'IPv4 address of this computer\'s interface '
+    local_address: str = setting('127.0.0.1', "IPv4 address of this computer's interface "
                                  'towards the tracker')
     multicast: bool = setting(False, 'receive the multicast stream (true) or ask for a '
-                              'unicast one (false), as set in Motive\'s streaming pane')
+                              "unicast one (false), as set in Motive's streaming pane")
     multicast_group: str = setting('239.255.42.99', 'multicast group of the stream')
-    command_port: int = setting(1510, 'the server\'s command port', minimum=0, maximum=65535)
+    command_port: int = setting(1510, "the server's command port", minimum=0, maximum=65535)
     data_port: int = setting(1511, 'the multicast data port', minimum=0, maximum=65535)
     version: float = setting(4.1, 'NatNet stream version (major.minor, 3.0 .. 4.9) assumed '
-                             'until the server\'s NAT_SERVERINFO tells it', minimum=3.0,
+                             "until the server's NAT_SERVERINFO tells it", minimum=3.0,
                              maximum=4.9)
-    clock_frequency: float = setting(0.0, 'the tracker host\'s clock, ticks/s, Hz, until '
+    clock_frequency: float = setting(0.0, "the tracker host's clock, ticks/s, Hz, until "
                                      'NAT_SERVERINFO tells it (0: unknown)', 'Hz',
                                      minimum=0.0, maximum=1e12)
     marker_ids: list[int] = setting(
@@ -179,7 +179,7 @@ class NatNetAcquisition:
         positions = np.full((MARKER_COUNT, 3), np.nan)
         visible = np.zeros(MARKER_COUNT, dtype=bool)
         for marker_id, xyz, params in zip(frame.labeled_ids, frame.labeled_positions,
-                                          frame.labeled_params):
+                                          frame.labeled_params, strict=True):
             k = self.slot.get(int(marker_id))
             if k is not None and not params & natnet.OCCLUDED and np.all(np.isfinite(xyz)):
                 positions[k] = xyz * self.settings.length_unit

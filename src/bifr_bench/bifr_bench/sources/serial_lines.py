@@ -43,13 +43,13 @@ class SerialSettings:
                            'regular expression with a group "value" that takes the '
                            'reading out of a line (re.search)')
     device_latency: float = setting(0.0, 'time from the reading to the start of its line, '
-                                    's (the device\'s manual)', 's', minimum=0.0, maximum=1.0)
+                                    "s (the device's manual)", 's', minimum=0.0, maximum=1.0)
     reconnect_period: float = setting(0.5, 'wait between attempts to reopen a lost port, s',
                                       's', minimum=0.01, maximum=60.0)
-    line_rate: float = setting(0.0, 'the device\'s fixed rate of lines, Hz, to stamp them '
+    line_rate: float = setting(0.0, "the device's fixed rate of lines, Hz, to stamp them "
                                'from its clock (0: no fixed rate, stamp on arrival)', 'Hz',
                                minimum=0.0, maximum=100000.0)
-    clock_window: float = setting(5.0, 'window of the device clock\'s offset estimate, s '
+    clock_window: float = setting(5.0, "window of the device clock's offset estimate, s "
                                   '(with line_rate)', 's', minimum=0.1, maximum=600.0)
 
     def __post_init__(self) -> None:

@@ -6,10 +6,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from analysis_bags import SAMPLE_BAGS, sample_messages, write_bag
 from bifr_model.config import load_config, read_section
 from bifr_model.prediction import predict_cycle
 
-from analysis_bags import SAMPLE_BAGS, sample_messages, write_bag
 from bifr_bench.analysis.averaging import average_cycles
 from bifr_bench.analysis.bagdata import read_cycles
 from bifr_bench.analysis.errors import AnalysisError
@@ -45,6 +45,24 @@ def test_fit_recovers_the_generating_thrust_history(model: str) -> None:
     assert r_squared(fitted, generating) > 0.99
     # Without undoing the load cell's response the same comparison is visibly worse.
     assert r_squared(average.thrust, generating) < r_squared(fit.thrust, generating)
+
+
+# The early stop of the multi-start may change R² by no more than this (it picks the best
+# of fewer starts that found the same minimum; the last digits of the optimum may differ).
+R_SQUARED_TOLERANCE = 1e-9
+
+
+@pytest.mark.parametrize('model', ['A', 'B'])
+def test_stopping_the_starts_early_keeps_the_sample_bag_fit(model: str) -> None:
+    """The four starts of `bifr fit` find one minimum: stopping once two agree gives the
+    R² of running all four, in fewer starts."""
+    config, cell = robot_config(model), load_cell(model)
+    early = fit_bag(SAMPLE_BAGS / f'fixed_{model}', config, load_cell=cell)
+    every = fit_bag(SAMPLE_BAGS / f'fixed_{model}', config, load_cell=cell, agreement=0.0)
+    assert every.result.starts == 4 and early.result.starts < 4
+    assert early.result.evaluations < every.result.evaluations
+    assert abs(early.result.r_squared - every.result.r_squared) <= R_SQUARED_TOLERANCE
+    assert early.result.r_squared > 0.999
 
 
 def test_undoing_the_load_cell_response_is_exact_on_its_pass_band() -> None:

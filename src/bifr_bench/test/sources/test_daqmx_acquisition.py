@@ -8,7 +8,11 @@ import pytest
 
 from bifr_bench.sensors.load_cell import LoadCellModel, LoadCellSettings
 from bifr_bench.sources.daqmx_acquisition import (
-    BlockStream, DaqmxEncoderSettings, DaqmxLoadCellSettings, SampleClock)
+    BlockStream,
+    DaqmxEncoderSettings,
+    DaqmxLoadCellSettings,
+    SampleClock,
+)
 from bifr_bench.sources.daqmx_adapter import encoder_pulses
 
 RATE = 1000.0
