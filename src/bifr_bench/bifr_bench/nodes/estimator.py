@@ -10,6 +10,8 @@ those of the pure core (bifr_bench.estimation, docs/estimator.md).
 
 from __future__ import annotations
 
+import math
+import time
 from collections import Counter
 from dataclasses import replace
 from functools import partial
@@ -22,6 +24,7 @@ from rclpy.node import Node
 from bifr_bench.config import ROBOT_MODELS, load_model_config, resolve_config_path
 from bifr_bench.errors import StartupError
 from bifr_bench.estimation import DiagnosticsSnapshot, Estimator, SettingsError
+from bifr_bench.estimation import stream_clocks
 from bifr_bench.estimation.settings import EstimatorSettings
 from bifr_bench.message_batches import CdrError
 from bifr_bench.parameters import Parameter, parameters_of
@@ -43,6 +46,10 @@ from bifr_bench.small_batches import decode
 # Messages of one topic a poll takes at most: 1 s of a 1 kHz stream (after a stall, the
 # backlog is cleared over a few polls, and the timer keeps its turn).
 _TAKE_LIMIT = 1000
+# The streams whose stamps enter the same cycles (their hosts' clocks must agree), and the
+# stroboscope, whose offsets are only reported (docs/network.md).
+_ALIGNED_STREAMS = ('load_cell/wrench', 'pendulum/joint_states', 'mocap/markers')
+_CLOCK_STREAMS = _ALIGNED_STREAMS + ('stroboscope/frequency',)
 
 PARAMETERS = [
     Parameter('setup', 'fixed', 'the test: "fixed" (load cell) or "oscillatory" (pendulum)',
@@ -100,6 +107,7 @@ class EstimatorNode(Node):
         self.malformed = 0
         self.received = 0
         self.snapshot: DiagnosticsSnapshot | None = None
+        self.stream_clocks = stream_clocks.StreamClocks()
         self.create_timer(s['poll_period'], self._poll)
         DiagnosticsPublisher(self, self._status)
         self.get_logger().info(
@@ -109,7 +117,7 @@ class EstimatorNode(Node):
     def _take_samples(self) -> None:
         """Decode and feed what each input topic queued since the last poll."""
         for topic in INPUT_TOPICS:
-            raw = self.intake.take(topic, _TAKE_LIMIT)
+            raw, infos = self.intake.take_with_info(topic, _TAKE_LIMIT)
             if not raw:
                 continue
             self.received += len(raw)
@@ -123,12 +131,25 @@ class EstimatorNode(Node):
                     except CdrError:
                         self.malformed += 1
                 continue
-            self._feed_batch(topic, batch)
+            self._observe_clocks(topic, self._feed_batch(topic, batch), infos)
 
-    def _feed_batch(self, topic: str, batch: Any) -> None:
+    def _feed_batch(self, topic: str, batch: Any) -> Any:
         stamps, feed = self.io.batch_feeder(topic, batch)
         for row, t in enumerate(self.io.times(stamps)):
             feed(row, t)
+        return stamps
+
+    def _observe_clocks(self, topic: str, stamps: Any, infos: list[dict[str, Any]]) -> None:
+        # Arrival (DDS, wall clock) − stamp and − DDS source time of every sample: how far
+        # each host's clock is off this one. Stamps on simulated time share no time base
+        # with the arrival: only the DDS times count then.
+        if topic not in _CLOCK_STREAMS or len(infos) != len(stamps):
+            return
+        simulated = self.get_clock().ros_time_is_active
+        for stamp, info in zip(stamps.tolist(), infos):
+            self.stream_clocks.add(topic, None if simulated else stamp * 1e-9, None,
+                                   info['source_timestamp'] * 1e-9,
+                                   info['received_timestamp'] * 1e-9)
 
     def _on_lost(self, topic: str, info: Any) -> None:
         self.lost[topic] += info.total_count_change
@@ -173,8 +194,18 @@ class EstimatorNode(Node):
             'malformed_messages': self.malformed,
             **{f'lost_in_transport.{topic}': self.lost[topic] for topic in INPUT_TOPICS},
             **self.snapshot.key_values()}
-        if self.snapshot.warnings:
-            return Status(WARN, '; '.join(self.snapshot.warnings), values)
+        clocks = self.stream_clocks.report(time.time())   # the DDS arrivals' clock
+        frequency = next((f for f in (self.snapshot.cycle_frequency,
+                                      self.snapshot.stroboscope_frequency)
+                          if math.isfinite(f) and f > 0), math.nan)
+        alignment = stream_clocks.check_alignment(clocks, _ALIGNED_STREAMS,
+                                                  stream_clocks.alignment_tolerance(
+                                                      frequency,
+                                                      self.estimator_settings.phase_grid_size))
+        values.update(stream_clocks.key_values(clocks, alignment))
+        warnings = self.snapshot.warnings + alignment.warnings
+        if warnings:
+            return Status(WARN, '; '.join(warnings), values)
         return Status(OK, 'ok', values)
 
 

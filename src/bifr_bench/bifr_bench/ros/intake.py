@@ -21,7 +21,7 @@ from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
 
-from bifr_bench.ros.queued import queued_messages
+from bifr_bench.ros.queued import queued_messages, queued_messages_with_info
 
 
 def _never_called(_: bytes) -> None:
@@ -71,6 +71,14 @@ class PolledIntake:
                 if info is not None and getattr(info, 'total_count_change', None):
                     on_lost(info)
         return list(queued_messages(subscription, limit))
+
+    def take_with_info(self, topic: str, limit: int
+                       ) -> tuple[list[bytes], list[dict[str, Any]]]:
+        """As :meth:`take`, with each message's info (its DDS source and reception times,
+        ``source_timestamp`` and ``received_timestamp``, ns)."""
+        raw = self.take(topic, 0)   # the lost-sample events only
+        taken = list(queued_messages_with_info(self.subscriptions[topic], limit))
+        return raw + [message for message, _ in taken], [info for _, info in taken]
 
     def destroy(self) -> None:
         """Destroy the hidden node and its subscriptions."""
