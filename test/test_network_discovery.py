@@ -31,7 +31,7 @@ from bifr_msgs.msg import MeanThrust
 pytestmark = pytest.mark.slow
 
 # A talker (publishes until killed) or a listener (prints HEARD once a message came).
-_PEER = '''
+_PEER = """
 import sys, rclpy
 from std_msgs.msg import String
 rclpy.init()
@@ -45,7 +45,7 @@ else:
     node.create_subscription(String, 'network_probe', heard, 10)
 print('READY', flush=True)
 rclpy.spin(node)
-'''
+"""
 
 
 def _pair(log_dir: Path, name: str, discovery: str, peers: str,

@@ -15,7 +15,8 @@ def test_the_users_settings_pass_on():
     assert settings.describe() == ('ROS domain 42, discovery SUBNET, static peers: '
                                    '192.168.1.20, daq-pc.lab')
     unset = network_settings({})
-    assert unset.describe() == 'ROS domain default (0), discovery unset (SUBNET), static peers: none'
+    assert unset.describe() == ('ROS domain default (0), discovery unset (SUBNET), static '
+                                'peers: none')
 
 
 @pytest.mark.parametrize('name, value, message', [

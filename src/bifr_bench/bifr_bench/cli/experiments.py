@@ -9,7 +9,6 @@ from pathlib import Path
 from bifr_bench.bag.errors import BagError
 from bifr_bench.cli.errors import BadEnvironment, CliError
 from bifr_bench.experiments.results import ModelComparison, ResultError, results_table
-from bifr_bench.network import NetworkSettingsError, network_settings
 from bifr_bench.experiments.series import (
     ExperimentError,
     check_run_arguments,
@@ -17,6 +16,7 @@ from bifr_bench.experiments.series import (
     plan_series,
     run_experiment,
 )
+from bifr_bench.network import NetworkSettingsError, network_settings
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

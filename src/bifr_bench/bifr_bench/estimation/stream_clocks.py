@@ -222,7 +222,7 @@ def check_alignment(clocks: Mapping[str, StreamClock], compared: Sequence[str],
                 warnings.append(
                     f'the stamps of {a} and {b} are {1e3 * abs(difference):.3g} ms apart '
                     f'({basis} offsets), beyond the {1e3 * tolerance:.3g} ms the cycles '
-                    f'tolerate: align the hosts\' clocks (chrony/PTP, docs/network.md)')
+                    f"tolerate: align the hosts' clocks (chrony/PTP, docs/network.md)")
         for name in present:
             for kind, value in (('stamps', clocks[name].stamp_offset),
                                 ('DDS source times', clocks[name].clock_offset)):

@@ -19,12 +19,12 @@ from typing import Any
 
 from bifr_model.bench_physics import SETUPS
 from bifr_model.config import MOUNT_KINDS
+from rclpy.clock import ROSClock
 from rclpy.node import Node
 
 from bifr_bench.config import ROBOT_MODELS, load_model_config, resolve_config_path
 from bifr_bench.errors import StartupError
-from bifr_bench.estimation import DiagnosticsSnapshot, Estimator, SettingsError
-from bifr_bench.estimation import stream_clocks
+from bifr_bench.estimation import DiagnosticsSnapshot, Estimator, SettingsError, stream_clocks
 from bifr_bench.estimation.settings import EstimatorSettings
 from bifr_bench.message_batches import CdrError
 from bifr_bench.parameters import Parameter, parameters_of
@@ -145,8 +145,9 @@ class EstimatorNode(Node):
         # with the arrival: only the DDS times count then.
         if topic not in _CLOCK_STREAMS or len(infos) != len(stamps):
             return
-        simulated = self.get_clock().ros_time_is_active
-        for stamp, info in zip(stamps.tolist(), infos):
+        clock = self.get_clock()
+        simulated = isinstance(clock, ROSClock) and clock.ros_time_is_active
+        for stamp, info in zip(stamps.tolist(), infos, strict=True):
             self.stream_clocks.add(topic, None if simulated else stamp * 1e-9, None,
                                    info['source_timestamp'] * 1e-9,
                                    info['received_timestamp'] * 1e-9)

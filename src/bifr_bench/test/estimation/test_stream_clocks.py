@@ -7,8 +7,12 @@ import math
 import numpy as np
 import pytest
 
-from bifr_bench.estimation.stream_clocks import (StreamClocks, alignment_tolerance,
-                                                 check_alignment, key_values)
+from bifr_bench.estimation.stream_clocks import (
+    StreamClocks,
+    alignment_tolerance,
+    check_alignment,
+    key_values,
+)
 
 # Epoch-sized times, as the stamps are (float seconds: 0.24 µs steps).
 EPOCH = 1.8e9
