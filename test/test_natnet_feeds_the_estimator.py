@@ -20,7 +20,7 @@ from bifr_model.config import load_config
 from diagnostic_msgs.msg import DiagnosticArray
 from std_srvs.srv import Trigger
 
-from bifr_bench.config import default_config_path, node_section
+from bifr_bench.config import bench_config_path, node_section
 from bifr_bench.ros.time import to_seconds
 from bifr_bench.sensors.mocap import MocapModel, MocapSettings
 from bifr_bench.sensors.sampling import TruthSampler
@@ -36,7 +36,7 @@ IDS = [101, 102, 103, 104, 105, 106]
 
 def _tracker() -> MocapModel:
     """The tracker model with the configuration's marker placement (as the mocap node)."""
-    path = default_config_path(MODEL)
+    path = bench_config_path(MODEL)
     s = {**{k: v for k, v in node_section(path, 'sensors', 'mocap').items()}}
     settings = MocapSettings(
         rate=s['rate'], noise=s['noise'], rod_marker_distances=tuple(s['rod_marker_distances']),

@@ -17,6 +17,7 @@ import subprocess
 from pathlib import Path
 
 import pytest
+from mcap.reader import make_reader
 
 from bifr_bench.bag.reader import checked_messages, open_bag
 from bifr_bench.cli.main import main
@@ -25,13 +26,35 @@ from bifr_bench.testing import executable
 ROOT = Path(__file__).resolve().parents[3]
 SOURCE = ROOT / 'bags' / 'fixed_A'
 ROT_BYTES = 5000
-# Where the rot lands, as a fraction of the storage file: inside the steady part of the
-# test (chunks holding every topic) and in the summary at the end.
-ROT_AT = (0.35, 0.5, 0.65, 0.8, 0.9995)
+# Where the rot lands: at these fractions of the chunks that hold the estimator's cycles
+# (every verb reads those, so none may miss the damage — a fraction of the whole file would
+# land where it likes each time the sample bags are recorded again), and in the summary at
+# the end of the file (SUMMARY).
+ROT_AT = (0.2, 0.4, 0.6, 0.8, 'summary')
+SUMMARY = 0.9995
 
 
 def _storage(bag: Path) -> Path:
     return next(bag.glob('*.mcap'))
+
+
+def _rot_offset(storage: Path, at: str, size: int) -> int:
+    """Byte offset of the rot: ``at`` of the way through the cycles' chunks (their records'
+    bytes laid end to end, each chunk's first 64 bytes of header kept), or in the summary."""
+    if at == 'summary':
+        return int(size * SUMMARY)
+    with storage.open('rb') as stream:
+        summary = make_reader(stream).get_summary()
+    assert summary is not None
+    cycles = {c.id for c in summary.channels.values() if c.topic == '/estimator/cycles'}
+    spans = [(c.chunk_start_offset + 64, c.chunk_length - 64 - ROT_BYTES)
+             for c in summary.chunk_indexes if cycles & set(c.message_index_offsets)]
+    position = float(at) * sum(length for _, length in spans)
+    for start, length in spans:
+        if position < length:
+            return start + int(position)
+        position -= length
+    raise AssertionError(f'no chunk holds the cycles at {at}')
 
 
 def broken_bag(tmp: Path, why: str) -> Path:
@@ -46,7 +69,7 @@ def broken_bag(tmp: Path, why: str) -> Path:
     storage = _storage(bag)
     data = bytearray(storage.read_bytes())
     if why.startswith('rot-'):
-        start = min(int(len(data) * float(why[4:])), len(data) - ROT_BYTES - 8)
+        start = min(_rot_offset(storage, why[4:], len(data)), len(data) - ROT_BYTES - 8)
         rng = random.Random(why)
         data[start:start + ROT_BYTES] = bytes(rng.randrange(256) for _ in range(ROT_BYTES))
     elif why.startswith('truncated'):

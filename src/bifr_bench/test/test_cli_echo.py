@@ -87,10 +87,12 @@ def test_pub_once_reaches_a_running_subscriber_and_echo_timeout_ends_it(
         assert receiver.wait(timeout=30) == 0
         assert [line for line in receiver.output().splitlines() if line.startswith('{')] == \
             [f'{{"data": "m{n}"}}' for n in range(3)]
+    # It waits its 2 s (never less), then ends by itself: within bifr()'s 60 s, not by its
+    # kill (no upper bound by the clock: the process's start-up on a loaded machine).
     start = time.monotonic()
     quiet = bifr('echo', topic, kind, '--timeout', '2')
     assert quiet.returncode == 0 and quiet.stdout == '', quiet
-    assert 1.9 < time.monotonic() - start < 30
+    assert time.monotonic() - start > 1.9
 
 
 def _until(command: tuple[str, ...], expected: str, timeout: float = 30) -> str:

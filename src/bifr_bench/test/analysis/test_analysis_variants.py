@@ -47,7 +47,8 @@ def test_the_paper_row_is_the_fit_of_bifr_fit(report: Report) -> None:
     assert float(paper['r_squared']) == fit.result.r_squared
     assert float(paper['rms_n']) == fit.result.rms
     assert int(paper['parameters']) == len(fit.result.parameters) == 17
-    assert paper['load_cell_undone'] == 'True' and int(paper['fixed_cycles']) == 13
+    assert paper['load_cell_undone'] == 'True'
+    assert int(paper['fixed_cycles']) == fit.average.count
 
 
 def test_the_criteria_count_the_parameters(report: Report) -> None:

@@ -57,11 +57,11 @@ def fingerprint(bag: str, directory: Path = BAGS, mount: str | None = None) -> d
     """
     from dataclasses import replace
 
-    from bifr_bench.config import default_config_path, load_model_config
+    from bifr_bench.config import bench_config_path, load_model_config
     from bifr_bench.experiments.offline import replay_bag
 
     setup, robot = bag.rsplit('_', 1)
-    config = load_model_config(default_config_path(robot))
+    config = load_model_config(bench_config_path(robot))
     if mount is not None:
         config = config.replace(bench=replace(config.bench, mount=mount))
     run = replay_bag(directory / bag, config, setup)
