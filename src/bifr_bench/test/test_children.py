@@ -64,7 +64,11 @@ def test_an_unrunnable_command_raises_as_popen_would(tmp_path: Path) -> None:
 
 def test_a_child_can_start_with_sigint_ignored() -> None:
     probe = 'import signal; print(signal.getsignal(signal.SIGINT) is signal.SIG_IGN)'
-    for ignore, expected in ((True, 'True'), (False, 'False')):
+    # Without ignore_sigint the child keeps what exec passes on: SIG_IGN if this process
+    # ignores SIGINT itself (a test run started in the background by a non-interactive
+    # shell does), the default otherwise (a handler is reset by exec).
+    inherited = str(signal.getsignal(signal.SIGINT) is signal.SIG_IGN)
+    for ignore, expected in ((True, 'True'), (False, inherited)):
         argv = dying_with_parent([sys.executable, '-c', probe], ignore_sigint=ignore)
         assert subprocess.run(argv, capture_output=True, text=True,
                               check=True).stdout.strip() == expected
