@@ -59,7 +59,9 @@ def test_natnet_markers_feed_the_estimator(log_dir: Path) -> None:
     tracker = _tracker()
     sampler = TruthSampler(tracker.settings.rate)
     emulator = NatNetEmulator((4, 1))
-    nodes = {'pendulum': {}, 'stroboscope': {}, 'estimator': {'setup': 'oscillatory'},
+    nodes = {'pendulum': {}, 'stroboscope': {},
+             # The rigid pendulum, bench and estimator alike (the source is what is tested).
+             'estimator': {'setup': 'oscillatory', 'mount': 'rigid'},
              'mocap': {'source': 'natnet', 'natnet_command_port': emulator.command_port,
                        'natnet_marker_ids': str(IDS), 'natnet_keepalive_period': 0.2},
              'bench_sim': {'setup': 'oscillatory', 'autostart': False, 'mount': 'rigid'}}

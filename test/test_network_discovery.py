@@ -81,7 +81,7 @@ def test_graph_with_static_peers_on_the_loopback(log_dir, monkeypatch):
     monkeypatch.setenv('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
     monkeypatch.setenv('ROS_STATIC_PEERS', '127.0.0.1')
     nodes = {'pendulum': {}, 'mocap': {}, 'stroboscope': {},
-             'estimator': {'setup': 'oscillatory'},
+             'estimator': {'setup': 'oscillatory', 'mount': 'rigid'},
              'bench_sim': {'setup': 'oscillatory', 'autostart': False, 'mount': 'rigid'}}
     with GraphProbe() as probe, contextlib.ExitStack() as stack:
         means = probe.subscribe('/estimator/mean_thrust', MeanThrust)

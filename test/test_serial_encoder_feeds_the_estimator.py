@@ -61,7 +61,9 @@ def test_serial_encoder_feeds_the_estimator(log_dir: Path, tmp_path: Path) -> No
             time.sleep(max(0.0, due - time.time()))
             device.write(line)
 
-    nodes = {'mocap': {}, 'stroboscope': {}, 'estimator': {'setup': 'oscillatory'},
+    nodes = {'mocap': {}, 'stroboscope': {},
+             # The rigid pendulum, bench and estimator alike (the source is what is tested).
+             'estimator': {'setup': 'oscillatory', 'mount': 'rigid'},
              'pendulum': {'source': 'serial', 'serial_port': str(link), 'serial_baudrate': BAUD,
                           'serial_device_latency': DEVICE_LATENCY, 'serial_line_rate': 1000.0},
              'bench_sim': {'setup': 'oscillatory', 'autostart': False, 'mount': 'rigid'}}

@@ -69,6 +69,7 @@ PARAMETERS = [
 # units and ranges as the core. The uncertainties' defaults are the configuration file's
 # uncertainty section (a -p overrides them).
 METHOD_PARAMETERS = parameters_of(EstimatorSettings)
+_METHOD_NAMES = frozenset(p.name for p in METHOD_PARAMETERS)
 
 
 class EstimatorNode(Node):
@@ -81,10 +82,14 @@ class EstimatorNode(Node):
         config = load_model_config(path)
         if s['mount']:   # the same override as bench_sim's: Δv's sensor and T̄ depend on it
             config = config.replace(bench=replace(config.bench, mount=s['mount']))
-        method = declare_parameters(self, METHOD_PARAMETERS,
-                                    defaults=config_uncertainty(path, config))
+        # The file's uncertainties are the parameters' defaults; what else it gives (marker
+        # 2's place on the rod) is a bench constant, passed on as it is.
+        from_file = config_uncertainty(path, config)
+        constants = {key: from_file.pop(key) for key in list(from_file)
+                     if key not in _METHOD_NAMES}
+        method = declare_parameters(self, METHOD_PARAMETERS, defaults=from_file)
         try:
-            settings = estimator_settings(config, s['setup'], **method)
+            settings = estimator_settings(config, s['setup'], **constants, **method)
         except SettingsError as error:
             raise StartupError(str(error)) from error
         self.estimator_settings = settings
