@@ -55,7 +55,8 @@ def test_experiment_comes_up_and_ctrl_c_ends_every_process(launch_file: str,
     for process in alive:  # not to leave them on the domain the next test reserves
         process.kill()
     assert not alive, f'left behind: {[p.pid for p in alive]}'
-    assert 'process has died' not in launch.output()
+    output = launch.output()
+    assert 'process has died' not in output, output[-6000:]   # with a slow stop's stacks
 
 
 def test_replayed_bag_gives_the_live_outputs_again(log_dir: Path) -> None:

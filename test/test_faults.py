@@ -39,21 +39,30 @@ def _oscillatory_graph(log_dir: Path) -> Iterator[dict[str, ManagedProcess]]:
             log_dir / f'{name}.log')) for name in _NODES}
 
 
+def _state(cycles: list[CycleKinematics], diagnostics: list[DiagnosticArray],
+           since: float) -> str:
+    """What the estimator said since ``since`` (wall s): its cycles and last report."""
+    after = [(c.cycle_index, round(to_seconds(c.header.stamp) - since, 3), c.steady)
+             for c in cycles if to_seconds(c.header.stamp) > since - 2.0]
+    reports = _estimator_reports(diagnostics)
+    messages = [s.message for m in diagnostics[-5:] for s in m.status
+                if s.name.endswith('estimator')]
+    return (f'cycles (index, s after, steady): {after[:40]} … {after[-10:]}; '
+            f'{len(cycles)} cycles in all; last messages {messages}; '
+            f'last report {reports[-1] if reports else None}')
+
+
 def _steady_cycle_after(cycles: list[CycleKinematics], wall: float) -> bool:
     return any(c.steady and to_seconds(c.header.stamp) > wall for c in cycles)
 
 
-# The 8 s stall (beyond the 5 s the publishers keep) is off until its flake is found: on a
-# quiet machine it failed in 2 of 5 runs since the estimator takes its inputs on a timer
-# (issue 15's polled intake), once without DDS's lost count, once without the steady cycle
-# after it within 90 s. Issue 10 stays open for it.
-@pytest.mark.parametrize('stall', [3.0, pytest.param(8.0, marks=pytest.mark.skip(
-    reason='flaky since the polled intake: issue 10'))])
+@pytest.mark.parametrize('stall', [3.0, 8.0, 15.0])
 def test_a_stalled_estimator_catches_up_or_counts_what_it_lost(log_dir: Path,
                                                                stall: float) -> None:
-    """The sensors' queues hold 5 s (depth 5000 at 1 kHz): a 3 s stall loses nothing, an
-    8 s stall loses about 3 s of encoder samples, counted; either way the node lives on
-    and publishes steady cycles and means again."""
+    """The publishers keep 5 s (depth 5000 at 1 kHz), the transport's buffers 0–6 s more
+    (measured): a 3 s stall loses nothing, an 8 s stall up to 3 s of encoder samples, a
+    15 s one 4–10 s; the estimator's own stamps say how many, and the node lives on and
+    publishes steady cycles and means again."""
     with GraphProbe() as probe, _oscillatory_graph(log_dir) as nodes:
         cycles = probe.subscribe('/estimator/cycles', CycleKinematics)
         means = probe.subscribe('/estimator/mean_thrust', MeanThrust)
@@ -65,8 +74,12 @@ def test_a_stalled_estimator_catches_up_or_counts_what_it_lost(log_dir: Path,
         probe.spin_for(stall)   # the fault's length, not a wait for the graph
         estimator.signal(signal.SIGCONT)
         resumed_at = time.time()
-        probe.spin_until(lambda: _steady_cycle_after(cycles.messages, resumed_at + 2.0), 90,
-                         'a steady cycle after the stall')
+        try:
+            probe.spin_until(lambda: _steady_cycle_after(cycles.messages, resumed_at + 2.0),
+                             90, 'a steady cycle after the stall')
+        except TimeoutError as error:
+            raise AssertionError(_state(cycles.messages, diagnostics.messages,
+                                        resumed_at)) from error
         seen = len(_estimator_reports(diagnostics.messages))
         probe.spin_until(lambda: len(_estimator_reports(diagnostics.messages)) > seen + 1,
                          10, "the estimator's diagnostics after it")
@@ -74,19 +87,26 @@ def test_a_stalled_estimator_catches_up_or_counts_what_it_lost(log_dir: Path,
     report = _estimator_reports(diagnostics.messages)[-1]
     lost = int(report['lost_in_transport.pendulum/joint_states'])
     gaps = int(report['encoder.gaps'])
-    if stall < 5.0:
-        assert (lost, gaps) == (0, 0), report
+    hole = float(report['encoder.gap_time'])
+    print(f'stall {stall:g} s: encoder gaps {gaps}, hole {hole:.3f} s, DDS lost {lost}')
+    # Samples missing by the stamps: a gap of L s at 1 kHz is L × 1000 − 1 samples.
+    missing = round(hole * 1000) - gaps
+    if stall < 5.0 or gaps == 0:
+        assert stall < 5.0 + 6.0 and (lost, gaps) == (0, 0), report
     else:
-        # The core saw the hole as a gap. DDS's own count of the samples lost on the way
-        # (message_lost, read at each take of the polled intake) is right when it comes
-        # (about 3 s of samples), but it did not come in one of three fresh-clone runs:
-        # it is checked when present (a known gap in the counting, issue 15's intake).
-        assert gaps >= 1, report
-        assert lost == 0 or 1000 < lost < 1000 * (stall - 3.0), report
+        # What the writers no longer keep is gone, and it shows in the stamps.
+        assert hole < stall - 5.0 + 1.0, report
+        # DDS counts a part of it: a reliable reader counts a sample lost when the writer's
+        # heartbeat says it is gone, not when a GAP answers its request for it first
+        # (Fast DDS's SampleLostStatus), nor what its own history (depth 5000) dropped
+        # while the catch-up burst came faster than the estimator's takes. Never more than
+        # the stamps show (but for its edges: up to 2 over, measured).
+        assert 0 <= lost <= missing + 5, report
     # The cycles that span the stall's hole are not steady; the mean resumes after it.
-    hole = [c for c in cycles.messages if stopped_at - 1 < to_seconds(c.header.stamp) < resumed_at]
-    assert hole, 'the estimator closed the cycles of the stall after it'
-    assert means.messages[-1].last_cycle_index > max(c.cycle_index for c in hole)
+    spanning = [c for c in cycles.messages
+                if stopped_at - 1 < to_seconds(c.header.stamp) < resumed_at]
+    assert spanning, 'the estimator closed the cycles of the stall after it'
+    assert means.messages[-1].last_cycle_index > max(c.cycle_index for c in spanning)
 
 
 def test_a_sensor_killed_and_restarted_is_a_reported_gap(log_dir: Path) -> None:

@@ -4,7 +4,7 @@ own declarations — so the README says what the code declares.
     source tools/env.sh && python tools/parameter_tables.py
 """
 
-from bifr_bench.nodes.catalog import NODES
+from bifr_bench.nodes.catalog import all_node_parameters
 
 
 def cells(parameter) -> str:
@@ -21,5 +21,5 @@ def table(parameters) -> str:
 
 
 if __name__ == '__main__':
-    for name, parameters in NODES:
+    for name, parameters in all_node_parameters():
         print(f'### `{name}`\n\n{table(parameters)}\n')

@@ -29,8 +29,10 @@ from bifr_model.errors import ConfigError
 from test_bad_node_parameters import assert_one_line_error, bad_values, start_in_process
 
 from bifr_bench.config import bench_config_path
-from bifr_bench.nodes.catalog import NODES
+from bifr_bench.nodes.catalog import all_node_parameters
 from bifr_bench.ros.sensor_node import SENSOR_NAMES
+
+NODES = all_node_parameters()
 
 SECTIONS = {'robot': RobotConfig, 'bench': BenchConfig, 'aerodynamics': AerodynamicsConfig}
 # The whole document (the installed overlay merged over bifr_model's default): each case

@@ -26,10 +26,12 @@ import pytest
 import yaml
 from rclpy.node import Node
 
-from bifr_bench.nodes.catalog import NODES
+from bifr_bench.nodes.catalog import all_node_parameters
 from bifr_bench.ros.node_main import ROS_PARAMETERS, run_node
 from bifr_bench.ros.parameters import Parameter
 from bifr_bench.testing import executable
+
+NODES = all_node_parameters()
 
 CATALOG = dict(NODES)
 # Parameters that name a file; their bad values are cases of the file tables (other tests).

@@ -49,6 +49,7 @@ class StreamCounters:
     accepted: int = 0
     dropped: Counter[str] = field(default_factory=Counter)
     gaps: int = 0
+    gap_time: float = 0.0   # s, the intervals that were gaps, summed
     last_stamp: float = -math.inf
     backward_run: int = 0   # out-of-order samples since the last accepted one
 
@@ -65,6 +66,8 @@ class StreamStatus:
         accepted: samples accepted so far.
         dropped: reason → samples dropped so far.
         gaps: gaps/restarts seen.
+        gap_time: s, the stamp intervals counted as gaps, summed (the stream's hole: how
+            much it lost, judged by its own stamps).
         last_stamp: s, stamp of the last accepted sample (−inf: none yet).
         age: s, snapshot time minus last_stamp (inf: none yet).
         stale: age exceeds the stream's timeout.
@@ -77,6 +80,7 @@ class StreamStatus:
     accepted: int
     dropped: dict[str, int]
     gaps: int
+    gap_time: float
     last_stamp: float
     age: float
     stale: bool
@@ -165,6 +169,7 @@ class DiagnosticsSnapshot:
             for reason, count in sorted(status.dropped.items()):
                 values[f'{name}.dropped.{reason}'] = str(count)
             values[f'{name}.gaps'] = str(status.gaps)
+            values[f'{name}.gap_time'] = f'{status.gap_time:.6g}'
             values[f'{name}.age'] = f'{status.age:.6g}'
             values[f'{name}.stale'] = str(status.stale).lower()
         for k, (occluded, invalid) in enumerate(zip(self.marker_occlusions,

@@ -100,6 +100,7 @@ class StreamIntake:
         counters = self.counters[stream]
         if counters.accepted and stamp - counters.last_stamp > self._max_gap[stream]:
             counters.gaps += 1
+            counters.gap_time += stamp - counters.last_stamp
         counters.accepted += 1
         counters.last_stamp = stamp
         counters.backward_run = 0
@@ -118,7 +119,8 @@ class StreamIntake:
             timeout = s.stroboscope_timeout if name == 'stroboscope' else s.staleness_timeout
             needed = name in required
             status = StreamStatus(accepted=counters.accepted, dropped=dict(counters.dropped),
-                                  gaps=counters.gaps, last_stamp=counters.last_stamp,
+                                  gaps=counters.gaps,
+                                  gap_time=counters.gap_time, last_stamp=counters.last_stamp,
                                   age=age, stale=age > timeout, required=needed,
                                   backward_run=counters.backward_run)
             streams[name] = status

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import faulthandler
 import sys
 from collections.abc import Callable
 from typing import Any
@@ -17,6 +18,10 @@ from bifr_bench.stopping import StopRequest
 
 # How long the executor waits before it looks at the stop request again, s.
 STOP_POLL_PERIOD = 0.1
+# A node still stopping this long after the request prints where it is (stderr, every
+# thread's stack): a launch escalates to SIGTERM at 5 s, and a hang inside DDS would
+# otherwise leave no trace, s.
+STOP_REPORT_AFTER = 4.0
 
 __all__ = ['ROS_PARAMETERS', 'StartupError', 'check_parameter_rules', 'run_node']
 
@@ -27,9 +32,9 @@ ROS_PARAMETERS = frozenset({'use_sim_time', 'start_type_description_service'})
 
 def _catalog(node: str) -> dict[str, Any]:
     """The parameters of node ``node`` by name (empty if it is not a bench node)."""
-    from bifr_bench.nodes.catalog import NODES
+    from bifr_bench.nodes.catalog import node_parameters
 
-    return {p.name: p for p in dict(NODES).get(node, [])}
+    return {p.name: p for p in node_parameters(node)}
 
 
 def _allowed(node: str, name: str) -> str:
@@ -131,9 +136,11 @@ def run_node(make_node: Callable[[], Node], args: list[str] | None = None) -> in
             except ExternalShutdownException:
                 pass
             finally:
+                faulthandler.dump_traceback_later(STOP_REPORT_AFTER)
                 if node is not None:
                     node.destroy_node()
                 rclpy.try_shutdown()
+                faulthandler.cancel_dump_traceback_later()
     except KeyboardInterrupt:
         return 130
     return 0

@@ -161,6 +161,9 @@ def test_encoder_stopping_for_two_seconds_and_restarting(run, clean):
     final = result.diagnostics[-1]
     assert not final.streams['encoder'].stale and final.warnings == ()
     assert final.streams['encoder'].gaps == 1
+    # The hole, by the stamps: from the last sample before 4 s to the first at 6 s.
+    period = float(np.median(np.diff(run.encoder[0])))
+    assert final.streams['encoder'].gap_time == pytest.approx(2.0 + period, abs=1e-9)
     assert final.streams['encoder'].dropped == {}
     # Cycles the outage touched are reported incomplete and not steady; none other is.
     latency = 0.015
