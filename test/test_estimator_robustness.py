@@ -12,14 +12,15 @@ from __future__ import annotations
 import contextlib
 import time
 from collections.abc import Iterator
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import pytest
 from bifr_model.bench_physics import Bench
 from bifr_model.config import load_config
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from rclpy.publisher import Publisher
 from sensor_msgs.msg import JointState
 
 from bifr_bench.config import bench_config_path
@@ -84,9 +85,32 @@ def _last_values(messages: list[DiagnosticArray]) -> dict[str, str]:
     return {v.key: v.value for v in status.values}
 
 
+@dataclass(frozen=True)
+class FedEstimator:
+    """An oscillatory estimator node fed by the probe, and what the test sees of it.
+
+    Attributes:
+        probe: the test's node (spins the collectors).
+        estimator: the estimator's process.
+        encoder: the probe's publisher of /pendulum/joint_states (JointState).
+        mocap: the probe's publisher of /mocap/markers (MarkerFrame).
+        means: collector of /estimator/mean_thrust.
+        cycles: collector of /estimator/cycles.
+        diagnostics: collector of /diagnostics.
+    """
+
+    probe: GraphProbe
+    estimator: ManagedProcess
+    encoder: Publisher
+    mocap: Publisher
+    means: Collector
+    cycles: Collector
+    diagnostics: Collector
+
+
 @contextlib.contextmanager
-def _estimator_fed_by_probe(log_dir: Path, model: str, **parameters: object) -> Iterator[
-        tuple[GraphProbe, ManagedProcess, Any, Any, Collector, Collector, Collector]]:
+def _estimator_fed_by_probe(log_dir: Path, model: str,
+                            **parameters: object) -> Iterator[FedEstimator]:
     """An oscillatory estimator node, the probe's encoder and mocap publishers matched to
     it, and the probe's collectors of its means, cycles and diagnostics."""
     with GraphProbe() as probe, ManagedProcess(
@@ -101,7 +125,7 @@ def _estimator_fed_by_probe(log_dir: Path, model: str, **parameters: object) -> 
         probe.spin_until(lambda: encoder.get_subscription_count() > 0
                          and mocap.get_subscription_count() > 0 and means.matched > 0
                          and cycles.matched > 0, 30, 'the estimator')
-        yield probe, estimator, encoder, mocap, means, cycles, diagnostics
+        yield FedEstimator(probe, estimator, encoder, mocap, means, cycles, diagnostics)
 
 
 def test_faults_are_counted_and_the_estimates_recover(log_dir: Path) -> None:
@@ -114,8 +138,9 @@ def test_faults_are_counted_and_the_estimates_recover(log_dir: Path) -> None:
 
     # Stale after 0.5 s, well inside the 2 s stop (the node's default, 2 s, is sized for
     # streams lagging on a loaded machine).
-    with _estimator_fed_by_probe(log_dir, model, staleness_timeout=0.5) as (
-            probe, estimator, encoder, mocap, means, cycles, diagnostics):
+    with _estimator_fed_by_probe(log_dir, model, staleness_timeout=0.5) as fed:
+        probe, encoder, mocap = fed.probe, fed.encoder, fed.mocap
+        means, cycles, diagnostics = fed.means, fed.cycles, fed.diagnostics
         origin_ns = time.time_ns()
         k = j = 0
         nan_left = 5
@@ -154,7 +179,7 @@ def test_faults_are_counted_and_the_estimates_recover(log_dir: Path) -> None:
         seen = _statuses(diagnostics.messages)
         probe.spin_until(lambda: _statuses(diagnostics.messages) > seen, 20,
                          "the estimator's next diagnostics")
-        assert estimator.poll() is None, 'the estimator must keep running'
+        assert fed.estimator.poll() is None, 'the estimator must keep running'
 
     values = _last_values(diagnostics.messages)
     assert values['encoder.dropped.nan'] == '5'
@@ -192,8 +217,9 @@ def test_a_clock_that_goes_back_restarts_the_estimator(log_dir: Path) -> None:
     steady cycles and means stamped on it."""
     data = _recording('A')
     jump_at, jump = 8.0, 60.0   # s of data; s back
-    with _estimator_fed_by_probe(log_dir, 'A') as (
-            probe, estimator, encoder, mocap, means, cycles, diagnostics):
+    with _estimator_fed_by_probe(log_dir, 'A') as fed:
+        probe, encoder, mocap = fed.probe, fed.encoder, fed.mocap
+        means, cycles, diagnostics = fed.means, fed.cycles, fed.diagnostics
         origin_ns = time.time_ns()
         back = lambda t: t - jump if t >= jump_at else t  # noqa: E731
         k = j = 0
@@ -218,9 +244,9 @@ def test_a_clock_that_goes_back_restarts_the_estimator(log_dir: Path) -> None:
         seen = _statuses(diagnostics.messages)
         probe.spin_until(lambda: _statuses(diagnostics.messages) > seen, 20,
                          "the estimator's next diagnostics")
-        assert estimator.poll() is None, 'the estimator must keep running'
+        assert fed.estimator.poll() is None, 'the estimator must keep running'
     assert _last_values(diagnostics.messages)['estimator_restarts'] == '1'
-    assert 'went back: the estimator starts afresh' in estimator.output()
+    assert 'went back: the estimator starts afresh' in fed.estimator.output()
     # On the new clock the mean is right again.
     last = means.messages[-1]
     clean = [c for c in cycles.messages if c.steady and new_clock(c)
