@@ -22,7 +22,8 @@ uncertainty:                    # standard uncertainties u (k = 1) of the measur
   wing_area: 1.7e-4              # u(S) [m²]: 2 %, area from a photograph  ASSUMPTION
   flapping_amplitude_deg: 0.5   # u(φ₀) [deg]: from the markers 3 & 4  ASSUMPTION
   load_cell_drift: 2.0e-6       # u of the drift rate while no zero after the run is read [N/s]  ASSUMPTION
-  delta_v_gain: 0.005           # relative u of Δv's amplitude: differentiator pass band at 2f, 4f [1]  ASSUMPTION
+  delta_v_gain: 0.005           # relative u of the encoder's Δv = l·γ̇ (rigid mount): differentiator pass band at 2f, 4f [1]  ASSUMPTION
+  delta_v_marker_gain: 0.015    # relative u of the markers' Δv (compliant mount): harmonics ≥ 4 the fit leaves out (< 1.5 % of Δv's RMS), tracker scale 0.1 mm over 0.25 m (4e-4) [1]  ASSUMPTION
   mount_stiffness: 0.24          # u(k) [N/m]: 5 % of k: wire Ø ±1 % (k ∝ d⁴: 4 %), free length ±0.5 mm (1 %), E ±2 %  ASSUMPTION
 simulation:                     # bench_sim
   state_rate: 1000.0            # ground-truth samples [Hz]

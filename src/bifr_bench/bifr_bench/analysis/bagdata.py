@@ -21,6 +21,7 @@ Array = NDArray[np.float64]
 
 CYCLES_TOPIC = '/estimator/cycles'
 PREDICTION_TOPIC = '/model/prediction'
+DIAGNOSTICS_TOPIC = '/diagnostics'
 
 
 @dataclass(frozen=True)
@@ -76,6 +77,8 @@ class BagCycles:
         cycles: the steady cycles, in cycle order.
         predictions: the model's predictions of those cycles, by cycle index (may miss some).
         recorded_cycles: every cycle in the bag, steady or not.
+        delta_v_source: the sensor that gave the cycles' Δv (``'encoder'`` or
+            ``'markers'``), from the estimator's diagnostics; empty: not recorded.
     """
 
     bag: Path
@@ -84,6 +87,7 @@ class BagCycles:
     cycles: list[Cycle]
     predictions: dict[int, Prediction]
     recorded_cycles: int
+    delta_v_source: str = ''
 
     @property
     def predicted_cycles(self) -> list[Prediction]:
@@ -109,10 +113,17 @@ def read_cycles(bag: Path | str) -> BagCycles:
             raise AnalysisError(
                 f'{bag} holds no {CYCLES_TOPIC}: it is not the recording of a test '
                 '(record every topic during a test: bifr launch ... record:=true)')
-        wanted = [CYCLES_TOPIC] + ([PREDICTION_TOPIC] if PREDICTION_TOPIC in topics else [])
+        wanted = [CYCLES_TOPIC] + [t for t in (PREDICTION_TOPIC, DIAGNOSTICS_TOPIC)
+                                   if t in topics]
         setups, models, cycles, predictions, recorded = set(), set(), [], {}, 0
+        delta_v_source = ''
         for item in decoded_messages(bag, wanted):
             m = item.message
+            if item.topic == DIAGNOSTICS_TOPIC:
+                delta_v_source = next((v.value for s in m.status if s.name.endswith('estimator')
+                                       for v in s.values if v.key == 'delta_v.source'),
+                                      delta_v_source)
+                continue
             if item.topic == PREDICTION_TOPIC:
                 predictions[m.cycle_index] = Prediction(
                     m.cycle_index, _array(m.phase), _array(m.thrust_coefficient_no_vibration),
@@ -139,4 +150,5 @@ def read_cycles(bag: Path | str) -> BagCycles:
         raise AnalysisError(f'{bag}: none of its {recorded} cycles is steady (the bench never '
                             'settled, or the recording is too short); nothing to average')
     cycles.sort(key=lambda c: c.index)
-    return BagCycles(bag, setups.pop(), models.pop(), cycles, predictions, recorded)
+    return BagCycles(bag, setups.pop(), models.pop(), cycles, predictions, recorded,
+                     delta_v_source)

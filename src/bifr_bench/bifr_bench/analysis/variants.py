@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 from bifr_model.config import BenchModelConfig, read_section
 from bifr_model.errors import BifrModelError
+from bifr_model.mount import mount_mechanics
 from bifr_model.prediction import predict_cycle
 from bifr_model.variants import VARIANTS, VariantFit, VibrationCycle, compare_variants
 
@@ -28,7 +29,10 @@ from bifr_bench.analysis.averaging import average_cycles
 from bifr_bench.analysis.bagdata import BagCycles
 from bifr_bench.analysis.errors import AnalysisError
 from bifr_bench.analysis.fitting import configured_load_cell, fixed_cycle
-from bifr_bench.estimation.uncertainty import correlated_standard_error
+from bifr_bench.estimation.uncertainty import (
+    configured_delta_v_uncertainty,
+    correlated_standard_error,
+)
 
 #: Starts of each variant's multi-start fit (``compare_variants``' default; the shipped
 #: coefficients are start 0, so one more start guards against a local minimum).
@@ -84,11 +88,14 @@ def _change_uncertainty(config: BenchModelConfig, oscillatory: BagCycles,
     per_cycle = [predict_cycle(config, c.phase, c.flapping_angle, c.period,
                                c.delta_v).relative_change for c in oscillatory.cycles]
     statistical = correlated_standard_error(np.array(per_cycle))
-    # Δv = l·γ̇: its relative u from the rod length and the differentiator's pass band,
-    # the same terms as the model node's modelled change (experiments.results).
-    u = read_section(source, 'uncertainty')
-    gain = math.hypot(float(u.get('rod_length', 0.0)) / config.bench.rod_length,
-                      float(u.get('delta_v_gain', 0.0)))
+    # u(Δv)/Δv from the terms of the sensor that gave Δv (the encoder's l·γ̇ on a rigid
+    # mount, the markers on a compliant one), the same as the model node's modelled change
+    # (experiments.results).
+    delta_v_source = oscillatory.delta_v_source or (
+        'markers' if mount_mechanics(config).compliant else 'encoder')
+    gain = configured_delta_v_uncertainty(
+        delta_v_source, config.bench.rod_length, read_section(source, 'uncertainty'),
+        read_section(source, 'sensors').get('mocap', {}))
     scaled = predict_cycle(config, vibration.phase, vibration.flapping_angle,
                            vibration.period, (1.0 + gain) * np.asarray(vibration.delta_v))
     from_delta_v = abs(scaled.relative_change - change)

@@ -124,6 +124,9 @@ class DiagnosticsSnapshot:
         delta_v_bending_rms: m/s, RMS of its bending part over that cycle: Δv from the
             markers (the robot) − l·γ̇ from the encoder (the rod's line at the hinge); NaN
             on a rigid mount, where Δv is the encoder's.
+        delta_v_source: the sensor Δv comes from, ``'encoder'`` or ``'markers'``
+            (estimation.uncertainty.DELTA_V_SOURCES; its terms enter the predicted change's
+            u); empty: not known.
         warnings: human-readable problems, empty when all is well.
     """
 
@@ -147,6 +150,7 @@ class DiagnosticsSnapshot:
     gap_restarts: int = 0
     delta_v_rms: float = math.nan
     delta_v_bending_rms: float = math.nan
+    delta_v_source: str = ''
 
     @property
     def ok(self) -> bool:
@@ -187,4 +191,6 @@ class DiagnosticsSnapshot:
         values['buffered_samples'] = str(self.buffered_samples)
         values['delta_v.rms'] = f'{self.delta_v_rms:.6g}'
         values['delta_v.bending_rms'] = f'{self.delta_v_bending_rms:.6g}'
+        if self.delta_v_source:
+            values['delta_v.source'] = self.delta_v_source
         return values

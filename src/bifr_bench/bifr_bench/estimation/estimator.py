@@ -266,7 +266,9 @@ class Estimator:
             gap_restarts=counts['gap_restarts'],
             buffered_samples=sum(len(b) for b in self._buffers()) + checks.waiting,
             warnings=tuple(warnings), delta_v_rms=self._closer.delta_v_rms,
-            delta_v_bending_rms=self._closer.bending_rms)
+            delta_v_bending_rms=self._closer.bending_rms,
+            delta_v_source=self.settings.delta_v_source
+            if self.settings.setup == 'oscillatory' else '')
 
     # ----------------------------------------------------------------- cycles
 

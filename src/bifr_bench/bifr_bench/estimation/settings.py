@@ -272,3 +272,9 @@ class EstimatorSettings:
     def compliant(self) -> bool:
         """Whether the robot sits on a compliant mount (k > 0): q is a degree of freedom."""
         return self.mount_stiffness > 0.0
+
+    @property
+    def delta_v_source(self) -> str:
+        """Which sensor gives the oscillatory test's Δv: ``'markers'`` on a compliant mount
+        (the robot's velocity, estimation.robot_velocity), else ``'encoder'`` (l·γ̇)."""
+        return 'markers' if self.compliant else 'encoder'

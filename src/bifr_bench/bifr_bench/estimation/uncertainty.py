@@ -14,7 +14,9 @@ positive sequence estimator), never below s/√N.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -151,3 +153,62 @@ def relative_change_uncertainty(change: float, relative_terms: list[float]) -> f
     the relative terms are u(T_osc)/T_osc, u(T_fix)/T_fix, 2u(f_osc)/f_osc, 2u(f_fix)/f_fix.
     """
     return (1.0 + change) * math.sqrt(sum(t * t for t in relative_terms))
+
+
+#: Where the oscillatory test's Δv comes from: the hinge encoder (l·γ̇, rigid mount) or the
+#: markers 1 & 2 riding with the robot (a compliant mount; estimation.robot_velocity).
+DELTA_V_SOURCES = ('encoder', 'markers')
+
+
+def delta_v_relative_uncertainty(source: str, rod_length: float, rod_length_uncertainty: float,
+                                 encoder_gain: float, marker_gain: float,
+                                 marker_distance: float | None = None) -> float:
+    """u(Δv)/Δv, 1: the relative standard uncertainty of the measured Δv's amplitude.
+
+    The model-predicted change takes its u from the model re-run with Δv scaled by
+    1 + u(Δv)/Δv (docs/estimator.md); the terms are those of the sensor that gave Δv:
+
+    - ``'encoder'``: Δv = l·γ̇, √((u(l)/l)² + g_enc²), g_enc the differentiator's pass band
+      at 2f, 4f (``uncertainty.delta_v_gain``);
+    - ``'markers'``: Δv = u̇₂ + (l − s₂)·γ̇ (marker 2's velocity along the thrust axis,
+      extrapolated over the arm l − s₂ to the robot): √((u(l)·(l − s₂)/l²)² + g_mk²). l
+      enters only through the arm, whose share of Δv is taken as that of the rod's line,
+      (l − s₂)/l (ASSUMPTION: the arm measured with the rod's ruler, u = u(l)); g_mk
+      (``uncertainty.delta_v_marker_gain``) holds the harmonics the per-cycle fit leaves
+      out and the tracker's scale. The encoder's differentiator does not enter.
+
+    Args:
+        source: one of DELTA_V_SOURCES.
+        rod_length: l, m. rod_length_uncertainty: u(l), m.
+        encoder_gain: g_enc, 1. marker_gain: g_mk, 1.
+        marker_distance: s₂, m from the hinge to marker 2 (None: at the robot, s₂ = l).
+
+    Raises:
+        ValueError: an unknown source.
+    """
+    if source == 'encoder':
+        return math.hypot(rod_length_uncertainty / rod_length, encoder_gain)
+    if source == 'markers':
+        arm = rod_length - (rod_length if marker_distance is None else marker_distance)
+        return math.hypot(rod_length_uncertainty * arm / rod_length ** 2, marker_gain)
+    raise ValueError(f'delta_v source {source!r}: must be one of {", ".join(DELTA_V_SOURCES)}')
+
+
+def configured_delta_v_uncertainty(source: str, rod_length: float,
+                                   uncertainty: Mapping[str, Any],
+                                   mocap: Mapping[str, Any]) -> float:
+    """:func:`delta_v_relative_uncertainty` from a configuration file's sections.
+
+    Args:
+        source: one of DELTA_V_SOURCES.
+        rod_length: l, m.
+        uncertainty: the ``uncertainty`` section (``rod_length``, ``delta_v_gain``,
+            ``delta_v_marker_gain``; a missing key is 0).
+        mocap: the ``sensors.mocap`` section (``rod_marker_distances``: s₁, s₂).
+    """
+    distances = mocap.get('rod_marker_distances')
+    return delta_v_relative_uncertainty(
+        source, rod_length, float(uncertainty.get('rod_length', 0.0)),
+        float(uncertainty.get('delta_v_gain', 0.0)),
+        float(uncertainty.get('delta_v_marker_gain', 0.0)),
+        float(distances[1]) if distances is not None else None)

@@ -21,6 +21,7 @@ from bifr_model.prediction import predict_cycle
 
 from bifr_bench.bag.records import decoded_messages
 from bifr_bench.estimation.uncertainty import (
+    configured_delta_v_uncertainty,
     correlated_standard_error,
     relative_change_uncertainty,
 )
@@ -125,6 +126,7 @@ def read_result(bag: Path | str, steady_cycles: int | None = None, seed: int | N
     cycles: dict[int, Any] = {}
     predictions: dict[int, Any] = {}
     seeds: list[int] = []
+    delta_v_source = ''   # the estimator's, from its diagnostics (bags before it: '')
     for item in decoded_messages(bag, [*RESULT_TOPICS, '/diagnostics'], skip_missing=True):
         if item.topic == '/estimator/mean_thrust':
             means.append(item.message)
@@ -132,9 +134,13 @@ def read_result(bag: Path | str, steady_cycles: int | None = None, seed: int | N
             cycles[item.message.cycle_index] = item.message
         elif item.topic == '/model/prediction':
             predictions[item.message.cycle_index] = item.message
-        elif item.topic == '/diagnostics' and not seeds:
-            seeds.extend(int(v.value) for status in item.message.status for v in status.values
-                         if v.key == 'seed' and v.value.isdigit())
+        elif item.topic == '/diagnostics':
+            for status in item.message.status:
+                for v in status.values:
+                    if v.key == 'seed' and v.value.isdigit() and not seeds:
+                        seeds.append(int(v.value))
+                    elif v.key == 'delta_v.source' and status.name.endswith('estimator'):
+                        delta_v_source = v.value
     if not means:
         raise ResultError(f'{bag} holds no /estimator/mean_thrust: no steady flapping cycle '
                           'was measured (too short a recording, or the robot never settled)')
@@ -153,7 +159,8 @@ def read_result(bag: Path | str, steady_cycles: int | None = None, seed: int | N
         if used else math.nan
     change_u, configured_ct0 = _model_figures(
         last.robot_model, config_file, last.flapping_frequency, [cycles[k] for k in indices
-                                                                  if k in predictions], used)
+                                                                  if k in predictions], used,
+        delta_v_source)
     return ExperimentResult(
         bag=bag, setup=last.setup, robot_model=last.robot_model,
         flapping_frequency=last.flapping_frequency, thrust=last.thrust,
@@ -184,9 +191,16 @@ def read_result(bag: Path | str, steady_cycles: int | None = None, seed: int | N
 
 
 def _model_figures(robot_model: str, config_file: Path | str | None, frequency: float,
-                   cycles: list[Any], predictions: list[Any]) -> tuple[float, float]:
-    """(u of the predicted change, configured C̄_T0); NaN where they cannot be computed."""
+                   cycles: list[Any], predictions: list[Any], delta_v_source: str = ''
+                   ) -> tuple[float, float]:
+    """(u of the predicted change, configured C̄_T0); NaN where they cannot be computed.
+
+    ``delta_v_source``: the sensor that gave the cycles' Δv, as the estimator published it
+    (its diagnostics' ``delta_v.source``); empty: the configuration's mount decides
+    (compliant: the markers), as the estimator would with that file.
+    """
     try:
+        from bifr_model.mount import mount_mechanics
         from bifr_model.prediction import model_cycle
 
         from bifr_bench.config import bench_config_path, load_model_config, node_section
@@ -204,10 +218,14 @@ def _model_figures(robot_model: str, config_file: Path | str | None, frequency: 
     per_cycle = np.array([p.mean_thrust_coefficient_with_vibration
                           - p.mean_thrust_coefficient_no_vibration for p in predictions]) / ct0
     statistical = correlated_standard_error(per_cycle)
-    # Δv = l·γ̇: its relative u from the rod length and the differentiator's pass band.
-    u = node_section(path, 'uncertainty')
-    gain = math.hypot(float(u.get('rod_length', 0.0)) / config.bench.rod_length,
-                      float(u.get('delta_v_gain', 0.0)))
+    # u(Δv)/Δv from the terms of the sensor that gave Δv: the encoder (l·γ̇) or the markers.
+    source = delta_v_source or ('markers' if mount_mechanics(config).compliant else 'encoder')
+    try:
+        gain = configured_delta_v_uncertainty(source, config.bench.rod_length,
+                                              node_section(path, 'uncertainty'),
+                                              node_section(path, 'sensors', 'mocap'))
+    except ValueError:   # a source this code does not know: no u rather than a wrong one
+        return math.nan, configured
     scaled = []
     for cycle in cycles:
         # The model node's computation (bifr_bench.ros.model_io.prediction_message) on the

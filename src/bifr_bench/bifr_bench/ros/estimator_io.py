@@ -60,7 +60,8 @@ OUTPUT_TOPICS = {
 #: The keys of a configuration file's ``uncertainty`` section (standard uncertainties).
 UNCERTAINTY_KEYS = ('robot_mass', 'rod_mass', 'rod_length', 'gravity', 'pendulum_zero',
                     'air_density', 'wing_length', 'wing_area', 'flapping_amplitude_deg',
-                    'load_cell_drift', 'delta_v_gain', 'mount_stiffness')
+                    'load_cell_drift', 'delta_v_gain', 'delta_v_marker_gain',
+                    'mount_stiffness')
 
 
 def uncertainty_settings(config: BenchModelConfig, uncertainty: Mapping[str, Any],

@@ -96,3 +96,5 @@ def test_the_bending_part_is_in_the_diagnostics(physics: vr.Physics) -> None:
                                                                 rel=1e-5)
     true = float(np.sqrt(np.mean(samples.mount_deflection_rate[feed][-2000:] ** 2)))
     assert diagnostics.delta_v_bending_rms == pytest.approx(true, rel=0.1)
+    # The sensor Δv came from, for the predicted change's u (experiments.results).
+    assert values['delta_v.source'] == 'markers'

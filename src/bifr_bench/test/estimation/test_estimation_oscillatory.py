@@ -40,6 +40,8 @@ def test_frequency_from_the_cycle_periods(result):
     assert final.flapping_frequency == pytest.approx(6.0, rel=5e-4)   # measured: ~3e-6
     assert final.stroboscope_frequency == 6.0
     assert abs(result.diagnostics[-1].frequency_disagreement) < 0.005
+    # The rigid pendulum's Δv is the encoder's l·γ̇ (for the predicted change's u).
+    assert result.diagnostics[-1].key_values()['delta_v.source'] == 'encoder'
     for cycle in result.cycles:
         assert cycle.frequency == pytest.approx(6.0, rel=0.01)
 
