@@ -12,13 +12,14 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, TypeVar
 
 from bifr_bench.errors import ParameterError
 
-__all__ = ['Parameter', 'ParameterError', 'check_fields', 'parameters_of', 'setting']
+__all__ = ['Parameter', 'ParameterError', 'ParameterForm', 'check_fields', 'from_parameters',
+           'out_of_range', 'parameters_of', 'setting']
 
 
 def _type_name(default: Any) -> str:
@@ -147,39 +148,103 @@ class Parameter:
 
 #: The key of a dataclass field's metadata that holds its Parameter.
 METADATA_KEY = 'bifr_parameter'
+#: The key of a dataclass field's metadata that holds its ParameterForm (or None).
+FORM_KEY = 'bifr_parameter_form'
+
+T = TypeVar('T')
+
+
+@dataclass(frozen=True)
+class ParameterForm:
+    """How a field is offered as a node parameter when the parameter is not the field as it
+    is: another name, unit or shape (an angle in degrees, points flattened to one list).
+
+    Attributes:
+        name: the parameter's name.
+        to_parameter: the field's value → the parameter's value.
+        from_parameter: the parameter's value → the field's value.
+    """
+
+    name: str
+    to_parameter: Callable[[Any], Any]
+    from_parameter: Callable[[Any], Any]
+
+
+def _to_parameter(value: Any, form: ParameterForm | None) -> Any:
+    if form is not None:
+        return form.to_parameter(value)
+    # A tuple field (immutable, as a frozen dataclass wants) is an array parameter.
+    return list(value) if isinstance(value, tuple) else value
 
 
 def setting(default: Any, description: str, unit: str = '', *, minimum: float | None = None,
             maximum: float | None = None, exclusive_minimum: bool = False,
             choices: tuple[str, ...] | None = None, length: int | None = None,
-            parameter: bool = True) -> Any:
+            parameter: bool = True, form: ParameterForm | None = None) -> Any:
     """A dataclass field with its default, meaning, unit and allowed values.
 
     Args:
-        default: the default (its type is the setting's type).
+        default: the default (its type is the setting's type; a tuple: an array parameter).
         description: the meaning, in the bench's words.
         unit: the SI unit ('' for a dimensionless number, '1' where it helps to say so).
-        minimum, maximum, exclusive_minimum, choices, length: as :class:`Parameter`.
+        minimum, maximum, exclusive_minimum, choices, length: as :class:`Parameter`, of the
+            parameter's value (``form``'s, if given).
         parameter: whether a node offers it as a parameter (False: it comes from elsewhere,
             e.g. the robot's configuration file).
+        form: the parameter's name and conversions if it is not the field as it is.
     """
     text = f'{description}, {unit}' if unit else description
-    rule = Parameter('', default, text, minimum=minimum, maximum=maximum,
-                     exclusive_minimum=exclusive_minimum, choices=choices, length=length)
-    return dataclasses.field(default=default,
-                             metadata={METADATA_KEY: rule, 'parameter': parameter})
+    rule = Parameter('', _to_parameter(default, form), text, minimum=minimum,
+                     maximum=maximum, exclusive_minimum=exclusive_minimum, choices=choices,
+                     length=length)
+    return dataclasses.field(default=default, metadata={
+        METADATA_KEY: rule, 'parameter': parameter, FORM_KEY: form})
 
 
 def _rules(cls: type) -> list[tuple[dataclasses.Field[Any], Parameter]]:
-    return [(f, dataclasses.replace(f.metadata[METADATA_KEY], name=f.name))
+    return [(f, dataclasses.replace(f.metadata[METADATA_KEY], name=f.name
+                                    if f.metadata[FORM_KEY] is None
+                                    else f.metadata[FORM_KEY].name))
             for f in dataclasses.fields(cls) if METADATA_KEY in f.metadata]
 
 
 def parameters_of(cls: type, exclude: tuple[str, ...] = ()) -> list[Parameter]:
     """The node parameters of a settings dataclass: each field made with ``setting(...,
-    parameter=True)``, in field order, named as the field."""
+    parameter=True)``, in field order, named as the field (or as its ``form`` says)."""
     return [rule for f, rule in _rules(cls)
             if f.metadata['parameter'] and f.name not in exclude]
+
+
+def from_parameters(cls: type[T], values: Mapping[str, Any], **others: Any) -> T:
+    """The settings dataclass ``cls`` made of its node parameters' (validated) values.
+
+    Args:
+        cls: a settings dataclass whose fields are made with :func:`setting`.
+        values: the values by parameter name (more names are ignored).
+        others: the fields that are not node parameters.
+
+    Raises:
+        whatever ``cls`` raises for a combination it refuses (ValueError).
+    """
+    fields: dict[str, Any] = {}
+    for f, rule in _rules(cls):
+        if not f.metadata['parameter']:
+            continue
+        value, form = values[rule.name], f.metadata[FORM_KEY]
+        if form is not None:
+            value = form.from_parameter(value)
+        elif isinstance(f.default, tuple):
+            value = tuple(value)
+        fields[f.name] = value
+    return cls(**fields, **others)
+
+
+def out_of_range(what: str) -> Callable[[str, Any, str], Exception]:
+    """The ``error`` of :func:`check_fields` for a sensor's settings: a ValueError
+    ``"<what> <field> = <value> is out of range: allowed <values>"``."""
+    def error(name: str, value: Any, allowed: str) -> Exception:
+        return ValueError(f'{what} {name} = {value!r} is out of range: allowed {allowed}')
+    return error
 
 
 def check_fields(instance: Any, error: Callable[[str, Any, str], Exception]) -> None:
@@ -192,6 +257,6 @@ def check_fields(instance: Any, error: Callable[[str, Any, str], Exception]) -> 
     for f, rule in _rules(type(instance)):
         value = getattr(instance, f.name)
         try:
-            rule.check(value)
-        except ParameterError:
+            rule.check(_to_parameter(value, f.metadata[FORM_KEY]))
+        except (ParameterError, TypeError, ValueError):
             raise error(f.name, value, rule.allowed()) from None

@@ -38,7 +38,6 @@ step numbers, so the result is bitwise the same however :meth:`Bench.advance` is
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -144,7 +143,7 @@ class Bench:
             if mount not in MOUNT_KINDS:
                 raise InputError(f'mount = {mount!r} is not allowed (allowed: '
                                  f'{", ".join(MOUNT_KINDS)})')
-            config = config.replace(bench=dataclasses.replace(config.bench, mount=mount))
+            config = config.with_mount(mount)
         f = config.bench.flapping_frequency if frequency is None else float(frequency)
         spin = config.bench.spin_up_time if spin_up_time is None else float(spin_up_time)
         if not np.isfinite(f) or not 0.0 < f <= 200.0:

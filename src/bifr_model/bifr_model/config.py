@@ -268,6 +268,18 @@ class BenchModelConfig:
         new = dataclasses.replace(self, **sections)
         return config_from_dict(config_to_dict(new))
 
+    def with_mount(self, mount: str | None) -> BenchModelConfig:
+        """Return a copy whose ``bench.mount`` is ``mount`` (how the robot sits on the rod's
+        end: one of MOUNT_KINDS), validated again; None or ``''``: this one unchanged (the
+        file's own ``bench.mount``).
+
+        The one override of the mount that the physics, the simulator node and the
+        estimator node share: Δv's sensor and T̄ depend on it, so all must agree.
+        """
+        if not mount:
+            return self
+        return self.replace(bench=dataclasses.replace(self.bench, mount=mount))
+
 
 # --------------------------------------------------------------------------- validation
 

@@ -13,7 +13,6 @@ from __future__ import annotations
 import math
 import time
 from collections import Counter
-from dataclasses import replace
 from functools import partial
 from typing import Any
 
@@ -79,9 +78,8 @@ class EstimatorNode(Node):
         super().__init__('estimator')
         s = declare_parameters(self, PARAMETERS)
         path = resolve_config_path(s['robot_model'], s['config_file'])
-        config = load_model_config(path)
-        if s['mount']:   # the same override as bench_sim's: Δv's sensor and T̄ depend on it
-            config = config.replace(bench=replace(config.bench, mount=s['mount']))
+        # The same override as bench_sim's: Δv's sensor and T̄ depend on it.
+        config = load_model_config(path).with_mount(s['mount'])
         # The file's uncertainties are the parameters' defaults; what else it gives (marker
         # 2's place on the rod) is a bench constant, passed on as it is.
         from_file = config_uncertainty(path, config)

@@ -10,14 +10,13 @@ estimator corrects the run for the drift between the zero before and the zero af
 
 from __future__ import annotations
 
-from dataclasses import fields
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 from geometry_msgs.msg import WrenchStamped
 from std_srvs.srv import Trigger
 
+from bifr_bench.parameters import from_parameters, parameters_of
 from bifr_bench.ros.node_main import StartupError, run_node
 from bifr_bench.ros.parameters import Parameter
 from bifr_bench.ros.qos import SENSOR_QOS
@@ -25,27 +24,15 @@ from bifr_bench.ros.sensor_node import SensorNode, TruthState
 from bifr_bench.ros.settings_parameters import settings_from, settings_parameters
 from bifr_bench.sensors.load_cell import LoadCellModel, LoadCellSettings, Tare
 from bifr_bench.sensors.sampling import TruthSampler
-from bifr_bench.sources.daqmx_acquisition import BlockStream, DaqmxLoadCellSettings
+from bifr_bench.sources.daqmx_acquisition import DaqmxLoadCellSettings
 from bifr_bench.sources.lab_files import read_load_cell
 from bifr_msgs.msg import LoadCellZero
 
 DAQMX_POLL_PERIOD = 0.01   # s; the blocks carry their sample-clock stamps
 
-_DEFAULTS = LoadCellSettings()
-PARAMETERS = [
-    Parameter('rate', _DEFAULTS.rate, 'DAQ sampling rate, Hz', minimum=1.0, maximum=20000.0),
-    Parameter('mount_natural_frequency', _DEFAULTS.mount_natural_frequency,
-              'natural frequency of mount and cell, Hz', minimum=1.0, maximum=1e5),
-    Parameter('mount_damping_ratio', _DEFAULTS.mount_damping_ratio,
-              'damping ratio of mount and cell, 1', minimum=1e-4, maximum=10.0),
-    Parameter('filter_cutoff', _DEFAULTS.filter_cutoff,
-              'cut-off of the analog low-pass before the DAQ, Hz', minimum=0.1, maximum=1e4),
-    Parameter('noise', _DEFAULTS.noise, 'standard deviation of the measurement noise, N',
-              minimum=0.0, maximum=10.0),
-    Parameter('offset', _DEFAULTS.offset, 'reading at zero load before tare, N',
-              minimum=-100.0, maximum=100.0),
-    Parameter('drift', _DEFAULTS.drift, 'slow drift of the offset, N/s', minimum=-1.0,
-              maximum=1.0),
+# The chain's parameters are LoadCellSettings' fields (their defaults, units and ranges stated
+# once, there); the rest are the node's own.
+PARAMETERS = parameters_of(LoadCellSettings) + [
     Parameter('tare_window', 1.0, 'length of the average each zero takes (tare, read_zero), s',
               minimum=1e-3, maximum=3600.0),
     Parameter('auto_tare', True, 'with source "sim": tare once by itself from the readings '
@@ -61,8 +48,6 @@ class LoadCellNode(SensorNode):
     TRUTH_ARRAYS = ('mount_force',)
 
     def __init__(self) -> None:
-        self.daqmx: Any = None   # a DaqmxReader (its module loads NI's driver)
-        self.blocks: BlockStream | None = None
         super().__init__('load_cell', PARAMETERS)
 
     def setup_live_source(self, source: str) -> None:
@@ -77,33 +62,14 @@ class LoadCellNode(SensorNode):
             self.driver_version = check_driver()
         except DaqmxUnavailable as error:
             raise StartupError(str(error)) from error
-        rate = self.settings['rate']
-        self.blocks = BlockStream(rate, self.daqmx_settings.max_clock_drift)
-        self.daqmx = load_cell_reader(self.daqmx_settings, rate)
-        self.create_timer(DAQMX_POLL_PERIOD, self._on_daqmx)
-
-    def _on_daqmx(self) -> None:
-        assert self.daqmx is not None and self.blocks is not None
-        for event in self.daqmx.drain():
-            block = self.blocks.handle(event.kind, event.values, event.times, event.message)
-            if block is not None:
-                stamps, raw = block
-                self._published(self._publish(
-                    np.array([self.live_seconds(t) for t in stamps]),
-                    self.daqmx_settings.force(raw)))
-
-    def source_problem(self) -> str:
-        return self.blocks.problem() if self.blocks is not None else ''
-
-    def destroy_node(self) -> None:
-        if self.daqmx is not None:
-            self.daqmx.close()
-        super().destroy_node()
+        self.read_daqmx(load_cell_reader(self.daqmx_settings, self.settings['rate']),
+                        self.daqmx_settings.max_clock_drift, DAQMX_POLL_PERIOD,
+                        lambda stamps, raw: self._publish(stamps, self.daqmx_settings.force(raw)))
 
     def setup_sensor(self) -> None:
         s = self.settings
         try:
-            sensor = LoadCellSettings(**{f.name: s[f.name] for f in fields(LoadCellSettings)})
+            sensor = from_parameters(LoadCellSettings, s)
         except ValueError as error:
             raise StartupError(str(error)) from error
         self.model = LoadCellModel(sensor, seed=s['seed'])
@@ -196,10 +162,7 @@ class LoadCellNode(SensorNode):
         return response
 
     def extra_status(self) -> dict[str, object]:
-        values: dict[str, object] = {'tare_offset_n': self.tare.offset}
-        if self.blocks is not None:
-            values.update(self.blocks.status())
-        return values
+        return {'tare_offset_n': self.tare.offset, **super().extra_status()}
 
 
 def main(args: list[str] | None = None) -> int:

@@ -14,6 +14,7 @@ import numpy as np
 
 from bifr_bench.config import load_model_config
 from bifr_bench.errors import StartupError
+from bifr_bench.parameters import from_parameters, parameters_of
 from bifr_bench.ros.node_main import run_node
 from bifr_bench.ros.parameters import Parameter
 from bifr_bench.ros.qos import SENSOR_QOS
@@ -30,32 +31,10 @@ from bifr_msgs.msg import Marker, MarkerFrame
 # this only bounds the publishing delay.
 NATNET_POLL_PERIOD = 0.002
 
-_DEFAULTS = MocapSettings()
-PARAMETERS = [
-    Parameter('rate', _DEFAULTS.rate, 'frame rate, Hz', minimum=1.0, maximum=2000.0),
-    Parameter('noise', _DEFAULTS.noise, 'standard deviation of each coordinate, m',
-              minimum=0.0, maximum=0.01),
-    Parameter('dropout_rate', _DEFAULTS.dropout_rate, 'occlusions per second per marker',
-              minimum=0.0, maximum=100.0),
-    Parameter('dropout_duration', _DEFAULTS.dropout_duration, 'length of an occlusion, s',
-              minimum=1e-3, maximum=10.0),
-    Parameter('rod_marker_distances', list(_DEFAULTS.rod_marker_distances),
-              'distances of markers 1 and 2 from the hinge along the rod, m (s1 < s2)',
-              minimum=0.0, maximum=10.0, length=2),
-    Parameter('wing_root_offset', _DEFAULTS.wing_root_offset,
-              'lateral offset of the wing root from the rod end, m', minimum=-1.0, maximum=1.0),
-    Parameter('wing_marker_distances', list(_DEFAULTS.wing_marker_distances),
-              'distances of markers 3 and 4 from the wing root along the leading edge, m '
-              '(r3 < r4)', minimum=0.0, maximum=2.0, length=2),
-    Parameter('horizon_markers', [c for p in _DEFAULTS.horizon_markers for c in p],
-              'bench-frame positions of markers 5 and 6, x5 y5 z5 x6 y6 z6, m',
-              minimum=-10.0, maximum=10.0, length=6),
-    Parameter('tracker_rpy_deg', [float(np.rad2deg(a)) for a in _DEFAULTS.tracker_rpy],
-              'roll, pitch, yaw of the bench frame in the tracker frame, degrees',
-              minimum=-360.0, maximum=360.0, length=3),
-    Parameter('tracker_offset', list(_DEFAULTS.tracker_offset),
-              'position of the hinge in the tracker frame, m', minimum=-100.0, maximum=100.0,
-              length=3),
+# The tracker's parameters are MocapSettings' fields (stated once, there; two in another
+# form: horizon_markers flattened, tracker_rpy in degrees); the rest are the node's own and
+# its live source's.
+PARAMETERS = parameters_of(MocapSettings) + [
     Parameter('frame_id', 'mocap', "the tracker's frame"),
 ] + settings_parameters(NatNetSettings, 'natnet_')
 
@@ -117,15 +96,7 @@ class MocapNode(SensorNode):
     def setup_sensor(self) -> None:
         s = self.settings
         try:
-            settings = MocapSettings(
-                rate=s['rate'], noise=s['noise'], dropout_rate=s['dropout_rate'],
-                dropout_duration=s['dropout_duration'],
-                rod_marker_distances=tuple(s['rod_marker_distances']),
-                wing_root_offset=s['wing_root_offset'],
-                wing_marker_distances=tuple(s['wing_marker_distances']),
-                horizon_markers=tuple(map(tuple, np.reshape(s['horizon_markers'], (-1, 3)))),
-                tracker_rpy=tuple(np.deg2rad(s['tracker_rpy_deg'])),
-                tracker_offset=tuple(s['tracker_offset']))
+            settings = from_parameters(MocapSettings, s)
         except ValueError as error:
             raise StartupError(str(error)) from error
         rod_length = load_model_config(self.config_path).bench.rod_length

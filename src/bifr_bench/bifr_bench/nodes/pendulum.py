@@ -8,19 +8,19 @@ the encoder's counts. Sources: the virtual bench, a file, a serial encoder
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 from sensor_msgs.msg import JointState
 
+from bifr_bench.parameters import from_parameters, parameters_of
 from bifr_bench.ros.node_main import StartupError, run_node
 from bifr_bench.ros.parameters import Parameter
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.ros.sensor_node import SensorNode, TruthState
 from bifr_bench.ros.settings_parameters import settings_from, settings_parameters
-from bifr_bench.sensors.encoder import quantize_angle
+from bifr_bench.sensors.encoder import EncoderSettings, quantize_angle
 from bifr_bench.sensors.sampling import TruthSampler
-from bifr_bench.sources.daqmx_acquisition import BlockStream, DaqmxEncoderSettings
+from bifr_bench.sources.daqmx_acquisition import DaqmxEncoderSettings
 from bifr_bench.sources.lab_files import read_encoder
 from bifr_bench.sources.serial_lines import SerialEncoderSettings, encoder_angle
 from bifr_bench.sources.serial_link import SerialInstrument
@@ -28,10 +28,9 @@ from bifr_bench.sources.serial_link import SerialInstrument
 # How often the serial reader's chunks are taken, s (they carry their arrival times).
 SERIAL_POLL_PERIOD = 0.005
 
-PARAMETERS = [
-    Parameter('rate', 1000.0, 'encoder sampling rate, Hz', minimum=1.0, maximum=20000.0),
-    Parameter('counts_per_revolution', 65536, 'encoder resolution, counts per turn',
-              minimum=1, maximum=2**31 - 1),
+# The encoder's parameters are EncoderSettings' fields (stated once, there); the rest are
+# the node's own and its live sources'.
+PARAMETERS = parameters_of(EncoderSettings) + [
     Parameter('joint_name', 'pendulum_hinge', 'name of the joint in the JointState'),
 ] + settings_parameters(SerialEncoderSettings, 'serial_') + settings_parameters(
     DaqmxEncoderSettings, 'daqmx_')
@@ -45,8 +44,6 @@ class PendulumNode(SensorNode):
 
     def __init__(self) -> None:
         self.serial: SerialInstrument | None = None
-        self.daqmx: Any = None   # a DaqmxReader (its module loads NI's driver)
-        self.blocks: BlockStream | None = None
         super().__init__('pendulum', PARAMETERS)
 
     def setup_live_source(self, source: str) -> None:
@@ -82,38 +79,30 @@ class PendulumNode(SensorNode):
             check_driver()
         except (ValueError, DaqmxUnavailable) as error:
             raise StartupError(str(error)) from error
-        self.blocks = BlockStream(self.settings['rate'], settings.max_clock_drift)
-        self.daqmx = encoder_reader(settings, self.settings['rate'], cpr)
-        self.create_timer(SERIAL_POLL_PERIOD, self._on_daqmx)
-
-    def _on_daqmx(self) -> None:
-        assert self.daqmx is not None and self.blocks is not None
-        for event in self.daqmx.drain():
-            block = self.blocks.handle(event.kind, event.values, event.times, event.message)
-            if block is not None:
-                stamps, angles = block
-                self._published(self._publish(
-                    np.array([self.live_seconds(t) for t in stamps]), angles))
+        self.read_daqmx(encoder_reader(settings, self.settings['rate'], cpr),
+                        settings.max_clock_drift, SERIAL_POLL_PERIOD, self._publish)
 
     def source_problem(self) -> str:
-        if self.blocks is not None:
-            return self.blocks.problem()
-        return self.serial.problem() if self.serial is not None else ''
+        if self.serial is not None:
+            return self.serial.problem()
+        return super().source_problem()   # the NI-DAQmx task's, if that is the source
 
     def extra_status(self) -> dict[str, object]:
-        if self.blocks is not None:
-            return self.blocks.status()
-        return self.serial.status() if self.serial is not None else {}
+        if self.serial is not None:
+            return self.serial.status()
+        return super().extra_status()
 
     def destroy_node(self) -> None:
         if self.serial is not None:
             self.serial.close()
-        if self.daqmx is not None:
-            self.daqmx.close()
         super().destroy_node()
 
     def setup_sensor(self) -> None:
-        self.sampler = TruthSampler(self.settings['rate'])
+        try:
+            encoder = from_parameters(EncoderSettings, self.settings)
+        except ValueError as error:
+            raise StartupError(str(error)) from error
+        self.sampler = TruthSampler(encoder.rate)
         self.publisher = self.create_publisher(JointState, 'pendulum/joint_states', SENSOR_QOS)
 
     def _publish(self, stamps: np.ndarray, angles: np.ndarray) -> int:

@@ -12,13 +12,14 @@ from pathlib import Path
 
 import numpy as np
 
+from bifr_bench.errors import StartupError
+from bifr_bench.parameters import from_parameters, parameters_of
 from bifr_bench.ros.node_main import run_node
-from bifr_bench.ros.parameters import Parameter
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.ros.sensor_node import SensorNode, TruthState
 from bifr_bench.ros.settings_parameters import settings_from, settings_parameters
 from bifr_bench.sensors.sampling import TruthSampler
-from bifr_bench.sensors.stroboscope import read_frequency
+from bifr_bench.sensors.stroboscope import StroboscopeSettings, read_frequency
 from bifr_bench.sources.lab_files import read_stroboscope
 from bifr_bench.sources.manual_reading import ManualReading
 from bifr_bench.sources.serial_lines import SerialStroboscopeSettings
@@ -28,10 +29,10 @@ from bifr_msgs.srv import EnterStroboscopeReading
 
 SERIAL_POLL_PERIOD = 0.02   # s; the readings carry their arrival times
 
-PARAMETERS = [
-    Parameter('rate', 2.0, 'reading rate, Hz', minimum=0.01, maximum=100.0),
-    Parameter('resolution', 0.01, 'resolution of the display, Hz', minimum=1e-6, maximum=10.0),
-] + settings_parameters(SerialStroboscopeSettings, 'serial_')
+# The reading's parameters are StroboscopeSettings' fields (stated once, there); the rest
+# are its serial source's.
+PARAMETERS = parameters_of(StroboscopeSettings) + settings_parameters(
+    SerialStroboscopeSettings, 'serial_')
 
 
 class StroboscopeNode(SensorNode):
@@ -108,7 +109,11 @@ class StroboscopeNode(SensorNode):
         return min(0.1, 1.0 / self.settings['rate'])
 
     def setup_sensor(self) -> None:
-        self.sampler = TruthSampler(self.settings['rate'])
+        try:
+            reading = from_parameters(StroboscopeSettings, self.settings)
+        except ValueError as error:
+            raise StartupError(str(error)) from error
+        self.sampler = TruthSampler(reading.rate)
         self.publisher = self.create_publisher(StroboscopeFrequency, 'stroboscope/frequency',
                                                SENSOR_QOS)
 

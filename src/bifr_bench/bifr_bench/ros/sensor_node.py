@@ -5,7 +5,9 @@ from __future__ import annotations
 
 import time
 from abc import abstractmethod
+from collections.abc import Callable
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 from typing import Any, cast
 
@@ -32,6 +34,7 @@ from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.ros.queued import queued_messages
 from bifr_bench.ros.time import to_stamp
 from bifr_bench.small_batches import decode
+from bifr_bench.sources.daqmx_acquisition import BlockStream
 from bifr_bench.sources.errors import LabFileError
 from bifr_msgs.msg import BenchState
 
@@ -105,6 +108,9 @@ class SensorNode(Node):
 
     def __init__(self, name: str, parameters: list[Parameter]):
         super().__init__(name)
+        # An NI-DAQmx task and its stamped blocks (read_daqmx), if that is the source.
+        self.daqmx: Any = None   # a DaqmxReader (its module loads NI's driver)
+        self.blocks: BlockStream | None = None
         common = declare_parameters(self, COMMON_PARAMETERS)
         self.config_path = resolve_config_path(common['robot_model'], common['config_file'])
         where = f'config_file {str(self.config_path)!r}: sensors'
@@ -171,7 +177,35 @@ class SensorNode(Node):
     def source_problem(self) -> str:
         """What went wrong with the instrument since the last status (empty: nothing);
         a problem makes the status ERROR."""
-        return ''
+        return self.blocks.problem() if self.blocks is not None else ''
+
+    def read_daqmx(self, reader: Any, max_clock_drift: float, period: float,
+                   publish: Callable[[np.ndarray, np.ndarray], int]) -> None:
+        """Publish the blocks of an NI-DAQmx task as they come.
+
+        Every ``period`` s the task's events are taken; each block is stamped on the
+        task's sample clock (BlockStream: t₀ + k/rate at the parameter ``rate``, realigned
+        past ``max_clock_drift`` s) and published by ``publish(stamps, values)`` (stamps s
+        since the origin; it returns the count). The task's faults are the node's source
+        problem, its clock's figures part of the status; the task is closed with the node.
+
+        Args:
+            reader: a started bifr_bench.sources.daqmx_adapter.DaqmxReader.
+            max_clock_drift: s. period: s.
+            publish: the sensor's publishing of a block's values.
+        """
+        self.daqmx = reader
+        self.blocks = BlockStream(self.settings['rate'], max_clock_drift)
+        self.create_timer(period, partial(self._on_daqmx, publish))
+
+    def _on_daqmx(self, publish: Callable[[np.ndarray, np.ndarray], int]) -> None:
+        assert self.daqmx is not None and self.blocks is not None
+        for event in self.daqmx.drain():
+            block = self.blocks.handle(event.kind, event.values, event.times, event.message)
+            if block is not None:
+                stamps, values = block
+                self._published(publish(np.array([self.live_seconds(t) for t in stamps]),
+                                        values))
 
     @abstractmethod
     def setup_sensor(self) -> None:
@@ -211,7 +245,10 @@ class SensorNode(Node):
         return None
 
     def destroy_node(self) -> None:
-        """Destroy the ground-truth intake (if polled), then the node."""
+        """Close the NI-DAQmx task (if any), destroy the ground-truth intake (if polled),
+        then the node."""
+        if self.daqmx is not None:
+            self.daqmx.close()
         intake = getattr(self, '_intake', None)
         if intake is not None:
             intake.destroy()
@@ -301,5 +338,5 @@ class SensorNode(Node):
         return Status(OK, 'ok', values)
 
     def extra_status(self) -> dict[str, object]:
-        """Sensor-specific diagnostics values."""
-        return {}
+        """Sensor-specific diagnostics values (here: the NI-DAQmx task's, if any)."""
+        return self.blocks.status() if self.blocks is not None else {}

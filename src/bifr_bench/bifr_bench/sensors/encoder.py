@@ -2,7 +2,34 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
+
+from bifr_bench.parameters import check_fields, out_of_range, setting
+
+
+@dataclass(frozen=True)
+class EncoderSettings:
+    """The hinge encoder's sampling and resolution.
+
+    Each field states its meaning, unit and allowed range once, in its metadata
+    (:func:`bifr_bench.parameters.setting`): the pendulum node's parameters are generated
+    from it, and ``__post_init__`` checks the same rule.
+
+    Attributes:
+        rate: encoder sampling rate, Hz.
+        counts_per_revolution: encoder resolution, counts per turn (the count step is
+            q = 2π/counts_per_revolution rad).
+    """
+
+    rate: float = setting(1000.0, 'encoder sampling rate', 'Hz', minimum=1.0,
+                          maximum=20000.0)
+    counts_per_revolution: int = setting(65536, 'encoder resolution', 'counts per turn',
+                                         minimum=1, maximum=2**31 - 1)
+
+    def __post_init__(self) -> None:
+        check_fields(self, out_of_range('encoder'))
 
 
 def quantize_angle(angle: np.ndarray, counts_per_revolution: int) -> np.ndarray:

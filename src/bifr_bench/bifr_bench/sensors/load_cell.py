@@ -20,10 +20,16 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import signal
 
+from bifr_bench.parameters import check_fields, out_of_range, setting
+
 
 @dataclass(frozen=True)
 class LoadCellSettings:
     """Parameters of the load-cell chain.
+
+    Each field states its meaning, unit and allowed range once, in its metadata
+    (:func:`bifr_bench.parameters.setting`): the load_cell node's parameters are generated
+    from it, and ``__post_init__`` checks the same rule.
 
     Attributes:
         rate: DAQ sampling rate, Hz.
@@ -35,23 +41,26 @@ class LoadCellSettings:
         drift: slow drift of the offset, N/s.
     """
 
-    rate: float = 1000.0
-    mount_natural_frequency: float = 250.0
-    mount_damping_ratio: float = 0.05
-    filter_cutoff: float = 100.0
-    noise: float = 5e-4
-    offset: float = 0.05
-    drift: float = 2e-6
+    rate: float = setting(1000.0, 'DAQ sampling rate', 'Hz', minimum=1.0, maximum=20000.0)
+    mount_natural_frequency: float = setting(250.0, 'natural frequency of mount and cell',
+                                             'Hz', minimum=1.0, maximum=1e5)
+    mount_damping_ratio: float = setting(0.05, 'damping ratio of mount and cell', '1',
+                                         minimum=1e-4, maximum=10.0)
+    filter_cutoff: float = setting(100.0, 'cut-off of the analog low-pass before the DAQ',
+                                   'Hz', minimum=0.1, maximum=1e4)
+    noise: float = setting(5e-4, 'standard deviation of the measurement noise', 'N',
+                           minimum=0.0, maximum=10.0)
+    offset: float = setting(0.05, 'reading at zero load before tare', 'N', minimum=-100.0,
+                            maximum=100.0)
+    drift: float = setting(2e-6, 'slow drift of the offset', 'N/s', minimum=-1.0,
+                           maximum=1.0)
 
     def __post_init__(self) -> None:
-        for name in ('rate', 'mount_natural_frequency', 'mount_damping_ratio', 'filter_cutoff'):
-            if not getattr(self, name) > 0:
-                raise ValueError(f'load cell {name} must be > 0, got {getattr(self, name)!r}')
+        # Each field's own range: its metadata, one source with the node's parameters.
+        check_fields(self, out_of_range('load cell'))
         if not self.filter_cutoff < self.rate / 2:
             raise ValueError(f'load cell filter_cutoff = {self.filter_cutoff!r} Hz must be '
                              f'below half the rate ({self.rate / 2:g} Hz)')
-        if not self.noise >= 0:
-            raise ValueError(f'load cell noise must be >= 0 N, got {self.noise!r}')
 
 
 class LoadCellModel:

@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from bifr_bench.estimation import markers
+from bifr_bench.parameters import ParameterForm, check_fields, out_of_range, setting
 
 MARKER_IDS = np.array(markers.MARKER_IDS)
 
@@ -32,12 +33,37 @@ def rotation_from_rpy(roll: float, pitch: float, yaw: float) -> np.ndarray:
                      [-sp, cp * sr, cp * cr]])
 
 
+def _flat_points(points: tuple[tuple[float, float, float], ...]) -> list[float]:
+    """Points (x, y, z) as one list x1 y1 z1 x2 y2 z2 ... (the parameter's form)."""
+    return [c for p in points for c in p]
+
+
+def _points(flat: list[float]) -> tuple[tuple[float, float, float], ...]:
+    return tuple(map(tuple, np.reshape(flat, (-1, 3))))
+
+
+def _degrees(angles: tuple[float, ...]) -> list[float]:
+    return [float(np.rad2deg(a)) for a in angles]
+
+
+def _radians(degrees: list[float]) -> tuple[float, ...]:
+    return tuple(np.deg2rad(degrees))
+
+
 @dataclass(frozen=True)
 class MocapSettings:
     """Where the markers are and how the tracker sees them.
 
+    Each field states its meaning, unit and allowed range once, in its metadata
+    (:func:`bifr_bench.parameters.setting`): the mocap node's parameters are generated from
+    it (``horizon_markers`` flattened, ``tracker_rpy`` in degrees as ``tracker_rpy_deg``),
+    and ``__post_init__`` checks the same rule.
+
     Attributes:
         rate: frame rate, Hz.
+        noise: standard deviation of each coordinate, m.
+        dropout_rate: occlusions per second per marker (0: none).
+        dropout_duration: length of one occlusion, s.
         rod_marker_distances: (s₁, s₂), m from the hinge along the rod, s₁ < s₂ (on the
             robot's side of the mount: they move with its deflection q).
         wing_root_offset: w, m: the wing root's lateral offset from the rod's end.
@@ -45,26 +71,40 @@ class MocapSettings:
         horizon_markers: positions of markers 5 and 6 in the bench frame, m, shape (2, 3).
         tracker_rpy: roll, pitch, yaw of the bench frame in the tracker frame, rad.
         tracker_offset: o, m: the hinge's position in the tracker frame.
-        noise: standard deviation of each coordinate, m.
-        dropout_rate: occlusions per second per marker (0: none).
-        dropout_duration: length of one occlusion, s.
     """
 
-    rate: float = 200.0
-    rod_marker_distances: tuple[float, float] = (0.05, 0.25)
-    wing_root_offset: float = 0.01
-    wing_marker_distances: tuple[float, float] = (0.01, 0.06)
-    horizon_markers: tuple[tuple[float, float, float], ...] = (
-        (-0.10, 0.05, -0.40), (0.10, 0.05, -0.40))
-    tracker_rpy: tuple[float, float, float] = (0.05, -0.08, 0.6)
-    tracker_offset: tuple[float, float, float] = (1.2, -0.4, 0.9)
-    noise: float = 1e-4
-    dropout_rate: float = 0.0
-    dropout_duration: float = 0.05
+    rate: float = setting(200.0, 'frame rate', 'Hz', minimum=1.0, maximum=2000.0)
+    noise: float = setting(1e-4, 'standard deviation of each coordinate', 'm', minimum=0.0,
+                           maximum=0.01)
+    dropout_rate: float = setting(0.0, 'occlusions per second per marker', minimum=0.0,
+                                  maximum=100.0)
+    dropout_duration: float = setting(0.05, 'length of an occlusion', 's', minimum=1e-3,
+                                      maximum=10.0)
+    rod_marker_distances: tuple[float, float] = setting(
+        (0.05, 0.25), 'distances of markers 1 and 2 from the hinge along the rod, m (s1 < s2)',
+        minimum=0.0, maximum=10.0, length=2)
+    wing_root_offset: float = setting(0.01, 'lateral offset of the wing root from the rod '
+                                      'end', 'm', minimum=-1.0, maximum=1.0)
+    wing_marker_distances: tuple[float, float] = setting(
+        (0.01, 0.06), 'distances of markers 3 and 4 from the wing root along the leading '
+        'edge, m (r3 < r4)', minimum=0.0, maximum=2.0, length=2)
+    horizon_markers: tuple[tuple[float, float, float], ...] = setting(
+        ((-0.10, 0.05, -0.40), (0.10, 0.05, -0.40)),
+        'bench-frame positions of markers 5 and 6, x5 y5 z5 x6 y6 z6', 'm', minimum=-10.0,
+        maximum=10.0, length=6, form=ParameterForm('horizon_markers', _flat_points, _points))
+    tracker_rpy: tuple[float, float, float] = setting(
+        (0.05, -0.08, 0.6), 'roll, pitch, yaw of the bench frame in the tracker frame',
+        'degrees', minimum=-360.0, maximum=360.0, length=3,
+        form=ParameterForm('tracker_rpy_deg', _degrees, _radians))
+    tracker_offset: tuple[float, float, float] = setting(
+        (1.2, -0.4, 0.9), 'position of the hinge in the tracker frame', 'm', minimum=-100.0,
+        maximum=100.0, length=3)
 
     def __post_init__(self) -> None:
-        if not self.rate > 0:
-            raise ValueError(f'mocap rate must be > 0 Hz, got {self.rate!r}')
+        if np.shape(self.horizon_markers) != (2, 3):
+            raise ValueError('mocap horizon_markers must be two points (x, y, z)')
+        # Each field's own range: its metadata, one source with the node's parameters.
+        check_fields(self, out_of_range('mocap'))
         s1, s2 = self.rod_marker_distances
         if not 0 <= s1 < s2:
             raise ValueError(f'mocap rod_marker_distances must satisfy 0 <= s1 < s2, got '
@@ -73,10 +113,6 @@ class MocapSettings:
         if not 0 <= r3 < r4:
             raise ValueError(f'mocap wing_marker_distances must satisfy 0 <= r3 < r4, got '
                              f'{self.wing_marker_distances!r}')
-        if np.shape(self.horizon_markers) != (2, 3):
-            raise ValueError('mocap horizon_markers must be two points (x, y, z)')
-        if not self.noise >= 0 or not self.dropout_rate >= 0 or not self.dropout_duration > 0:
-            raise ValueError('mocap noise and dropout_rate must be >= 0, dropout_duration > 0')
 
 
 def marker_positions_bench(rod_length: float, pendulum_angle: np.ndarray,

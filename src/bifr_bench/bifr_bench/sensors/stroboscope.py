@@ -2,6 +2,31 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
+from bifr_bench.parameters import check_fields, out_of_range, setting
+
+
+@dataclass(frozen=True)
+class StroboscopeSettings:
+    """How often the stroboscope is read and how finely its display shows f.
+
+    Each field states its meaning, unit and allowed range once, in its metadata
+    (:func:`bifr_bench.parameters.setting`): the stroboscope node's parameters are generated
+    from it, and ``__post_init__`` checks the same rule.
+
+    Attributes:
+        rate: reading rate, Hz.
+        resolution: resolution of the display, Hz.
+    """
+
+    rate: float = setting(2.0, 'reading rate', 'Hz', minimum=0.01, maximum=100.0)
+    resolution: float = setting(0.01, 'resolution of the display', 'Hz', minimum=1e-6,
+                                maximum=10.0)
+
+    def __post_init__(self) -> None:
+        check_fields(self, out_of_range('stroboscope'))
+
 
 def read_frequency(frequency: float, resolution: float) -> float:
     """Return ``frequency`` (Hz) rounded to the display ``resolution`` (Hz, > 0)."""

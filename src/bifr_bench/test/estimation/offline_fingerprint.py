@@ -55,15 +55,11 @@ def fingerprint(bag: str, directory: Path = BAGS, mount: str | None = None) -> d
 
     ``mount``: the pendulum's mount the bag was recorded with (None: the config's).
     """
-    from dataclasses import replace
-
     from bifr_bench.config import bench_config_path, load_model_config
     from bifr_bench.experiments.offline import replay_bag
 
     setup, robot = bag.rsplit('_', 1)
-    config = load_model_config(bench_config_path(robot))
-    if mount is not None:
-        config = config.replace(bench=replace(config.bench, mount=mount))
+    config = load_model_config(bench_config_path(robot)).with_mount(mount)
     run = replay_bag(directory / bag, config, setup)
     result: dict[str, Any] = {}
     for name, messages in (('cycles', run.cycles), ('mean_thrust', run.mean_thrust),

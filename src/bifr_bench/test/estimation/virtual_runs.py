@@ -62,7 +62,7 @@ def integrate(model: str, setup: str, duration: float, spin_up_time: float = 1.0
     path = config_path(model)
     config = load_config(path)
     if setup == 'oscillatory':
-        config = config.replace(bench=replace(config.bench, mount=mount))
+        config = config.with_mount(mount)
     bench = Bench(config, setup, frequency=frequency, dt=DT, spin_up_time=spin_up_time)
     samples = bench.advance(int(round(duration / DT)))
     settings = estimator_settings(config, setup, **config_uncertainty(path, config))
