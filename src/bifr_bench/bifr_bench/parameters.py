@@ -184,7 +184,8 @@ def setting(default: Any, description: str, unit: str = '', *, minimum: float | 
     """A dataclass field with its default, meaning, unit and allowed values.
 
     Args:
-        default: the default (its type is the setting's type; a tuple: an array parameter).
+        default: the default (its type is the setting's type; a list or a tuple: an array
+            parameter).
         description: the meaning, in the bench's words.
         unit: the SI unit ('' for a dimensionless number, '1' where it helps to say so).
         minimum, maximum, exclusive_minimum, choices, length: as :class:`Parameter`, of the
@@ -197,37 +198,41 @@ def setting(default: Any, description: str, unit: str = '', *, minimum: float | 
     rule = Parameter('', _to_parameter(default, form), text, minimum=minimum,
                      maximum=maximum, exclusive_minimum=exclusive_minimum, choices=choices,
                      length=length)
-    return dataclasses.field(default=default, metadata={
-        METADATA_KEY: rule, 'parameter': parameter, FORM_KEY: form})
+    metadata = {METADATA_KEY: rule, 'parameter': parameter, FORM_KEY: form}
+    if isinstance(default, list):   # a mutable default: each instance its own copy
+        return dataclasses.field(default_factory=lambda: list(default), metadata=metadata)
+    return dataclasses.field(default=default, metadata=metadata)
 
 
-def _rules(cls: type) -> list[tuple[dataclasses.Field[Any], Parameter]]:
-    return [(f, dataclasses.replace(f.metadata[METADATA_KEY], name=f.name
-                                    if f.metadata[FORM_KEY] is None
-                                    else f.metadata[FORM_KEY].name))
+def _rules(cls: type, prefix: str = '') -> list[tuple[dataclasses.Field[Any], Parameter]]:
+    return [(f, dataclasses.replace(f.metadata[METADATA_KEY], name=prefix + (
+        f.name if f.metadata[FORM_KEY] is None else f.metadata[FORM_KEY].name)))
             for f in dataclasses.fields(cls) if METADATA_KEY in f.metadata]
 
 
-def parameters_of(cls: type, exclude: tuple[str, ...] = ()) -> list[Parameter]:
+def parameters_of(cls: type, exclude: tuple[str, ...] = (), prefix: str = '') -> list[Parameter]:
     """The node parameters of a settings dataclass: each field made with ``setting(...,
-    parameter=True)``, in field order, named as the field (or as its ``form`` says)."""
-    return [rule for f, rule in _rules(cls)
+    parameter=True)``, in field order, named ``prefix`` + the field's name (or the name
+    its ``form`` says), e.g. ``daqmx_block`` for an instrument source's settings."""
+    return [rule for f, rule in _rules(cls, prefix)
             if f.metadata['parameter'] and f.name not in exclude]
 
 
-def from_parameters(cls: type[T], values: Mapping[str, Any], **others: Any) -> T:
+def from_parameters(cls: type[T], values: Mapping[str, Any], prefix: str = '',
+                    **others: Any) -> T:
     """The settings dataclass ``cls`` made of its node parameters' (validated) values.
 
     Args:
         cls: a settings dataclass whose fields are made with :func:`setting`.
         values: the values by parameter name (more names are ignored).
+        prefix: as :func:`parameters_of`'s.
         others: the fields that are not node parameters.
 
     Raises:
         whatever ``cls`` raises for a combination it refuses (ValueError).
     """
     fields: dict[str, Any] = {}
-    for f, rule in _rules(cls):
+    for f, rule in _rules(cls, prefix):
         if not f.metadata['parameter']:
             continue
         value, form = values[rule.name], f.metadata[FORM_KEY]
@@ -240,10 +245,12 @@ def from_parameters(cls: type[T], values: Mapping[str, Any], **others: Any) -> T
 
 
 def out_of_range(what: str) -> Callable[[str, Any, str], Exception]:
-    """The ``error`` of :func:`check_fields` for a sensor's settings: a ValueError
-    ``"<what> <field> = <value> is out of range: allowed <values>"``."""
+    """The ``error`` of :func:`check_fields` for a sensor's or a source's settings: a
+    ValueError ``"<what> <field> = <value> is out of range: allowed <values>"`` (``is not
+    allowed`` for a string that is none of its choices)."""
     def error(name: str, value: Any, allowed: str) -> Exception:
-        return ValueError(f'{what} {name} = {value!r} is out of range: allowed {allowed}')
+        why = 'is not allowed' if allowed.startswith('one of') else 'is out of range'
+        return ValueError(f'{what} {name} = {value!r} {why}: allowed {allowed}')
     return error
 
 

@@ -16,12 +16,11 @@ import numpy as np
 from geometry_msgs.msg import WrenchStamped
 from std_srvs.srv import Trigger
 
-from bifr_bench.parameters import from_parameters, parameters_of
+from bifr_bench.parameters import parameters_of
 from bifr_bench.ros.node_main import StartupError, run_node
 from bifr_bench.ros.parameters import Parameter
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.ros.sensor_node import SensorNode, TruthState
-from bifr_bench.ros.settings_parameters import settings_from, settings_parameters
 from bifr_bench.sensors.load_cell import LoadCellModel, LoadCellSettings, Tare
 from bifr_bench.sensors.sampling import TruthSampler
 from bifr_bench.sources.daqmx_acquisition import DaqmxLoadCellSettings
@@ -38,7 +37,7 @@ PARAMETERS = parameters_of(LoadCellSettings) + [
     Parameter('auto_tare', True, 'with source "sim": tare once by itself from the readings '
               "taken while the virtual bench's motor is still off (as an operator would)"),
     Parameter('frame_id', 'load_cell', "frame of the wrench (x: the cell's axis)"),
-] + settings_parameters(DaqmxLoadCellSettings, 'daqmx_')
+] + parameters_of(DaqmxLoadCellSettings, prefix='daqmx_')
 
 
 class LoadCellNode(SensorNode):
@@ -57,7 +56,7 @@ class LoadCellNode(SensorNode):
             load_cell_reader,
         )
 
-        self.daqmx_settings = settings_from(DaqmxLoadCellSettings, self.settings, 'daqmx_')
+        self.daqmx_settings = self.settings_of(DaqmxLoadCellSettings, 'daqmx_')
         try:
             self.driver_version = check_driver()
         except DaqmxUnavailable as error:
@@ -68,10 +67,7 @@ class LoadCellNode(SensorNode):
 
     def setup_sensor(self) -> None:
         s = self.settings
-        try:
-            sensor = from_parameters(LoadCellSettings, s)
-        except ValueError as error:
-            raise StartupError(str(error)) from error
+        sensor = self.settings_of(LoadCellSettings)
         self.model = LoadCellModel(sensor, seed=s['seed'])
         self.sampler = TruthSampler(sensor.rate)
         self.tare_window = max(1, int(round(s['tare_window'] * sensor.rate)))

@@ -14,12 +14,11 @@ import numpy as np
 
 from bifr_bench.config import load_model_config
 from bifr_bench.errors import StartupError
-from bifr_bench.parameters import from_parameters, parameters_of
+from bifr_bench.parameters import parameters_of
 from bifr_bench.ros.node_main import run_node
 from bifr_bench.ros.parameters import Parameter
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.ros.sensor_node import SensorNode, TruthState
-from bifr_bench.ros.settings_parameters import settings_from, settings_parameters
 from bifr_bench.sensors.mocap import MARKER_IDS, MocapModel, MocapSettings
 from bifr_bench.sensors.sampling import TruthSampler
 from bifr_bench.sources.lab_files import read_mocap
@@ -36,7 +35,7 @@ NATNET_POLL_PERIOD = 0.002
 # its live source's.
 PARAMETERS = parameters_of(MocapSettings) + [
     Parameter('frame_id', 'mocap', "the tracker's frame"),
-] + settings_parameters(NatNetSettings, 'natnet_')
+] + parameters_of(NatNetSettings, prefix='natnet_')
 
 
 class MocapNode(SensorNode):
@@ -53,7 +52,7 @@ class MocapNode(SensorNode):
         super().__init__('mocap', PARAMETERS)
 
     def setup_live_source(self, source: str) -> None:
-        settings = settings_from(NatNetSettings, self.settings, 'natnet_')
+        settings = self.settings_of(NatNetSettings, 'natnet_')
         self.acquisition = NatNetAcquisition(settings)
         try:
             self.link = NatNetLink(settings)
@@ -95,10 +94,7 @@ class MocapNode(SensorNode):
 
     def setup_sensor(self) -> None:
         s = self.settings
-        try:
-            settings = from_parameters(MocapSettings, s)
-        except ValueError as error:
-            raise StartupError(str(error)) from error
+        settings = self.settings_of(MocapSettings)
         rod_length = load_model_config(self.config_path).bench.rod_length
         self.model = MocapModel(settings, rod_length, seed=s['seed'])
         self.sampler = TruthSampler(settings.rate)

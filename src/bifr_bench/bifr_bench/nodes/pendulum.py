@@ -12,12 +12,11 @@ from pathlib import Path
 import numpy as np
 from sensor_msgs.msg import JointState
 
-from bifr_bench.parameters import from_parameters, parameters_of
+from bifr_bench.parameters import parameters_of
 from bifr_bench.ros.node_main import StartupError, run_node
 from bifr_bench.ros.parameters import Parameter
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.ros.sensor_node import SensorNode, TruthState
-from bifr_bench.ros.settings_parameters import settings_from, settings_parameters
 from bifr_bench.sensors.encoder import EncoderSettings, quantize_angle
 from bifr_bench.sensors.sampling import TruthSampler
 from bifr_bench.sources.daqmx_acquisition import DaqmxEncoderSettings
@@ -32,8 +31,8 @@ SERIAL_POLL_PERIOD = 0.005
 # the node's own and its live sources'.
 PARAMETERS = parameters_of(EncoderSettings) + [
     Parameter('joint_name', 'pendulum_hinge', 'name of the joint in the JointState'),
-] + settings_parameters(SerialEncoderSettings, 'serial_') + settings_parameters(
-    DaqmxEncoderSettings, 'daqmx_')
+] + parameters_of(SerialEncoderSettings, prefix='serial_') + parameters_of(
+    DaqmxEncoderSettings, prefix='daqmx_')
 
 
 class PendulumNode(SensorNode):
@@ -50,7 +49,7 @@ class PendulumNode(SensorNode):
         if source == 'daqmx':
             self._setup_daqmx()
             return
-        self.serial_settings = settings_from(SerialEncoderSettings, self.settings, 'serial_')
+        self.serial_settings = self.settings_of(SerialEncoderSettings, 'serial_')
         self.serial = SerialInstrument(self.serial_settings)
         self.create_timer(SERIAL_POLL_PERIOD, self._on_serial)
 
@@ -72,7 +71,7 @@ class PendulumNode(SensorNode):
             encoder_reader,
         )
 
-        settings = settings_from(DaqmxEncoderSettings, self.settings, 'daqmx_')
+        settings = self.settings_of(DaqmxEncoderSettings, 'daqmx_')
         cpr = self.settings['counts_per_revolution']
         try:
             encoder_pulses(settings, cpr)
@@ -98,10 +97,7 @@ class PendulumNode(SensorNode):
         super().destroy_node()
 
     def setup_sensor(self) -> None:
-        try:
-            encoder = from_parameters(EncoderSettings, self.settings)
-        except ValueError as error:
-            raise StartupError(str(error)) from error
+        encoder = self.settings_of(EncoderSettings)
         self.sampler = TruthSampler(encoder.rate)
         self.publisher = self.create_publisher(JointState, 'pendulum/joint_states', SENSOR_QOS)
 

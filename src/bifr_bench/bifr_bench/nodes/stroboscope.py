@@ -12,12 +12,10 @@ from pathlib import Path
 
 import numpy as np
 
-from bifr_bench.errors import StartupError
-from bifr_bench.parameters import from_parameters, parameters_of
+from bifr_bench.parameters import parameters_of
 from bifr_bench.ros.node_main import run_node
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.ros.sensor_node import SensorNode, TruthState
-from bifr_bench.ros.settings_parameters import settings_from, settings_parameters
 from bifr_bench.sensors.sampling import TruthSampler
 from bifr_bench.sensors.stroboscope import StroboscopeSettings, read_frequency
 from bifr_bench.sources.lab_files import read_stroboscope
@@ -31,8 +29,8 @@ SERIAL_POLL_PERIOD = 0.02   # s; the readings carry their arrival times
 
 # The reading's parameters are StroboscopeSettings' fields (stated once, there); the rest
 # are its serial source's.
-PARAMETERS = parameters_of(StroboscopeSettings) + settings_parameters(
-    SerialStroboscopeSettings, 'serial_')
+PARAMETERS = parameters_of(StroboscopeSettings) + parameters_of(SerialStroboscopeSettings,
+                                                                prefix='serial_')
 
 
 class StroboscopeNode(SensorNode):
@@ -55,8 +53,7 @@ class StroboscopeNode(SensorNode):
                                 self._on_enter)
             self.create_timer(1.0 / self.settings['rate'], self._on_manual_timer)
             return
-        self.serial_settings = settings_from(SerialStroboscopeSettings, self.settings,
-                                             'serial_')
+        self.serial_settings = self.settings_of(SerialStroboscopeSettings, 'serial_')
         self.serial = SerialInstrument(self.serial_settings)
         self.create_timer(SERIAL_POLL_PERIOD, self._on_serial)
 
@@ -109,10 +106,7 @@ class StroboscopeNode(SensorNode):
         return min(0.1, 1.0 / self.settings['rate'])
 
     def setup_sensor(self) -> None:
-        try:
-            reading = from_parameters(StroboscopeSettings, self.settings)
-        except ValueError as error:
-            raise StartupError(str(error)) from error
+        reading = self.settings_of(StroboscopeSettings)
         self.sampler = TruthSampler(reading.rate)
         self.publisher = self.create_publisher(StroboscopeFrequency, 'stroboscope/frequency',
                                                SENSOR_QOS)

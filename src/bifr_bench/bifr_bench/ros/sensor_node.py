@@ -9,7 +9,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from functools import partial
 from pathlib import Path
-from typing import Any, cast
+from typing import Any, TypeVar, cast
 
 import numpy as np
 from builtin_interfaces.msg import Time
@@ -18,6 +18,7 @@ from rclpy.publisher import Publisher
 
 from bifr_bench.config import ROBOT_MODELS, node_section, resolve_config_path
 from bifr_bench.message_batches import BENCH_STATE_ARRAYS, BenchStateBatch, CdrError
+from bifr_bench.parameters import from_parameters
 from bifr_bench.ros.diagnostics import (
     ERROR,
     OK,
@@ -37,6 +38,8 @@ from bifr_bench.small_batches import decode
 from bifr_bench.sources.daqmx_acquisition import BlockStream
 from bifr_bench.sources.errors import LabFileError
 from bifr_msgs.msg import BenchState
+
+T = TypeVar('T')
 
 SOURCES = ('sim', 'csv', 'natnet', 'serial', 'daqmx', 'manual')
 # Ground-truth messages one callback takes at most (1 s of /bench/state at 100 msg/s).
@@ -108,8 +111,7 @@ class SensorNode(Node):
 
     def __init__(self, name: str, parameters: list[Parameter]):
         super().__init__(name)
-        # An NI-DAQmx task and its stamped blocks (read_daqmx), if that is the source.
-        self.daqmx: Any = None   # a DaqmxReader (its module loads NI's driver)
+        self.daqmx: Any = None   # a DaqmxReader (read_daqmx; its module loads NI's driver)
         self.blocks: BlockStream | None = None
         common = declare_parameters(self, COMMON_PARAMETERS)
         self.config_path = resolve_config_path(common['robot_model'], common['config_file'])
@@ -162,6 +164,14 @@ class SensorNode(Node):
             self.create_timer(0.005, self._on_replay_timer)
         DiagnosticsPublisher(self, self._status)
 
+    def settings_of(self, cls: type[T], prefix: str = '') -> T:
+        """The settings dataclass ``cls`` made of this node's parameters ``prefix`` + field
+        (bifr_bench.parameters.from_parameters); StartupError if ``cls`` refuses them."""
+        try:
+            return from_parameters(cls, self.settings, prefix)
+        except ValueError as error:
+            raise StartupError(str(error)) from error
+
     # The instrument sources this sensor has besides "sim" and "csv".
     LIVE_SOURCES: tuple[str, ...] = ()
 
@@ -181,19 +191,11 @@ class SensorNode(Node):
 
     def read_daqmx(self, reader: Any, max_clock_drift: float, period: float,
                    publish: Callable[[np.ndarray, np.ndarray], int]) -> None:
-        """Publish the blocks of an NI-DAQmx task as they come.
-
-        Every ``period`` s the task's events are taken; each block is stamped on the
-        task's sample clock (BlockStream: t₀ + k/rate at the parameter ``rate``, realigned
-        past ``max_clock_drift`` s) and published by ``publish(stamps, values)`` (stamps s
-        since the origin; it returns the count). The task's faults are the node's source
-        problem, its clock's figures part of the status; the task is closed with the node.
-
-        Args:
-            reader: a started bifr_bench.sources.daqmx_adapter.DaqmxReader.
-            max_clock_drift: s. period: s.
-            publish: the sensor's publishing of a block's values.
-        """
+        """Publish the blocks of an NI-DAQmx task (``reader``: a daqmx_adapter.DaqmxReader),
+        taken every ``period`` s, each stamped on the task's sample clock at ``rate``
+        (BlockStream, realigned past ``max_clock_drift`` s), by ``publish(stamps s since the
+        origin, values) -> count``. The task's faults are the source problem, its clock's
+        figures in the status; it is closed with the node."""
         self.daqmx = reader
         self.blocks = BlockStream(self.settings['rate'], max_clock_drift)
         self.create_timer(period, partial(self._on_daqmx, publish))
@@ -245,8 +247,7 @@ class SensorNode(Node):
         return None
 
     def destroy_node(self) -> None:
-        """Close the NI-DAQmx task (if any), destroy the ground-truth intake (if polled),
-        then the node."""
+        """Close the NI-DAQmx task and the ground-truth intake (if any), then the node."""
         if self.daqmx is not None:
             self.daqmx.close()
         intake = getattr(self, '_intake', None)

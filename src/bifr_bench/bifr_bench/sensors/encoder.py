@@ -11,17 +11,9 @@ from bifr_bench.parameters import check_fields, out_of_range, setting
 
 @dataclass(frozen=True)
 class EncoderSettings:
-    """The hinge encoder's sampling and resolution.
-
-    Each field states its meaning, unit and allowed range once, in its metadata
-    (:func:`bifr_bench.parameters.setting`): the pendulum node's parameters are generated
-    from it, and ``__post_init__`` checks the same rule.
-
-    Attributes:
-        rate: encoder sampling rate, Hz.
-        counts_per_revolution: encoder resolution, counts per turn (the count step is
-            q = 2π/counts_per_revolution rad).
-    """
+    """The hinge encoder's sampling rate (Hz) and its resolution, counts per turn (the
+    count step is q = 2π/counts_per_revolution rad); the pendulum node's parameters are
+    made from the fields' metadata (:func:`bifr_bench.parameters.setting`)."""
 
     rate: float = setting(1000.0, 'encoder sampling rate', 'Hz', minimum=1.0,
                           maximum=20000.0)

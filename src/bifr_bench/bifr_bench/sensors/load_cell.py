@@ -27,9 +27,8 @@ from bifr_bench.parameters import check_fields, out_of_range, setting
 class LoadCellSettings:
     """Parameters of the load-cell chain.
 
-    Each field states its meaning, unit and allowed range once, in its metadata
-    (:func:`bifr_bench.parameters.setting`): the load_cell node's parameters are generated
-    from it, and ``__post_init__`` checks the same rule.
+    The load_cell node's parameters are made from the fields' metadata
+    (:func:`bifr_bench.parameters.setting`).
 
     Attributes:
         rate: DAQ sampling rate, Hz.

@@ -54,10 +54,9 @@ def _radians(degrees: list[float]) -> tuple[float, ...]:
 class MocapSettings:
     """Where the markers are and how the tracker sees them.
 
-    Each field states its meaning, unit and allowed range once, in its metadata
-    (:func:`bifr_bench.parameters.setting`): the mocap node's parameters are generated from
-    it (``horizon_markers`` flattened, ``tracker_rpy`` in degrees as ``tracker_rpy_deg``),
-    and ``__post_init__`` checks the same rule.
+    The mocap node's parameters are made from the fields' metadata
+    (:func:`bifr_bench.parameters.setting`; ``horizon_markers`` flattened, ``tracker_rpy``
+    in degrees as ``tracker_rpy_deg``).
 
     Attributes:
         rate: frame rate, Hz.

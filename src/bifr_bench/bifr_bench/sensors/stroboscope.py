@@ -11,9 +11,8 @@ from bifr_bench.parameters import check_fields, out_of_range, setting
 class StroboscopeSettings:
     """How often the stroboscope is read and how finely its display shows f.
 
-    Each field states its meaning, unit and allowed range once, in its metadata
-    (:func:`bifr_bench.parameters.setting`): the stroboscope node's parameters are generated
-    from it, and ``__post_init__`` checks the same rule.
+    The stroboscope node's parameters are made from the fields' metadata
+    (:func:`bifr_bench.parameters.setting`).
 
     Attributes:
         rate: reading rate, Hz.

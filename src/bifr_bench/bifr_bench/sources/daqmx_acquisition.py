@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from bifr_bench.sources.settings import check_ranges, setting
+from bifr_bench.parameters import check_fields, out_of_range, setting
 
 TERMINALS = ('differential', 'rse', 'nrse', 'pseudo_differential', 'default')
 
@@ -32,14 +32,14 @@ TERMINALS = ('differential', 'rse', 'nrse', 'pseudo_differential', 'default')
 class DaqmxTaskSettings:
     """The timing of a hardware-timed task."""
 
-    block: float = setting(0.05, 'length of one read, s (rate × block samples)', 's',
+    block: float = setting(0.05, 'length of one read, s (rate × block samples)',
                            minimum=0.001, maximum=10.0)
     buffer: float = setting(10.0, "length of the driver's buffer, s (room for a busy "
-                            'host before an overrun)', 's', minimum=0.1, maximum=600.0)
+                            'host before an overrun)', minimum=0.1, maximum=600.0)
     max_clock_drift: float = setting(0.002, 'realign t0 when the DAQ clock and the host '
-                                     'clock differ by more, s', 's', minimum=1e-5,
+                                     'clock differ by more, s', minimum=1e-5,
                                      maximum=1.0)
-    restart_period: float = setting(1.0, 'wait before restarting a failed task, s', 's',
+    restart_period: float = setting(1.0, 'wait before restarting a failed task, s',
                                     minimum=0.01, maximum=60.0)
 
 
@@ -52,21 +52,21 @@ class DaqmxLoadCellSettings(DaqmxTaskSettings):
                                '(a bare bridge: mV/V and capacity)',
                                choices=('voltage', 'bridge'))
     terminal: str = setting('differential', 'terminal configuration', choices=TERMINALS)
-    range: float = setting(10.0, 'input range ±, V (voltage) or mV/V (bridge)', 'V',
+    range: float = setting(10.0, 'input range ±, V (voltage) or mV/V (bridge)',
                            minimum=1e-3, maximum=100.0)
-    newtons_per_volt: float = setting(1.0, 'calibration of an amplified cell, N/V', 'N/V',
+    newtons_per_volt: float = setting(1.0, 'calibration of an amplified cell, N/V',
                                       minimum=-1e6, maximum=1e6)
-    sensitivity: float = setting(2.0, 'rated output of a bridge, mV/V at capacity', 'mV/V',
+    sensitivity: float = setting(2.0, 'rated output of a bridge, mV/V at capacity',
                                  minimum=1e-3, maximum=100.0)
-    capacity: float = setting(10.0, 'rated capacity of a bridge, N', 'N', minimum=1e-3,
+    capacity: float = setting(10.0, 'rated capacity of a bridge, N', minimum=1e-3,
                               maximum=1e6)
-    excitation: float = setting(10.0, 'bridge excitation voltage, V', 'V', minimum=0.1,
+    excitation: float = setting(10.0, 'bridge excitation voltage, V', minimum=0.1,
                                 maximum=20.0)
     calibration_offset: float = setting(0.0, 'force at zero signal, N (the tare removes '
-                                        'what remains)', 'N', minimum=-1e6, maximum=1e6)
+                                        'what remains)', minimum=-1e6, maximum=1e6)
 
     def __post_init__(self) -> None:
-        check_ranges(self, 'daqmx')
+        check_fields(self, out_of_range('daqmx'))
         if self.measurement == 'voltage' and self.newtons_per_volt == 0:
             raise ValueError('daqmx newtons_per_volt = 0 is not allowed: allowed a non-zero '
                              'calibration, N/V')
@@ -86,14 +86,14 @@ class DaqmxEncoderSettings(DaqmxTaskSettings):
     counter: str = setting('Dev1/ctr0', 'the counter (NI MAX name)')
     decoding: str = setting('x4', 'quadrature decoding', choices=('x1', 'x2', 'x4'))
     z_index: bool = setting(False, 'reset the angle at the Z index pulse')
-    z_index_angle: float = setting(0.0, 'the angle the Z index resets to, rad', 'rad',
+    z_index_angle: float = setting(0.0, 'the angle the Z index resets to, rad',
                                    minimum=-7.0, maximum=7.0)
     sample_clock: str = setting('', 'terminal of the sample clock (a counter has none of '
                                 'its own: e.g. /Dev1/ai/SampleClock of a running AI task, '
                                 "or a counter output); empty: the driver's default")
 
     def __post_init__(self) -> None:
-        check_ranges(self, 'daqmx')
+        check_fields(self, out_of_range('daqmx'))
 
 
 class SampleClock:

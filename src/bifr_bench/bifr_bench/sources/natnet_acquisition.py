@@ -23,8 +23,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from bifr_bench.parameters import check_fields, out_of_range, setting
 from bifr_bench.sources import natnet
-from bifr_bench.sources.settings import check_ranges, setting
 
 MARKER_COUNT = 6
 
@@ -45,21 +45,21 @@ class NatNetSettings:
                              "until the server's NAT_SERVERINFO tells it", minimum=3.0,
                              maximum=4.9)
     clock_frequency: float = setting(0.0, "the tracker host's clock, ticks/s, Hz, until "
-                                     'NAT_SERVERINFO tells it (0: unknown)', 'Hz',
+                                     'NAT_SERVERINFO tells it (0: unknown)',
                                      minimum=0.0, maximum=1e12)
     marker_ids: list[int] = setting(
         [1, 2, 3, 4, 5, 6], 'labeled-marker ids (model id << 16 | marker id, as NatNet '
         'streams them) of the bench markers 1..6', minimum=0, maximum=2**31 - 1,
         length=MARKER_COUNT)
-    length_unit: float = setting(1.0, 'metres per unit of the stream (Motive: 1 m)', 'm',
+    length_unit: float = setting(1.0, 'metres per unit of the stream (Motive: 1 m)',
                                  minimum=1e-6, maximum=1e3)
-    clock_window: float = setting(5.0, 'window of the clock-offset estimate, s', 's',
+    clock_window: float = setting(5.0, 'window of the clock-offset estimate, s',
                                   minimum=0.1, maximum=600.0)
     keepalive_period: float = setting(1.0, 'period of the connect/keep-alive requests, s',
-                                      's', minimum=0.05, maximum=60.0)
+                                      minimum=0.05, maximum=60.0)
 
     def __post_init__(self) -> None:
-        check_ranges(self, 'natnet')
+        check_fields(self, out_of_range('natnet'))
         for name in ('server_address', 'local_address', 'multicast_group'):
             try:
                 address = ipaddress.IPv4Address(getattr(self, name))

@@ -21,8 +21,8 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
+from bifr_bench.parameters import check_fields, out_of_range, setting
 from bifr_bench.sources.natnet_acquisition import CaptureClock
-from bifr_bench.sources.settings import check_ranges, setting
 
 # 8N1: a start bit, 8 data bits, a stop bit.
 BITS_PER_BYTE = 10
@@ -37,23 +37,23 @@ class SerialSettings:
 
     port: str = setting('/dev/ttyUSB0', 'the device: a port or, better, its stable '
                         '/dev/serial/by-id/... link (kept across a replug)')
-    baudrate: int = setting(115200, 'bits per second (8N1)', 'bit/s', minimum=1200,
+    baudrate: int = setting(115200, 'bits per second (8N1)', minimum=1200,
                             maximum=921600)
     pattern: str = setting(r'(?P<value>[-+]?\d+(?:\.\d*)?(?:[eE][-+]?\d+)?)',
                            'regular expression with a group "value" that takes the '
                            'reading out of a line (re.search)')
     device_latency: float = setting(0.0, 'time from the reading to the start of its line, '
-                                    "s (the device's manual)", 's', minimum=0.0, maximum=1.0)
+                                    "s (the device's manual)", minimum=0.0, maximum=1.0)
     reconnect_period: float = setting(0.5, 'wait between attempts to reopen a lost port, s',
-                                      's', minimum=0.01, maximum=60.0)
+                                      minimum=0.01, maximum=60.0)
     line_rate: float = setting(0.0, "the device's fixed rate of lines, Hz, to stamp them "
-                               'from its clock (0: no fixed rate, stamp on arrival)', 'Hz',
+                               'from its clock (0: no fixed rate, stamp on arrival)',
                                minimum=0.0, maximum=100000.0)
     clock_window: float = setting(5.0, "window of the device clock's offset estimate, s "
-                                  '(with line_rate)', 's', minimum=0.1, maximum=600.0)
+                                  '(with line_rate)', minimum=0.1, maximum=600.0)
 
     def __post_init__(self) -> None:
-        check_ranges(self, 'serial')
+        check_fields(self, out_of_range('serial'))
         if self.baudrate not in BAUD_RATES:
             raise ValueError(f'serial baudrate = {self.baudrate!r} is not a standard rate: '
                              f'allowed one of {", ".join(map(str, BAUD_RATES))}')
@@ -171,7 +171,7 @@ class SerialEncoderSettings(SerialSettings):
                             'counts_per_revolution), degrees or radians',
                             choices=('counts', 'degrees', 'radians'))
     zero_offset: float = setting(0.0, 'the reading, as an angle, when the rod hangs at '
-                                 'rest (γ = 0), rad', 'rad', minimum=-7.0, maximum=7.0)
+                                 'rest (γ = 0), rad', minimum=-7.0, maximum=7.0)
     direction: int = setting(1, '+1 if the reading grows as γ grows (the robot rises), else '
                              '-1', minimum=-1, maximum=1)
 
