@@ -21,6 +21,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from std_srvs.srv import Trigger
 
 from bifr_bench.config import bench_config_path, node_section
+from bifr_bench.parameters import from_parameters, parameters_of
 from bifr_bench.ros.time import to_seconds
 from bifr_bench.sensors.mocap import MocapModel, MocapSettings
 from bifr_bench.sensors.sampling import TruthSampler
@@ -37,14 +38,8 @@ IDS = [101, 102, 103, 104, 105, 106]
 def _tracker() -> MocapModel:
     """The tracker model with the configuration's marker placement (as the mocap node)."""
     path = bench_config_path(MODEL)
-    s = {**{k: v for k, v in node_section(path, 'sensors', 'mocap').items()}}
-    settings = MocapSettings(
-        rate=s['rate'], noise=s['noise'], rod_marker_distances=tuple(s['rod_marker_distances']),
-        wing_root_offset=s['wing_root_offset'],
-        wing_marker_distances=tuple(s['wing_marker_distances']),
-        horizon_markers=tuple(map(tuple, np.reshape(s['horizon_markers'], (-1, 3)))),
-        tracker_rpy=tuple(np.deg2rad(s['tracker_rpy_deg'])),
-        tracker_offset=tuple(s['tracker_offset']))
+    defaults = {p.name: p.default for p in parameters_of(MocapSettings)}
+    settings = from_parameters(MocapSettings, defaults | node_section(path, 'sensors', 'mocap'))
     return MocapModel(settings, load_config(path).bench.rod_length, seed=5)
 
 
