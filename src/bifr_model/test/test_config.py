@@ -162,6 +162,18 @@ def test_replace_validates_again() -> None:
         config.replace(robot=dataclasses.replace(config.robot, mass=-1.0))
 
 
+def test_the_mount_override_is_one_function() -> None:
+    # The one override bench_sim, the estimator and Bench share: none or '' keeps the file's.
+    config = default_config('A')
+    assert config.bench.mount == 'spring'
+    assert config.with_mount(None) is config and config.with_mount('') is config
+    rigid = config.with_mount('rigid')
+    assert rigid.bench.mount == 'rigid' and rigid.robot == config.robot
+    assert rigid.bench.mount_stiffness == config.bench.mount_stiffness
+    with pytest.raises(ConfigError, match='bench.mount'):
+        config.with_mount('hinge')
+
+
 def test_pitch_keys_are_the_papers_fifteen() -> None:
     assert len(PITCH_KEYS) == 15 and len(set(PITCH_KEYS)) == 15
     assert set(default_config('A').aerodynamics.pitch) == set(PITCH_KEYS)
