@@ -14,11 +14,11 @@ import numpy as np
 
 from bifr_bench.config import load_model_config
 from bifr_bench.errors import StartupError
+from bifr_bench.parameters import parameters_of
 from bifr_bench.ros.node_main import run_node
 from bifr_bench.ros.parameters import Parameter
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.ros.sensor_node import SensorNode, TruthState
-from bifr_bench.ros.settings_parameters import settings_from, settings_parameters
 from bifr_bench.sensors.mocap import MARKER_IDS, MocapModel, MocapSettings
 from bifr_bench.sensors.sampling import TruthSampler
 from bifr_bench.sources.lab_files import read_mocap
@@ -30,34 +30,12 @@ from bifr_msgs.msg import Marker, MarkerFrame
 # this only bounds the publishing delay.
 NATNET_POLL_PERIOD = 0.002
 
-_DEFAULTS = MocapSettings()
-PARAMETERS = [
-    Parameter('rate', _DEFAULTS.rate, 'frame rate, Hz', minimum=1.0, maximum=2000.0),
-    Parameter('noise', _DEFAULTS.noise, 'standard deviation of each coordinate, m',
-              minimum=0.0, maximum=0.01),
-    Parameter('dropout_rate', _DEFAULTS.dropout_rate, 'occlusions per second per marker',
-              minimum=0.0, maximum=100.0),
-    Parameter('dropout_duration', _DEFAULTS.dropout_duration, 'length of an occlusion, s',
-              minimum=1e-3, maximum=10.0),
-    Parameter('rod_marker_distances', list(_DEFAULTS.rod_marker_distances),
-              'distances of markers 1 and 2 from the hinge along the rod, m (s1 < s2)',
-              minimum=0.0, maximum=10.0, length=2),
-    Parameter('wing_root_offset', _DEFAULTS.wing_root_offset,
-              'lateral offset of the wing root from the rod end, m', minimum=-1.0, maximum=1.0),
-    Parameter('wing_marker_distances', list(_DEFAULTS.wing_marker_distances),
-              'distances of markers 3 and 4 from the wing root along the leading edge, m '
-              '(r3 < r4)', minimum=0.0, maximum=2.0, length=2),
-    Parameter('horizon_markers', [c for p in _DEFAULTS.horizon_markers for c in p],
-              'bench-frame positions of markers 5 and 6, x5 y5 z5 x6 y6 z6, m',
-              minimum=-10.0, maximum=10.0, length=6),
-    Parameter('tracker_rpy_deg', [float(np.rad2deg(a)) for a in _DEFAULTS.tracker_rpy],
-              'roll, pitch, yaw of the bench frame in the tracker frame, degrees',
-              minimum=-360.0, maximum=360.0, length=3),
-    Parameter('tracker_offset', list(_DEFAULTS.tracker_offset),
-              'position of the hinge in the tracker frame, m', minimum=-100.0, maximum=100.0,
-              length=3),
+# The tracker's parameters are MocapSettings' fields (stated once, there; two in another
+# form: horizon_markers flattened, tracker_rpy in degrees); the rest are the node's own and
+# its live source's.
+PARAMETERS = parameters_of(MocapSettings) + [
     Parameter('frame_id', 'mocap', "the tracker's frame"),
-] + settings_parameters(NatNetSettings, 'natnet_')
+] + parameters_of(NatNetSettings, prefix='natnet_')
 
 
 class MocapNode(SensorNode):
@@ -74,7 +52,7 @@ class MocapNode(SensorNode):
         super().__init__('mocap', PARAMETERS)
 
     def setup_live_source(self, source: str) -> None:
-        settings = settings_from(NatNetSettings, self.settings, 'natnet_')
+        settings = self.settings_of(NatNetSettings, 'natnet_')
         self.acquisition = NatNetAcquisition(settings)
         try:
             self.link = NatNetLink(settings)
@@ -116,18 +94,7 @@ class MocapNode(SensorNode):
 
     def setup_sensor(self) -> None:
         s = self.settings
-        try:
-            settings = MocapSettings(
-                rate=s['rate'], noise=s['noise'], dropout_rate=s['dropout_rate'],
-                dropout_duration=s['dropout_duration'],
-                rod_marker_distances=tuple(s['rod_marker_distances']),
-                wing_root_offset=s['wing_root_offset'],
-                wing_marker_distances=tuple(s['wing_marker_distances']),
-                horizon_markers=tuple(map(tuple, np.reshape(s['horizon_markers'], (-1, 3)))),
-                tracker_rpy=tuple(np.deg2rad(s['tracker_rpy_deg'])),
-                tracker_offset=tuple(s['tracker_offset']))
-        except ValueError as error:
-            raise StartupError(str(error)) from error
+        settings = self.settings_of(MocapSettings)
         rod_length = load_model_config(self.config_path).bench.rod_length
         self.model = MocapModel(settings, rod_length, seed=s['seed'])
         self.sampler = TruthSampler(settings.rate)

@@ -5,9 +5,11 @@ from __future__ import annotations
 
 import time
 from abc import abstractmethod
+from collections.abc import Callable
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
-from typing import Any, cast
+from typing import Any, TypeVar, cast
 
 import numpy as np
 from builtin_interfaces.msg import Time
@@ -16,6 +18,7 @@ from rclpy.publisher import Publisher
 
 from bifr_bench.config import ROBOT_MODELS, node_section, resolve_config_path
 from bifr_bench.message_batches import BENCH_STATE_ARRAYS, BenchStateBatch, CdrError
+from bifr_bench.parameters import from_parameters
 from bifr_bench.ros.diagnostics import (
     ERROR,
     OK,
@@ -32,8 +35,11 @@ from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.ros.queued import queued_messages
 from bifr_bench.ros.time import to_stamp
 from bifr_bench.small_batches import decode
+from bifr_bench.sources.daqmx_acquisition import BlockStream
 from bifr_bench.sources.errors import LabFileError
 from bifr_msgs.msg import BenchState
+
+T = TypeVar('T')
 
 SOURCES = ('sim', 'csv', 'natnet', 'serial', 'daqmx', 'manual')
 # Ground-truth messages one callback takes at most (1 s of /bench/state at 100 msg/s).
@@ -105,6 +111,8 @@ class SensorNode(Node):
 
     def __init__(self, name: str, parameters: list[Parameter]):
         super().__init__(name)
+        self.daqmx: Any = None   # a DaqmxReader (read_daqmx; its module loads NI's driver)
+        self.blocks: BlockStream | None = None
         common = declare_parameters(self, COMMON_PARAMETERS)
         self.config_path = resolve_config_path(common['robot_model'], common['config_file'])
         where = f'config_file {str(self.config_path)!r}: sensors'
@@ -156,6 +164,14 @@ class SensorNode(Node):
             self.create_timer(0.005, self._on_replay_timer)
         DiagnosticsPublisher(self, self._status)
 
+    def settings_of(self, cls: type[T], prefix: str = '') -> T:
+        """The settings dataclass ``cls`` made of this node's parameters ``prefix`` + field
+        (bifr_bench.parameters.from_parameters); StartupError if ``cls`` refuses them."""
+        try:
+            return from_parameters(cls, self.settings, prefix)
+        except ValueError as error:
+            raise StartupError(str(error)) from error
+
     # The instrument sources this sensor has besides "sim" and "csv".
     LIVE_SOURCES: tuple[str, ...] = ()
 
@@ -171,7 +187,27 @@ class SensorNode(Node):
     def source_problem(self) -> str:
         """What went wrong with the instrument since the last status (empty: nothing);
         a problem makes the status ERROR."""
-        return ''
+        return self.blocks.problem() if self.blocks is not None else ''
+
+    def read_daqmx(self, reader: Any, max_clock_drift: float, period: float,
+                   publish: Callable[[np.ndarray, np.ndarray], int]) -> None:
+        """Publish the blocks of an NI-DAQmx task (``reader``: a daqmx_adapter.DaqmxReader),
+        taken every ``period`` s, each stamped on the task's sample clock at ``rate``
+        (BlockStream, realigned past ``max_clock_drift`` s), by ``publish(stamps s since the
+        origin, values) -> count``. The task's faults are the source problem, its clock's
+        figures in the status; it is closed with the node."""
+        self.daqmx = reader
+        self.blocks = BlockStream(self.settings['rate'], max_clock_drift)
+        self.create_timer(period, partial(self._on_daqmx, publish))
+
+    def _on_daqmx(self, publish: Callable[[np.ndarray, np.ndarray], int]) -> None:
+        assert self.daqmx is not None and self.blocks is not None
+        for event in self.daqmx.drain():
+            block = self.blocks.handle(event.kind, event.values, event.times, event.message)
+            if block is not None:
+                stamps, values = block
+                self._published(publish(np.array([self.live_seconds(t) for t in stamps]),
+                                        values))
 
     @abstractmethod
     def setup_sensor(self) -> None:
@@ -211,7 +247,9 @@ class SensorNode(Node):
         return None
 
     def destroy_node(self) -> None:
-        """Destroy the ground-truth intake (if polled), then the node."""
+        """Close the NI-DAQmx task and the ground-truth intake (if any), then the node."""
+        if self.daqmx is not None:
+            self.daqmx.close()
         intake = getattr(self, '_intake', None)
         if intake is not None:
             intake.destroy()
@@ -301,5 +339,5 @@ class SensorNode(Node):
         return Status(OK, 'ok', values)
 
     def extra_status(self) -> dict[str, object]:
-        """Sensor-specific diagnostics values."""
-        return {}
+        """Sensor-specific diagnostics values (here: the NI-DAQmx task's, if any)."""
+        return self.blocks.status() if self.blocks is not None else {}
