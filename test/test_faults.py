@@ -62,7 +62,8 @@ def test_a_stalled_estimator_catches_up_or_counts_what_it_lost(log_dir: Path,
     """The publishers keep 5 s (depth 5000 at 1 kHz), the transport's buffers 0–6 s more
     (measured): a 3 s stall loses nothing, an 8 s stall up to 3 s of encoder samples, a
     15 s one 4–10 s; the estimator's own stamps say how many, and the node lives on and
-    publishes steady cycles and means again."""
+    publishes steady cycles and means again (subscribing anew to a topic that went deaf
+    in the stall, ros/intake.py)."""
     with GraphProbe() as probe, _oscillatory_graph(log_dir) as nodes:
         cycles = probe.subscribe('/estimator/cycles', CycleKinematics)
         means = probe.subscribe('/estimator/mean_thrust', MeanThrust)
@@ -88,10 +89,16 @@ def test_a_stalled_estimator_catches_up_or_counts_what_it_lost(log_dir: Path,
     lost = int(report['lost_in_transport.pendulum/joint_states'])
     gaps = int(report['encoder.gaps'])
     hole = float(report['encoder.gap_time'])
-    print(f'stall {stall:g} s: encoder gaps {gaps}, hole {hole:.3f} s, DDS lost {lost}')
+    revived = {k: v for k, v in report.items() if k.startswith('revived.') and v != '0'}
+    print(f'stall {stall:g} s: encoder gaps {gaps}, hole {hole:.3f} s, DDS lost {lost}, '
+          f'revived {revived}')
     # Samples missing by the stamps: a gap of L s at 1 kHz is L × 1000 − 1 samples.
     missing = round(hole * 1000) - gaps
-    if stall < 5.0 or gaps == 0:
+    if revived:
+        # A topic deaf after the stall: every topic subscribed anew, on a new participant
+        # (ros/intake.py); what the encoder missed meanwhile is counted like any hole.
+        assert 0 <= lost <= missing + 5, report
+    elif stall < 5.0 or gaps == 0:
         assert stall < 5.0 + 6.0 and (lost, gaps) == (0, 0), report
     else:
         # What the writers no longer keep is gone, and it shows in the stamps.

@@ -103,9 +103,14 @@ class EstimatorNode(Node):
         # bulk (bifr_bench.message_batches) and fed in order, instead of one executor
         # wake-up and one Python message object per sample (≈ 2,200 a second at the default
         # rates): the outputs are only computed at the poll anyway (ros/intake.py).
+        # A stream that falls silent for staleness_timeout while its publisher lives is
+        # subscribed anew (ros/intake.py); not the stroboscope, whose readings may be
+        # manual and seldom, nor the zero, read once per tare.
         self.intake = PolledIntake(self, 'estimator_intake')
         for topic, cls in INPUT_TOPICS.items():
-            self.intake.subscribe(topic, cls, SENSOR_QOS, partial(self._on_lost, topic))
+            self.intake.subscribe(topic, cls, SENSOR_QOS, partial(self._on_lost, topic),
+                                  revive_after=settings.staleness_timeout
+                                  if topic in _ALIGNED_STREAMS else None)
         self.types = {topic: type_name_of(cls) for topic, cls in INPUT_TOPICS.items()}
         self.malformed = 0
         self.received = 0
@@ -197,6 +202,7 @@ class EstimatorNode(Node):
             'estimator_restarts': self.restarts,
             'malformed_messages': self.malformed,
             **{f'lost_in_transport.{topic}': self.lost[topic] for topic in INPUT_TOPICS},
+            **{f'revived.{topic}': self.intake.revived[topic] for topic in _ALIGNED_STREAMS},
             **self.snapshot.key_values()}
         clocks = self.stream_clocks.report(time.time())   # the DDS arrivals' clock
         frequency = next((f for f in (self.snapshot.cycle_frequency,
