@@ -5,6 +5,7 @@ from pathlib import Path
 
 import pytest
 
+from bifr_bench.nodes.catalog import all_node_parameters
 from bifr_bench.ros.estimator_io import INPUT_TOPICS, OUTPUT_TOPICS
 
 ROOT = Path(__file__).resolve().parents[3]
@@ -22,7 +23,7 @@ def _tables_tool():
 
 
 TABLES = _tables_tool()
-NODES = dict(TABLES.NODES)
+NODES = dict(all_node_parameters())
 
 
 @pytest.mark.parametrize('node', sorted(NODES))
