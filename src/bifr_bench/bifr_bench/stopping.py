@@ -2,7 +2,7 @@
 
 A node has to destroy itself, a recorder has to close its bag and a launcher has to end its
 children when the user presses Ctrl-C or a supervisor sends SIGTERM; both signals then only
-set an event that the process's loop watches between callbacks. (rclpy's default handlers
+set a flag that the process's loop watches between callbacks. (rclpy's default handlers
 raise KeyboardInterrupt wherever the interpreter is, also inside the executor while it takes
 a message, which then fails with a RuntimeError.) A second signal while stopping raises
 ``KeyboardInterrupt`` (to hurry the stop), unless the process must not be interrupted (a
@@ -12,33 +12,58 @@ recorder closing its bag).
 from __future__ import annotations
 
 import signal
-import threading
+import time
 from types import FrameType, TracebackType
-from typing import Any
+from typing import Any, Protocol
+
+
+class StopFlag(Protocol):
+    """What a loop that can be stopped reads: a StopRequest or a threading.Event."""
+
+    def is_set(self) -> bool: ...
+
+    def wait(self, timeout: float) -> bool: ...
 
 
 class StopRequest:
-    """Context manager: while active, SIGINT/SIGTERM set ``event`` instead of killing.
+    """Context manager: while active, SIGINT/SIGTERM request a stop instead of killing.
+
+    The handler only sets plain attributes: a handler runs in the main thread between any
+    two bytecodes, also inside ``threading.Event.wait``'s own locked section, so a handler
+    that took a lock (``Event.set``) could wait for itself forever — a launch deaf to
+    SIGINT and SIGTERM alike until SIGKILL, seen once in a fresh-clone run. Waiting is
+    sleeping (:meth:`wait`), which a signal interrupts to run the handler.
 
     Args:
         interruptible: whether a second signal raises ``KeyboardInterrupt``; if not, it is
             ignored.
 
     Attributes:
-        event: set when a stop was requested.
         signum: the signal that requested it (None before).
     """
 
     def __init__(self, interruptible: bool = True) -> None:
         self.interruptible = interruptible
-        self.event = threading.Event()
         self.signum: int | None = None
+        self._requested = False
         self._previous: dict[int, Any] = {}
 
     @property
     def requested(self) -> bool:
         """Whether a stop was requested."""
-        return self.event.is_set()
+        return self._requested
+
+    def is_set(self) -> bool:
+        """Whether a stop was requested (as ``threading.Event.is_set``)."""
+        return self._requested
+
+    def wait(self, timeout: float) -> bool:
+        """Sleep ``timeout`` s unless a stop was requested; whether one is (as
+        ``threading.Event.wait``, but a request during the sleep ends it only at its end:
+        poll with short timeouts)."""
+        if not self._requested:
+            time.sleep(timeout)
+        return self._requested
 
     @property
     def signal_name(self) -> str:
@@ -46,12 +71,12 @@ class StopRequest:
         return signal.Signals(self.signum).name if self.signum is not None else ''
 
     def _handle(self, signum: int, frame: FrameType | None) -> None:
-        if self.event.is_set():
+        if self._requested:
             if self.interruptible:
                 raise KeyboardInterrupt
             return
         self.signum = signum
-        self.event.set()
+        self._requested = True
 
     def __enter__(self) -> StopRequest:
         for signum in (signal.SIGINT, signal.SIGTERM):

@@ -7,7 +7,6 @@ rate factor), each topic with the QoS its publishers offered when it was recorde
 
 from __future__ import annotations
 
-import threading
 import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
@@ -24,6 +23,7 @@ from bifr_bench.bag.errors import BagError
 from bifr_bench.bag.qos import playback_qos
 from bifr_bench.bag.reader import checked_messages, open_bag
 from bifr_bench.ros.messages import MessageTypeError, get_message_class
+from bifr_bench.stopping import StopFlag
 
 
 @dataclass(frozen=True)
@@ -101,7 +101,7 @@ class Player:
                                             reliability=ReliabilityPolicy.RELIABLE,
                                             durability=DurabilityPolicy.VOLATILE))
 
-    def wait_for_subscribers(self, stop: threading.Event) -> None:
+    def wait_for_subscribers(self, stop: StopFlag) -> None:
         """Wait until the publishers have ``options.wait_for_subscribers`` subscriptions in all.
 
         Raises:
@@ -119,7 +119,7 @@ class Player:
                                f'{self.options.wait_timeout:g} s (they have {have})')
             stop.wait(0.02)
 
-    def play(self, stop: threading.Event,
+    def play(self, stop: StopFlag,
              on_start: Callable[[], None] | None = None) -> int:
         """Play until the end (or forever with ``loop``) or until ``stop`` is set.
 
@@ -141,7 +141,7 @@ class Player:
         self._wait_for_acks(stop)
         return self.published
 
-    def _play_once(self, stop: threading.Event) -> None:
+    def _play_once(self, stop: StopFlag) -> None:
         rate = self.options.rate
         clock_period = 1.0 / self.options.clock_hz if self.options.clock_hz else None
         start_wall: float | None = None
@@ -178,7 +178,7 @@ class Player:
         message.clock.sec, message.clock.nanosec = divmod(timestamp, 10**9)
         self.clock.publish(message)
 
-    def _wait_for_acks(self, stop: threading.Event, timeout: float = 10.0) -> None:
+    def _wait_for_acks(self, stop: StopFlag, timeout: float = 10.0) -> None:
         """Give reliable subscribers the time to receive the last messages."""
         deadline = time.monotonic() + timeout
         publishers: Sequence[Publisher] = list(self.publishers.values())

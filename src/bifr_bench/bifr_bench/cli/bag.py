@@ -184,7 +184,7 @@ def run_play(args: argparse.Namespace) -> int:
         node = Node('bifr_bag_play')
         try:
             player = Player(node, args.bag, options)
-            published = player.play(stop.event, on_start=lambda: node.get_logger().info(
+            published = player.play(stop, on_start=lambda: node.get_logger().info(
                 f"Playing '{args.bag}' at rate {args.rate:g}"))
         except BagError as error:
             raise CliError(str(error)) from error

@@ -187,7 +187,7 @@ class LaunchRunner:
                     elif self._collect(stopping=False):
                         shutdown_reason = 'a process with on_exit="shutdown" ended'
                     else:
-                        stop.event.wait(0.05)
+                        stop.wait(0.05)
             except KeyboardInterrupt:  # a second signal before the shutdown began
                 shutdown_reason = 'interrupted twice'
                 self.sigterm_timeout = 0.0
