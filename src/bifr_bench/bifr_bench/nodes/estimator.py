@@ -49,6 +49,12 @@ _TAKE_LIMIT = 1000
 # stroboscope, whose offsets are only reported (docs/network.md).
 _ALIGNED_STREAMS = ('load_cell/wrench', 'pendulum/joint_states', 'mocap/markers')
 _CLOCK_STREAMS = _ALIGNED_STREAMS + ('stroboscope/frequency',)
+# s of running time a watched stream that had received may stay silent, its publisher
+# alive, before its reader counts as deaf and the intake moves to a new participant. A
+# sensor that pauses while alive (all sensors stopped for 2 s in test_estimator_robustness,
+# a DAQ task restarting) must not cost that move: with 0.5 s (its staleness_timeout) that
+# test once waited 20 s in vain for means after the pause. A deaf reader is left 5 s.
+_REVIVE_AFTER = 5.0
 
 PARAMETERS = [
     Parameter('setup', 'fixed', 'the test: "fixed" (load cell) or "oscillatory" (pendulum)',
@@ -103,13 +109,13 @@ class EstimatorNode(Node):
         # bulk (bifr_bench.message_batches) and fed in order, instead of one executor
         # wake-up and one Python message object per sample (≈ 2,200 a second at the default
         # rates): the outputs are only computed at the poll anyway (ros/intake.py).
-        # A stream that falls silent for staleness_timeout while its publisher lives is
-        # subscribed anew (ros/intake.py); not the stroboscope, whose readings may be
-        # manual and seldom, nor the zero, read once per tare.
+        # A stream silent for _REVIVE_AFTER while its publisher lives is subscribed anew
+        # (ros/intake.py); not the stroboscope, whose readings may be manual and seldom,
+        # nor the zero, read once per tare.
         self.intake = PolledIntake(self, 'estimator_intake')
         for topic, cls in INPUT_TOPICS.items():
             self.intake.subscribe(topic, cls, SENSOR_QOS, partial(self._on_lost, topic),
-                                  revive_after=settings.staleness_timeout
+                                  revive_after=_REVIVE_AFTER
                                   if topic in _ALIGNED_STREAMS else None)
         self.types = {topic: type_name_of(cls) for topic, cls in INPUT_TOPICS.items()}
         self.malformed = 0
