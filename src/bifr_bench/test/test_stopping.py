@@ -2,9 +2,9 @@
 
 A handler runs in the main thread between any two bytecodes, also inside the locked part
 of ``threading.Event.wait``; a handler that called ``Event.set`` then waited for itself
-forever (measured with the old handler and `stop.event.wait(0)`: 19 of 30 processes hung in this
-loop). A
-process that polls its StopRequest as fast as it can must end at every SIGINT."""
+forever (measured with the old handler and ``stop.event.wait(0)``: 19 of 30 processes
+hung in this loop). A process that polls its StopRequest as fast as it can must end at
+every SIGINT."""
 
 from __future__ import annotations
 
