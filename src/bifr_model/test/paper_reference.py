@@ -6,8 +6,9 @@ before the model options (a3d820a), from a checkout of that commit:
     PYTHONPATH=OLD/src/bifr_model python src/bifr_model/test/paper_reference.py OUT.json
 
 test_model_options.py computes the same with the current code and compares bit for bit on
-the platform that wrote the file (numpy version, machine, CPU model: BLAS kernels differ
-between CPUs in the last bits), to 1e-13 elsewhere. Only APIs that existed then are used.
+the platform that wrote the file (numpy version, machine, CPU model and numpy's SIMD
+kernels: they differ between CPUs in the last bits), to 1e-13 elsewhere (measured on
+another CPU of the same model name, with AVX-512: at most 1.4e-14 of the largest value). Only APIs that existed then are used.
 """
 
 from __future__ import annotations
@@ -26,7 +27,9 @@ from bifr_model.prediction import model_cycle
 
 
 def fingerprint() -> str:
-    """What floating-point results may depend on: numpy, the machine and its CPU model."""
+    """What floating-point results may depend on: numpy, the machine, its CPU model and the
+    SIMD kernels numpy dispatches to on it (two CPUs of one model name may differ: AVX-512
+    or not gives sin and exp that differ in the last bits)."""
     cpu = ''
     try:
         with open('/proc/cpuinfo', encoding='utf-8') as handle:
@@ -34,7 +37,12 @@ def fingerprint() -> str:
                         if line.startswith('model name')), '')
     except OSError:
         pass
-    return f'numpy {np.__version__}, {platform.machine()}, {cpu}'
+    try:
+        from numpy._core._multiarray_umath import __cpu_dispatch__, __cpu_features__
+        kernels = ' '.join(t for t in __cpu_dispatch__ if __cpu_features__.get(t))
+    except ImportError:   # a numpy without them: the CPU model alone
+        kernels = ''
+    return f'numpy {np.__version__}, {platform.machine()}, {cpu}, kernels {kernels}'
 
 
 def compute() -> dict[str, Any]:

@@ -82,7 +82,7 @@ def test_default_model_is_bitwise_the_implementation_before_the_options() -> Non
         for key, values in stored[model].items():
             if same_platform:
                 assert now[model][key] == values, f'model {model}: {key} changed'
-            else:       # other BLAS kernels: equal to rounding
+            else:       # other SIMD kernels: equal to rounding
                 assert np.allclose(now[model][key], values, rtol=1e-13,
                                    atol=1e-13 * np.max(np.abs(values))), key
 
