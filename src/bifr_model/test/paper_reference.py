@@ -8,7 +8,8 @@ before the model options (a3d820a), from a checkout of that commit:
 test_model_options.py computes the same with the current code and compares bit for bit on
 the platform that wrote the file (numpy version, machine, CPU model and numpy's SIMD
 kernels: they differ between CPUs in the last bits), to 1e-13 elsewhere (measured on
-another CPU of the same model name, with AVX-512: at most 1.4e-14 of the largest value). Only APIs that existed then are used.
+another CPU of the same model name, with AVX-512: at most 1.4e-14 of the largest value).
+Only APIs that existed then are used.
 """
 
 from __future__ import annotations
