@@ -8,8 +8,8 @@ WrenchStamped messages on one topic for --duration seconds (reliable, keep last 
 receiver counts what arrives: a bare subscriber (this script in `--bare` mode: a raw
 subscription that only counts, spun like the recorder) and `bifr bag record`, back to back at
 each rate. A rate is held when every published message arrived in one of --attempts tries.
-Prints each step, the highest rate each receiver holds
-and their ratio (the goal: >= 0.9). Run it on an otherwise idle machine; the figures depend on
+Prints each step with the receiver's CPU per message while the publisher ran, the highest
+rate each receiver holds and their ratio (the goal: >= 0.9). Run it on an otherwise idle machine; the figures depend on
 the CPU. Not a test: it asserts nothing.
 """
 
@@ -74,8 +74,16 @@ def _bifr() -> str:
     return executable('bifr_bench', 'bifr')
 
 
-def _step(receiver: str, rate: int, duration: float, scratch: Path) -> tuple[int, int]:
-    """One rate with one receiver: (published, received)."""
+def _cpu_seconds(pid: int) -> float:
+    """User + system CPU time of a process so far, s (Linux /proc)."""
+    fields = Path(f'/proc/{pid}/stat').read_text().rsplit(')', 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
+
+
+def _step(receiver: str, rate: int, duration: float, scratch: Path
+          ) -> tuple[int, int, float]:
+    """One rate with one receiver: (published, received, the receiver's CPU s per message
+    while the publisher ran)."""
     from bifr_bench.testing import ManagedProcess
 
     count = int(rate * duration)
@@ -88,15 +96,17 @@ def _step(receiver: str, rate: int, duration: float, scratch: Path) -> tuple[int
         ready, done = r'Recording to', r'Recorded (\d+) messages'
     with ManagedProcess(argv, scratch / f'{tag}.log') as process:
         process.wait_for_output(ready, timeout=30)
+        cpu = _cpu_seconds(process.pid)
         publish = subprocess.run(
             [_bifr(), 'topic', 'pub', TOPIC, TYPE, VALUES, '--rate', str(rate), '--times',
              str(count), '-w', '1'], capture_output=True, text=True, timeout=duration * 5 + 60)
         published = int(re.search(r'published (\d+)', publish.stdout).group(1))  # type: ignore
+        cpu = (_cpu_seconds(process.pid) - cpu) / max(published, 1)
         process.signal(signal.SIGINT)
         received = int(process.wait_for_output(done, timeout=60).group(1))
         process.wait(timeout=30)
     shutil.rmtree(scratch / f'bag_{tag}', ignore_errors=True)
-    return published, received
+    return published, received, cpu
 
 
 def main(args: list[str] | None = None) -> int:
@@ -130,12 +140,14 @@ def main(args: list[str] | None = None) -> int:
                     continue
                 for attempt in range(1, parsed.attempts + 1):
                     start = time.monotonic()
-                    published, received = _step(receiver, rate, parsed.duration, scratch)
+                    published, received, cpu = _step(receiver, rate, parsed.duration,
+                                                     scratch)
                     elapsed = time.monotonic() - start
                     lossless = received == published
                     print(f'{receiver:>6} {rate:>6} Hz (attempt {attempt}): published '
-                          f'{published}, received {received} ({elapsed:.1f} s)'
-                          f'{"" if lossless else "  LOSS"}', flush=True)
+                          f'{published}, received {received} ({elapsed:.1f} s), '
+                          f'{cpu * 1e6:.0f} µs CPU per message, {cpu * rate * 100:.1f} % '
+                          f'of a core{"" if lossless else "  LOSS"}', flush=True)
                     if lossless:
                         held[receiver] = rate
                         break

@@ -12,19 +12,18 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any, Protocol
 
-from rclpy.executors import Executor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
-from rclpy.subscription import Subscription
 from rclpy.topic_or_service_is_hidden import topic_or_service_is_hidden
 
 from bifr_bench.bag.errors import BagError, UnknownTypeError
-from bifr_bench.bag.qos import subscription_qos, to_bag_qos
+from bifr_bench.bag.qos import DEFAULT_DEPTH, subscription_qos, to_bag_qos
+from bifr_bench.ros.intake import PolledIntake
 from bifr_bench.ros.messages import MessageTypeError, get_message_class
 
-# Messages a subscription callback takes beyond the one it was called with, at most: a bound
-# that keeps the other topics and the timers served during a burst.
-_MAX_TAKES_PER_CALLBACK = 200
+# s between two takes of what the subscriptions received: at 1 kHz, 50 messages of a
+# queue DEFAULT_DEPTH (1000) deep, so a recorder starved for 20 take periods loses nothing.
+TAKE_PERIOD = 0.05
 
 
 class RawSink(Protocol):
@@ -66,41 +65,48 @@ class Recorder:
     """Records the selected topics of the graph a node sees into a ``BagWriter`` (or any
     ``RawSink``: the live view reuses the recorder's discovery and raw subscriptions).
 
+    The messages are taken on a timer, every ``take_period``, from raw subscriptions that
+    wake no executor (``PolledIntake``): an executor wake-up per message was most of the
+    recorder's CPU, and a queue as deep as ``DEFAULT_DEPTH`` holds many take periods.
+
     Args:
         node: the node to subscribe with; the caller spins it.
         writer: the open bag, or another sink.
         selection: the topics.
         discovery_period: s between two looks at the graph for new topics.
         flush_period: s between two flushes to disk (what a kill can lose at most).
+        take_period: s between two takes of what arrived.
     """
 
     def __init__(self, node: Node, writer: RawSink, selection: TopicSelection,
-                 discovery_period: float = 0.5, flush_period: float = 1.0):
+                 discovery_period: float = 0.5, flush_period: float = 1.0,
+                 take_period: float = TAKE_PERIOD):
         self.node = node
         self.writer = writer
         self.selection = selection
         self.error: BagError | None = None
-        self._subscriptions: dict[str, Subscription] = {}
+        self._intake = PolledIntake(node, f'{node.get_name()}_intake')
+        self._connections: dict[str, Any] = {}
         self._skipped: set[str] = set()
         # After stop(): the moment (receive clock, ns) and the topics that have delivered a
         # message received later, i.e. whose queue holds nothing from before the stop.
         self._stopped_at: int | None = None
         self._caught_up: set[str] = set()
-        self._taken = 0
         self._logger = node.get_logger()
         self.discover()
-        self._discovery_timer = node.create_timer(discovery_period, self.discover)
-        self._flush_timer = node.create_timer(flush_period, self.flush)
+        self._timers = [node.create_timer(discovery_period, self.discover),
+                        node.create_timer(flush_period, self.flush),
+                        node.create_timer(take_period, self.take)]
 
     @property
     def topics(self) -> list[str]:
         """The topics subscribed so far."""
-        return sorted(self._subscriptions)
+        return sorted(self._connections)
 
     def discover(self) -> None:
         """Subscribe to every selected topic of the graph not subscribed yet."""
         for topic, types in self.node.get_topic_names_and_types():
-            if topic in self._subscriptions or topic in self._skipped:
+            if topic in self._connections or topic in self._skipped:
                 continue
             if not self.selection.wants(topic):
                 continue
@@ -128,44 +134,33 @@ class Recorder:
         except BagError as error:
             self._fail(error)
             return
-        write = self.writer.write
-        taken: list[Subscription] = []
-
-        def keep(data: bytes, info: dict[str, Any]) -> bool:
-            """Write one message unless it arrived after stop(); whether to take more."""
-            received = info.get('received_timestamp') or time.time_ns()
-            if self._stopped_at is not None and received > self._stopped_at:
-                self._caught_up.add(topic)
-                return False
-            write(connection, received, data)
-            self._taken += 1
-            return True
-
-        def on_message(data: bytes, info: dict[str, Any]) -> None:
-            if self.error is not None or topic in self._caught_up:
-                return
-            try:
-                if not keep(data, info):
-                    return
-                # Take what else is waiting in the same callback: one executor round per
-                # burst instead of per message, which is most of a message's cost in rclpy.
-                handle = taken[0].handle
-                for _ in range(_MAX_TAKES_PER_CALLBACK):
-                    with handle:
-                        more = handle.take_message(message_class, True)
-                    if more is None or not keep(*more):
-                        break
-            except BagError as error:
-                self._fail(error)
-
-        subscription = self.node.create_subscription(
-            # rclpy also calls a callback of two parameters (message, message info); its
-            # annotation names only the one-parameter form.
-            message_class, topic, on_message, subscription_qos(offered),  # type: ignore[arg-type]
-            raw=True)
-        taken.append(subscription)
-        self._subscriptions[topic] = subscription
+        self._intake.subscribe(topic, message_class, subscription_qos(offered))
+        self._connections[topic] = connection
         self._logger.info(f"Subscribed to topic '{topic}' ({type_name})")
+
+    def take(self) -> int:
+        """Write what every topic received since the last take (after :meth:`stop`: only
+        what was received before it); the number of messages written."""
+        written = 0
+        if self.error is not None:
+            return written
+        write = self.writer.write
+        try:
+            for topic, connection in self._connections.items():
+                if topic in self._caught_up:
+                    continue
+                # One take empties the queue: it holds at most DEFAULT_DEPTH.
+                messages, infos = self._intake.take_with_info(topic, DEFAULT_DEPTH)
+                for data, info in zip(messages, infos, strict=True):
+                    received = info.get('received_timestamp') or time.time_ns()
+                    if self._stopped_at is not None and received > self._stopped_at:
+                        self._caught_up.add(topic)
+                        break
+                    write(connection, received, data)
+                    written += 1
+        except BagError as error:
+            self._fail(error)
+        return written
 
     def flush(self) -> None:
         """Put what was recorded so far on disk."""
@@ -180,23 +175,21 @@ class Recorder:
         self.error = error
 
     def stop(self) -> None:
-        """Stop discovering and flushing; from now on only what was received before this
-        moment is written (the caller then drains and closes the writer)."""
-        self._discovery_timer.cancel()
-        self._flush_timer.cancel()
+        """Stop discovering, taking and flushing; from now on only what was received before
+        this moment is written (the caller then drains and closes the writer)."""
+        for timer in self._timers:
+            timer.cancel()
         self._stopped_at = time.time_ns()
 
-    def drain(self, executor: Executor, limit: float = 5.0) -> None:
+    def drain(self, limit: float = 5.0) -> None:
         """Write what the subscriptions had received before stop(), and nothing after.
 
         Nothing received is lost, yet the recording ends at the stop even while the
         publishers go on (``ros2 bag record`` likewise ends at the signal): a topic is done
-        at its first message received after the stop, and its subscription is destroyed so
-        that it stops waking the executor; the drain ends when no subscription holds
-        anything, or after ``limit`` s.
+        at its first message received after the stop; the drain ends when every topic is
+        done or two takes in a row found nothing, or after ``limit`` s.
 
         Args:
-            executor: the executor that spins the recorder's node.
             limit: s, the longest the drain may take.
         """
         if self._stopped_at is None:
@@ -204,8 +197,13 @@ class Recorder:
         deadline = time.monotonic() + limit
         quiet = 0
         while quiet < 2 and self.error is None and time.monotonic() < deadline:
-            before = (self._taken, len(self._caught_up))
-            executor.spin_once(timeout_sec=0.05)
-            for topic in self._caught_up & self._subscriptions.keys():
-                self.node.destroy_subscription(self._subscriptions.pop(topic))
-            quiet = quiet + 1 if (self._taken, len(self._caught_up)) == before else 0
+            quiet = 0 if self.take() else quiet + 1
+            if self._caught_up >= self._connections.keys():
+                return
+            time.sleep(TAKE_PERIOD)
+
+    def destroy(self) -> None:
+        """Destroy the subscriptions (the recorder's hidden intake node)."""
+        for timer in self._timers:
+            self.node.destroy_timer(timer)
+        self._intake.destroy()

@@ -124,6 +124,7 @@ def run_record(args: argparse.Namespace) -> int:
         executor = SingleThreadedExecutor()
         executor.add_node(node)
         failure: str | None = None
+        recorder: Recorder | None = None
         try:
             recorder = Recorder(node, writer, selection,
                                 discovery_period=args.polling_interval / 1000.0,
@@ -132,11 +133,13 @@ def run_record(args: argparse.Namespace) -> int:
             while not stop.requested and recorder.error is None:
                 executor.spin_once(timeout_sec=0.1)
             recorder.stop()
-            recorder.drain(executor)
+            recorder.drain()
             if recorder.error is not None:
                 failure = (f'recording stopped: {recorder.error}; the bag keeps the messages '
                            'written before')
         finally:
+            if recorder is not None:
+                recorder.destroy()
             try:
                 writer.close()
             except BagError as error:

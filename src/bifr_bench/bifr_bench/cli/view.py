@@ -56,6 +56,7 @@ def run(args: argparse.Namespace) -> int:
         node = Node('bifr_view', start_parameter_services=False)
         executor = SingleThreadedExecutor()
         executor.add_node(node)
+        recorder: Recorder | None = None
         try:
             recorder = Recorder(node, sink, selection,
                                 discovery_period=args.polling_interval / 1000.0,
@@ -64,6 +65,8 @@ def run(args: argparse.Namespace) -> int:
                 executor.spin_once(timeout_sec=0.1)
             recorder.stop()
         finally:
+            if recorder is not None:
+                recorder.destroy()
             sink.close()
             server.stop()
             executor.shutdown()
