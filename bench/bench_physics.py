@@ -67,7 +67,7 @@ def main() -> None:
     spikes = []
     for block in range(8):
         start = time.perf_counter()
-        bench._precompute(block)
+        bench._blocks.compute(block)
         spikes.append(time.perf_counter() - start)
     print(f'  included above: the kinematics and thrust terms of the next 256 steps, '
           f'precomputed in one go: {min(spikes) * 1e3:.1f} ms (median '

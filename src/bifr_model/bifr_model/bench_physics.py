@@ -51,7 +51,7 @@ from .errors import InputError
 from .geometry import BladeElements, blade_elements
 from .inflow import apparent_mass, disc_area, dynamic_inflow, momentum_inflow
 from .kinematics import FourierProfile, SpinUp, flapping_profile, flapping_state
-from .mount import mount_mechanics, mount_modes
+from .mount import MountMechanics, mount_mechanics, mount_modes
 from .wing_inertia import wing_kinematics, wing_reaction
 
 Array = NDArray[np.float64]
@@ -114,6 +114,80 @@ class _Block:
     inflow: list[float] | None = None   # v_i (m/s) added to Δv (aerodynamics.inflow)
 
 
+class _BlockTable:
+    """The state-independent terms of one bench (kinematics, pitch, the thrust terms of every
+    blade element, the wings' reaction) in blocks of ``steps`` steps aligned to absolute step
+    numbers, so that they are the same however :meth:`Bench.advance` is called.
+
+    Args:
+        config, setup, mechanics, clock, dt: those of the :class:`Bench`.
+        elements: number of blade elements.
+        steps: steps a block holds.
+        cache: shared blocks (see :class:`Bench`), or None.
+        clock_key: (f (Hz), spin-up time (s)) as the bench was given them, for the cache key.
+    """
+
+    def __init__(self, config: BenchModelConfig, setup: str, mechanics: MountMechanics,
+                 clock: SpinUp, dt: float, elements: int, steps: int,
+                 cache: dict[tuple[str, int], _Block] | None,
+                 clock_key: tuple[float, float]) -> None:
+        self.config = config
+        self.setup = setup
+        self.mechanics = mechanics
+        self.clock = clock
+        self.dt = dt
+        self.steps = steps
+        self._profile = flapping_profile(config.robot)
+        self._elements = blade_elements(config.robot, elements)
+        self._inflow = steady_inflow(config, clock_key[0], elements)
+        self._cache = cache
+        # everything the blocks depend on (not the mount's stiffness, damping or masses)
+        self._cache_key = repr((config.robot, config.aerodynamics, config.bench.air_density, setup,
+                                mechanics.length, mechanics.thrust_cos, mechanics.thrust_sin,
+                                *clock_key, dt, elements, steps))
+
+    def compute(self, block: int) -> _Block:
+        """Block ``block``: the terms of steps [block·steps, (block + 1)·steps)."""
+        first = block * self.steps
+        half = np.arange(2 * first, 2 * (first + self.steps) + 1)
+        time = np.asarray(half * (0.5 * self.dt), dtype=np.float64)
+        phi, phi_rate, terms = _terms_at(self.config, self._profile, self._elements,
+                                         self.clock, time, self._inflow)
+        mech = self.mechanics
+        # the wings' reaction moves the pendulum only (the load cell's history stays T)
+        if self.config.robot.wing_areal_density > 0.0 and self.setup == 'oscillatory':
+            theta, omega, omega_rate = self.clock.evaluate(time)
+            wings = wing_reaction(self.config, self._elements, wing_kinematics(
+                self.config, self._elements, theta, omega, omega_rate))
+            thrust_part, _, radial = wings.force
+            tangent = thrust_part * mech.thrust_cos - radial * mech.thrust_sin
+            moment = -wings.moment[1]
+            along_thrust = thrust_part
+        else:
+            tangent = moment = along_thrust = np.zeros(time.size)
+        offset = terms.offset
+        inflow = None
+        if terms.inflow is not None and terms.inflow_rate is not None:
+            offset = offset + terms.added_mass * terms.inflow_rate
+            inflow = terms.inflow.tolist()
+        return _Block(first, phi.tolist(), phi_rate.tolist(),
+                      np.ascontiguousarray((terms.speed * terms.speed).T),
+                      np.ascontiguousarray(np.stack([terms.p, terms.q]).transpose(2, 0, 1)),
+                      offset.tolist(), terms.slope.tolist(), terms.added_mass.tolist(),
+                      terms.rest().tolist(), tangent.tolist(),
+                      (mech.length * tangent + moment).tolist(), along_thrust.tolist(),
+                      inflow)
+
+    def block(self, index: int) -> _Block:
+        """Block ``index``, from the shared cache when there is one."""
+        if self._cache is None:
+            return self.compute(index)
+        key = (self._cache_key, index)
+        if key not in self._cache:
+            self._cache[key] = self.compute(index)
+        return self._cache[key]
+
+
 class Bench:
     """A real-time-capable stepper of the virtual bench.
 
@@ -163,17 +237,10 @@ class Bench:
         self.dt = float(dt)
         self.clock = SpinUp(f, spin)
         self.mechanics = mount_mechanics(config)
-        self._profile = flapping_profile(config.robot)
-        self._elements = blade_elements(config.robot, count)
-        self._block_steps = block_steps
-        self._inflow = steady_inflow(config, f, count)
+        self._blocks = _BlockTable(config, setup, self.mechanics, self.clock, self.dt, count,
+                                   block_steps, block_cache, (f, spin))
         self._block: _Block | None = None
-        self._cache = block_cache
         mech = self.mechanics
-        # everything the blocks depend on (not the mount's stiffness, damping or masses)
-        self._cache_key = repr((config.robot, config.aerodynamics, config.bench.air_density, setup,
-                                mech.length, mech.thrust_cos, mech.thrust_sin, f, spin,
-                                self.dt, count, block_steps))
         if setup == 'oscillatory' and mech.compliant:
             modes = mount_modes(mech)
             if modes.frequency[1] * self.dt > 0.25:
@@ -228,45 +295,6 @@ class Bench:
         self._angle, self._rate = float(angle), float(rate)
         self._deflection, self._deflection_rate = float(deflection), float(deflection_rate)
         self._start_accel = None
-
-    def _precompute(self, block: int) -> _Block:
-        first = block * self._block_steps
-        half = np.arange(2 * first, 2 * (first + self._block_steps) + 1)
-        time = np.asarray(half * (0.5 * self.dt), dtype=np.float64)
-        phi, phi_rate, terms = _terms_at(self.config, self._profile, self._elements,
-                                         self.clock, time, self._inflow)
-        mech = self.mechanics
-        # the wings' reaction moves the pendulum only (the load cell's history stays T)
-        if self.config.robot.wing_areal_density > 0.0 and self.setup == 'oscillatory':
-            theta, omega, omega_rate = self.clock.evaluate(time)
-            wings = wing_reaction(self.config, self._elements, wing_kinematics(
-                self.config, self._elements, theta, omega, omega_rate))
-            thrust_part, _, radial = wings.force
-            tangent = thrust_part * mech.thrust_cos - radial * mech.thrust_sin
-            moment = -wings.moment[1]
-            along_thrust = thrust_part
-        else:
-            tangent = moment = along_thrust = np.zeros(time.size)
-        offset = terms.offset
-        inflow = None
-        if terms.inflow is not None and terms.inflow_rate is not None:
-            offset = offset + terms.added_mass * terms.inflow_rate
-            inflow = terms.inflow.tolist()
-        return _Block(first, phi.tolist(), phi_rate.tolist(),
-                      np.ascontiguousarray((terms.speed * terms.speed).T),
-                      np.ascontiguousarray(np.stack([terms.p, terms.q]).transpose(2, 0, 1)),
-                      offset.tolist(), terms.slope.tolist(), terms.added_mass.tolist(),
-                      terms.rest().tolist(), tangent.tolist(),
-                      (mech.length * tangent + moment).tolist(), along_thrust.tolist(),
-                      inflow)
-
-    def _cached_block(self, index: int) -> _Block:
-        if self._cache is None:
-            return self._precompute(index)
-        key = (self._cache_key, index)
-        if key not in self._cache:
-            self._cache[key] = self._precompute(index)
-        return self._cache[key]
 
     def _rest(self, block: _Block, j: int, delta_v: float) -> float:
         """T_rest (N) at half-step j of the block for the velocity Δv (m/s)."""
@@ -355,9 +383,9 @@ class Bench:
         mass, gravity = self.config.robot.mass, self.config.bench.gravity
         beta, cos = self.config.bench.stroke_plane_angle, self.mechanics.thrust_cos
         for k in range(int(n_steps)):
-            block_index = self._step // self._block_steps
-            if self._block is None or self._block.first_step != block_index * self._block_steps:
-                self._block = self._cached_block(block_index)
+            block_index = self._step // self._blocks.steps
+            if self._block is None or self._block.first_step != block_index * self._blocks.steps:
+                self._block = self._blocks.block(block_index)
             block = self._block
             j = 2 * (self._step - block.first_step)
             if oscillatory:
