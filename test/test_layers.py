@@ -32,7 +32,8 @@ PACKAGES = ('src/bifr_model/bifr_model', 'src/bifr_bench/bifr_bench')
 LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ('numerics', ('bifr_model',)),
     ('base', ('bifr_bench', 'bifr_bench.errors', 'bifr_bench.children', 'bifr_bench.stopping',
-              'bifr_bench.config', 'bifr_bench.processes', 'bifr_bench.parameters')),
+              'bifr_bench.config', 'bifr_bench.processes', 'bifr_bench.parameters',
+              'bifr_bench.topics')),
     ('cores', ('bifr_bench.estimation', 'bifr_bench.sensors', 'bifr_bench.sources',
                'bifr_bench.analysis', 'bifr_bench.bag', 'bifr_bench.bag.errors',
                'bifr_bench.bag.records', 'bifr_bench.bag.typestore', 'bifr_bench.experiments',

@@ -16,12 +16,13 @@ from numpy.typing import NDArray
 from bifr_bench.analysis.errors import AnalysisError
 from bifr_bench.bag.errors import BagError
 from bifr_bench.bag.records import decoded_messages, open_bag
+from bifr_bench.topics import DIAGNOSTICS, ESTIMATOR_CYCLES, MODEL_PREDICTION, absolute
 
 Array = NDArray[np.float64]
 
-CYCLES_TOPIC = '/estimator/cycles'
-PREDICTION_TOPIC = '/model/prediction'
-DIAGNOSTICS_TOPIC = '/diagnostics'
+CYCLES_TOPIC = absolute(ESTIMATOR_CYCLES)
+PREDICTION_TOPIC = absolute(MODEL_PREDICTION)
+DIAGNOSTICS_TOPIC = DIAGNOSTICS
 
 
 @dataclass(frozen=True)

@@ -32,6 +32,7 @@ from bifr_bench.ros.estimator_io import (
 from bifr_bench.ros.model_io import prediction_message
 from bifr_bench.ros.time import to_nanoseconds
 from bifr_bench.small_batches import decode
+from bifr_bench.topics import ESTIMATOR_CYCLES, ESTIMATOR_MEAN_THRUST, MODEL_PREDICTION, absolute
 from bifr_msgs.msg import CycleKinematics, CyclePrediction, MeanThrust
 
 
@@ -144,11 +145,10 @@ def _collect(io: EstimatorIO, output: Any, run: OfflineRun, config: BenchModelCo
 
 def recorded_outputs(bag: Path | str, namespace: str = '') -> OfflineRun:
     """The estimator's and the model's outputs as recorded live in a bag."""
-    prefix = '/' + namespace.strip('/') + '/' if namespace.strip('/') else '/'
     run = OfflineRun()
-    lists: dict[str, list[Any]] = {prefix + 'estimator/cycles': run.cycles,
-                                   prefix + 'estimator/mean_thrust': run.mean_thrust,
-                                   prefix + 'model/prediction': run.predictions}
+    lists: dict[str, list[Any]] = {absolute(ESTIMATOR_CYCLES, namespace): run.cycles,
+                                   absolute(ESTIMATOR_MEAN_THRUST, namespace): run.mean_thrust,
+                                   absolute(MODEL_PREDICTION, namespace): run.predictions}
     for item in read_messages(bag, list(lists), skip_missing=True):
         lists[item.topic].append(item.message)
     return run

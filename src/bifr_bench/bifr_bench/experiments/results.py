@@ -25,8 +25,17 @@ from bifr_bench.estimation.uncertainty import (
     correlated_standard_error,
     relative_change_uncertainty,
 )
+from bifr_bench.topics import (
+    DIAGNOSTICS,
+    ESTIMATOR_CYCLES,
+    ESTIMATOR_MEAN_THRUST,
+    MODEL_PREDICTION,
+    absolute,
+)
 
-RESULT_TOPICS = ('/estimator/mean_thrust', '/estimator/cycles', '/model/prediction')
+RESULT_TOPICS = tuple(absolute(topic) for topic in (ESTIMATOR_MEAN_THRUST, ESTIMATOR_CYCLES,
+                                                     MODEL_PREDICTION))
+_MEAN_THRUST, _CYCLES, _PREDICTION = RESULT_TOPICS
 _NAN = math.nan
 
 
@@ -127,14 +136,14 @@ def read_result(bag: Path | str, steady_cycles: int | None = None, seed: int | N
     predictions: dict[int, Any] = {}
     seeds: list[int] = []
     delta_v_source = ''   # the estimator's, from its diagnostics (bags before it: '')
-    for item in decoded_messages(bag, [*RESULT_TOPICS, '/diagnostics'], skip_missing=True):
-        if item.topic == '/estimator/mean_thrust':
+    for item in decoded_messages(bag, [*RESULT_TOPICS, DIAGNOSTICS], skip_missing=True):
+        if item.topic == _MEAN_THRUST:
             means.append(item.message)
-        elif item.topic == '/estimator/cycles' and item.message.steady:
+        elif item.topic == _CYCLES and item.message.steady:
             cycles[item.message.cycle_index] = item.message
-        elif item.topic == '/model/prediction':
+        elif item.topic == _PREDICTION:
             predictions[item.message.cycle_index] = item.message
-        elif item.topic == '/diagnostics':
+        elif item.topic == DIAGNOSTICS:
             for status in item.message.status:
                 for v in status.values:
                     if v.key == 'seed' and v.value.isdigit() and not seeds:
@@ -142,7 +151,7 @@ def read_result(bag: Path | str, steady_cycles: int | None = None, seed: int | N
                     elif v.key == 'delta_v.source' and status.name.endswith('estimator'):
                         delta_v_source = v.value
     if not means:
-        raise ResultError(f'{bag} holds no /estimator/mean_thrust: no steady flapping cycle '
+        raise ResultError(f'{bag} holds no {_MEAN_THRUST}: no steady flapping cycle '
                           'was measured (too short a recording, or the robot never settled)')
     last = means[-1]
     if steady_cycles is not None:

@@ -32,6 +32,7 @@ from bifr_bench.ros.node_main import run_node
 from bifr_bench.ros.parameters import Parameter, declare_parameters
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.ros.time import to_stamp
+from bifr_bench.topics import BENCH_STATE, CLOCK
 from bifr_msgs.msg import BenchState
 
 SETUPS = (BenchState.SETUP_FIXED, BenchState.SETUP_OSCILLATORY)
@@ -106,8 +107,8 @@ class BenchSimNode(Node):
         self.rest = {'flapping_angle': rest_angle, 'flapping_rate': 0.0, 'pendulum_angle': 0.0,
                      'pendulum_rate': 0.0, 'delta_v': 0.0, 'mount_deflection': 0.0, 'thrust': 0.0,
                      'mount_force': 0.0}
-        self.publisher = self.create_publisher(BenchState, 'bench/state', SENSOR_QOS)
-        self.clock_publisher = (self.create_publisher(Clock, '/clock', 10)
+        self.publisher = self.create_publisher(BenchState, BENCH_STATE, SENSOR_QOS)
+        self.clock_publisher = (self.create_publisher(Clock, CLOCK, 10)
                                 if s['time_scale'] != 1.0 else None)
         self.epoch_ns = self.get_clock().now().nanoseconds
         self.start_wall = time.monotonic()

@@ -25,6 +25,7 @@ from bifr_bench.sensors.load_cell import LoadCellModel, LoadCellSettings, Tare
 from bifr_bench.sensors.sampling import TruthSampler
 from bifr_bench.sources.daqmx_acquisition import DaqmxLoadCellSettings
 from bifr_bench.sources.lab_files import read_load_cell
+from bifr_bench.topics import LOAD_CELL_WRENCH, LOAD_CELL_ZERO
 from bifr_msgs.msg import LoadCellZero
 
 DAQMX_POLL_PERIOD = 0.01   # s; the blocks carry their sample-clock stamps
@@ -74,8 +75,8 @@ class LoadCellNode(SensorNode):
         self.tare = Tare(self.tare_window)
         self.rest_readings = 0
         self.tared = False
-        self.publisher = self.create_publisher(WrenchStamped, 'load_cell/wrench', SENSOR_QOS)
-        self.zero_publisher = self.create_publisher(LoadCellZero, 'load_cell/zero', 10)
+        self.publisher = self.create_publisher(WrenchStamped, LOAD_CELL_WRENCH, SENSOR_QOS)
+        self.zero_publisher = self.create_publisher(LoadCellZero, LOAD_CELL_ZERO, 10)
         self.create_service(Trigger, 'load_cell/tare', self._on_tare)
         self.create_service(Trigger, 'load_cell/read_zero', self._on_read_zero)
 

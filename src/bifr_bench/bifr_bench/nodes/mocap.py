@@ -24,6 +24,7 @@ from bifr_bench.sensors.sampling import TruthSampler
 from bifr_bench.sources.lab_files import read_mocap
 from bifr_bench.sources.natnet_acquisition import NatNetAcquisition, NatNetSettings
 from bifr_bench.sources.natnet_link import NatNetLink
+from bifr_bench.topics import MOCAP_MARKERS
 from bifr_msgs.msg import Marker, MarkerFrame
 
 # How often the NatNet sockets are read, s: the kernel stamps each datagram's arrival, so
@@ -98,7 +99,7 @@ class MocapNode(SensorNode):
         rod_length = load_model_config(self.config_path).bench.rod_length
         self.model = MocapModel(settings, rod_length, seed=s['seed'])
         self.sampler = TruthSampler(settings.rate)
-        self.publisher = self.create_publisher(MarkerFrame, 'mocap/markers', SENSOR_QOS)
+        self.publisher = self.create_publisher(MarkerFrame, MOCAP_MARKERS, SENSOR_QOS)
         self.occluded = np.zeros(6, dtype=int)
 
     def _publish(self, stamps: np.ndarray, positions: np.ndarray, visible: np.ndarray) -> int:

@@ -19,6 +19,7 @@ from bifr_bench.ros.model_io import prediction_message, rejection_reason
 from bifr_bench.ros.node_main import run_node
 from bifr_bench.ros.parameters import Parameter, declare_parameters
 from bifr_bench.ros.qos import SENSOR_QOS
+from bifr_bench.topics import ESTIMATOR_CYCLES, MODEL_PREDICTION
 from bifr_msgs.msg import CycleKinematics, CyclePrediction
 
 PARAMETERS = [
@@ -46,8 +47,8 @@ class ModelNode(Node):
             fitted = load_model_config(s['model_parameters'])
             config = config.replace(aerodynamics=fitted.aerodynamics)
         self.config = config
-        self.publisher = self.create_publisher(CyclePrediction, 'model/prediction', SENSOR_QOS)
-        self.create_subscription(CycleKinematics, 'estimator/cycles', self._on_cycle, SENSOR_QOS)
+        self.publisher = self.create_publisher(CyclePrediction, MODEL_PREDICTION, SENSOR_QOS)
+        self.create_subscription(CycleKinematics, ESTIMATOR_CYCLES, self._on_cycle, SENSOR_QOS)
         self.predicted = 0
         # Every cycle received is predicted or rejected for one counted reason.
         self.rejected: Counter[str] = Counter()

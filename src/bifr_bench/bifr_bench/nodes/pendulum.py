@@ -23,6 +23,7 @@ from bifr_bench.sources.daqmx_acquisition import DaqmxEncoderSettings
 from bifr_bench.sources.lab_files import read_encoder
 from bifr_bench.sources.serial_lines import SerialEncoderSettings, encoder_angle
 from bifr_bench.sources.serial_link import SerialInstrument
+from bifr_bench.topics import PENDULUM_JOINT_STATES
 
 # How often the serial reader's chunks are taken, s (they carry their arrival times).
 SERIAL_POLL_PERIOD = 0.005
@@ -99,7 +100,7 @@ class PendulumNode(SensorNode):
     def setup_sensor(self) -> None:
         encoder = self.settings_of(EncoderSettings)
         self.sampler = TruthSampler(encoder.rate)
-        self.publisher = self.create_publisher(JointState, 'pendulum/joint_states', SENSOR_QOS)
+        self.publisher = self.create_publisher(JointState, PENDULUM_JOINT_STATES, SENSOR_QOS)
 
     def _publish(self, stamps: np.ndarray, angles: np.ndarray) -> int:
         name = [self.settings['joint_name']]

@@ -22,6 +22,7 @@ from bifr_bench.sources.lab_files import read_stroboscope
 from bifr_bench.sources.manual_reading import ManualReading
 from bifr_bench.sources.serial_lines import SerialStroboscopeSettings
 from bifr_bench.sources.serial_link import SerialInstrument
+from bifr_bench.topics import STROBOSCOPE_FREQUENCY
 from bifr_msgs.msg import StroboscopeFrequency
 from bifr_msgs.srv import EnterStroboscopeReading
 
@@ -108,7 +109,7 @@ class StroboscopeNode(SensorNode):
     def setup_sensor(self) -> None:
         reading = self.settings_of(StroboscopeSettings)
         self.sampler = TruthSampler(reading.rate)
-        self.publisher = self.create_publisher(StroboscopeFrequency, 'stroboscope/frequency',
+        self.publisher = self.create_publisher(StroboscopeFrequency, STROBOSCOPE_FREQUENCY,
                                                SENSOR_QOS)
 
     def _publish(self, stamps: np.ndarray, frequencies: np.ndarray) -> int:

@@ -9,6 +9,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.node import Node
 
 from bifr_bench.ros.qos import SENSOR_QOS
+from bifr_bench.topics import DIAGNOSTICS
 
 OK = DiagnosticStatus.OK
 WARN = DiagnosticStatus.WARN
@@ -62,7 +63,7 @@ class DiagnosticsPublisher:
     def __init__(self, node: Node, status: Callable[[float], Status], period: float = 1.0):
         self._node = node
         self._status = status
-        self._publisher = node.create_publisher(DiagnosticArray, '/diagnostics', SENSOR_QOS)
+        self._publisher = node.create_publisher(DiagnosticArray, DIAGNOSTICS, SENSOR_QOS)
         self._last_ns = node.get_clock().now().nanoseconds
         self._timer = node.create_timer(period, self._publish)
 

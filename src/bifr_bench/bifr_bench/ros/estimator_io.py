@@ -28,6 +28,16 @@ from bifr_bench.estimation import (
 )
 from bifr_bench.message_batches import JointStateBatch
 from bifr_bench.ros.time import to_nanoseconds, to_stamp
+from bifr_bench.topics import (
+    ESTIMATOR_CYCLES,
+    ESTIMATOR_DELTA_V,
+    ESTIMATOR_MEAN_THRUST,
+    LOAD_CELL_WRENCH,
+    LOAD_CELL_ZERO,
+    MOCAP_MARKERS,
+    PENDULUM_JOINT_STATES,
+    STROBOSCOPE_FREQUENCY,
+)
 from bifr_msgs.msg import (
     CycleKinematics,
     LoadCellZero,
@@ -44,16 +54,16 @@ RowFeeder = Callable[[int, float], bool]
 
 # The topics the estimator reads, relative to its namespace, and their types.
 INPUT_TOPICS = {
-    'load_cell/wrench': WrenchStamped,
-    'pendulum/joint_states': JointState,
-    'mocap/markers': MarkerFrame,
-    'stroboscope/frequency': StroboscopeFrequency,
-    'load_cell/zero': LoadCellZero,
+    LOAD_CELL_WRENCH: WrenchStamped,
+    PENDULUM_JOINT_STATES: JointState,
+    MOCAP_MARKERS: MarkerFrame,
+    STROBOSCOPE_FREQUENCY: StroboscopeFrequency,
+    LOAD_CELL_ZERO: LoadCellZero,
 }
 OUTPUT_TOPICS = {
-    'estimator/delta_v': VibrationVelocity,
-    'estimator/cycles': CycleKinematics,
-    'estimator/mean_thrust': MeanThrust,
+    ESTIMATOR_DELTA_V: VibrationVelocity,
+    ESTIMATOR_CYCLES: CycleKinematics,
+    ESTIMATOR_MEAN_THRUST: MeanThrust,
 }
 
 
@@ -177,24 +187,24 @@ class EstimatorIO:
             whether the estimator accepted the sample.
         """
         t = self._time(message.header.stamp)
-        if topic == 'load_cell/wrench':
+        if topic == LOAD_CELL_WRENCH:
             return self.estimator.add_load_cell(t, message.wrench.force.x)
-        if topic == 'pendulum/joint_states':
+        if topic == PENDULUM_JOINT_STATES:
             try:
                 angle = message.position[list(message.name).index(self.joint_name)]
             except (ValueError, IndexError):
                 angle = message.position[0] if len(message.position) == 1 \
                     and not message.name else float('nan')
             return self.estimator.add_encoder(t, angle)
-        if topic == 'mocap/markers':
+        if topic == MOCAP_MARKERS:
             ids = np.array([m.id for m in message.markers], dtype=int)
             positions = np.array([[m.position.x, m.position.y, m.position.z]
                                   for m in message.markers], dtype=float).reshape(-1, 3)
             visible = np.array([m.visible for m in message.markers], dtype=bool)
             return self.estimator.add_markers(t, ids, positions, visible)
-        if topic == 'stroboscope/frequency':
+        if topic == STROBOSCOPE_FREQUENCY:
             return self.estimator.add_stroboscope(t, message.frequency)
-        if topic == 'load_cell/zero':
+        if topic == LOAD_CELL_ZERO:
             return self.estimator.add_load_cell_zero(t, message.residual,
                                                      message.zero_standard_uncertainty)
         raise KeyError(f'the estimator reads no topic {topic!r}')
@@ -209,13 +219,13 @@ class EstimatorIO:
         """
         stamps = batch.header.stamp_ns
         estimator = self.estimator
-        if topic == 'load_cell/wrench':
+        if topic == LOAD_CELL_WRENCH:
             force = batch.force[:, 0].tolist()
             return stamps, lambda i, t: estimator.add_load_cell(t, force[i])
-        if topic == 'pendulum/joint_states':
+        if topic == PENDULUM_JOINT_STATES:
             angle = joint_angles(batch, self.joint_name).tolist()
             return stamps, lambda i, t: estimator.add_encoder(t, angle[i])
-        if topic == 'mocap/markers':
+        if topic == MOCAP_MARKERS:
             ends = np.cumsum(batch.counts)
             starts = (ends - batch.counts).tolist()
             ends = ends.tolist()
@@ -224,10 +234,10 @@ class EstimatorIO:
             return stamps, lambda i, t: estimator.add_markers(
                 t, ids[starts[i]:ends[i]], positions[starts[i]:ends[i]],
                 visible[starts[i]:ends[i]])
-        if topic == 'stroboscope/frequency':
+        if topic == STROBOSCOPE_FREQUENCY:
             frequency = batch.frequency.tolist()
             return stamps, lambda i, t: estimator.add_stroboscope(t, frequency[i])
-        if topic == 'load_cell/zero':
+        if topic == LOAD_CELL_ZERO:
             residual = batch.residual.tolist()
             uncertainty = batch.zero_standard_uncertainty.tolist()
             return stamps, lambda i, t: estimator.add_load_cell_zero(t, residual[i],

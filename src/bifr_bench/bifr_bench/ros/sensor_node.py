@@ -37,6 +37,7 @@ from bifr_bench.ros.time import to_stamp
 from bifr_bench.small_batches import decode
 from bifr_bench.sources.daqmx_acquisition import BlockStream
 from bifr_bench.sources.errors import LabFileError
+from bifr_bench.topics import BENCH_STATE
 from bifr_msgs.msg import BenchState
 
 T = TypeVar('T')
@@ -135,10 +136,10 @@ class SensorNode(Node):
             poll_period = self.truth_poll_period()
             if poll_period is None:
                 self._truth = self.create_subscription(
-                    BenchState, 'bench/state', self._on_truth_data, SENSOR_QOS, raw=True)
+                    BenchState, BENCH_STATE, self._on_truth_data, SENSOR_QOS, raw=True)
             else:   # taken on a timer: no wake-up per ground-truth message (ros/intake.py)
                 self._intake = PolledIntake(self, f'{name}_intake')
-                self._intake.subscribe('bench/state', BenchState, SENSOR_QOS)
+                self._intake.subscribe(BENCH_STATE, BenchState, SENSOR_QOS)
                 self.create_timer(poll_period, self._take_truth)
         elif common['source'] != 'csv':
             if common['source'] not in self.LIVE_SOURCES:
@@ -256,7 +257,7 @@ class SensorNode(Node):
         super().destroy_node()
 
     def _take_truth(self) -> None:
-        raw = self._intake.take('bench/state', 10 * _TRUTH_DRAIN_LIMIT)
+        raw = self._intake.take(BENCH_STATE, 10 * _TRUTH_DRAIN_LIMIT)
         if raw:
             self._truth_batch(raw)
 
