@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from pathlib import Path
 
-from bifr_model.config import BenchModelConfig, load_config
+from bifr_model.config import MODELS, BenchModelConfig, load_config
 from bifr_model.errors import ConfigError
 
 from bifr_bench.analysis.errors import AnalysisError
@@ -47,7 +47,7 @@ def parse_config_overrides(words: list[str] | None) -> dict[str, Path]:
     overrides: dict[str, Path] = {}
     for word in words or []:
         model, sep, path = word.partition('=')
-        if not sep or model not in ('A', 'B') or not path:
+        if not sep or model not in MODELS or not path:
             raise AnalysisError(f'--config {word!r}: expected MODEL=FILE with MODEL A or B')
         overrides[model] = Path(path)
     return overrides

@@ -14,12 +14,13 @@ from pathlib import Path
 
 from bifr_bench.analysis.errors import AnalysisError
 from bifr_bench.cli.errors import CliError
+from bifr_bench.config import ROBOT_MODELS
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the options of ``chart`` to ``parser``."""
-    parser.add_argument('--models', nargs='+', default=['A', 'B'], choices=('A', 'B'),
-                        help='robots (default: A B)')
+    parser.add_argument('--models', nargs='+', default=list(ROBOT_MODELS), choices=ROBOT_MODELS,
+                        help=f'robots (default: {" ".join(ROBOT_MODELS)})')
     parser.add_argument('--low', type=float, default=0.3,
                         help='lowest f_n/f (default: 0.3)')
     parser.add_argument('--high', type=float, default=4.0,

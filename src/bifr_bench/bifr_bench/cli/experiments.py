@@ -8,8 +8,10 @@ from pathlib import Path
 
 from bifr_bench.bag.errors import BagError
 from bifr_bench.cli.errors import BadEnvironment, CliError
+from bifr_bench.config import ROBOT_MODELS
 from bifr_bench.experiments.results import ModelComparison, ResultError, results_table
 from bifr_bench.experiments.series import (
+    STEADY_CYCLES,
     ExperimentError,
     check_run_arguments,
     default_output_directory,
@@ -21,10 +23,11 @@ from bifr_bench.network import NetworkSettingsError, network_settings
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the options of ``experiments`` to ``parser``."""
-    parser.add_argument('--models', nargs='+', default=['A', 'B'], choices=('A', 'B'),
-                        help='robots to test (default: A B)')
-    parser.add_argument('--cycles', type=int, default=30,
-                        help='steady flapping cycles measured per test (default: 30)')
+    parser.add_argument('--models', nargs='+', default=list(ROBOT_MODELS), choices=ROBOT_MODELS,
+                        help=f'robots to test (default: {" ".join(ROBOT_MODELS)})')
+    parser.add_argument('--cycles', type=int, default=STEADY_CYCLES,
+                        help='steady flapping cycles measured per test '
+                        f'(default: {STEADY_CYCLES})')
     parser.add_argument('-o', '--output', type=Path,
                         help='directory for the bags, logs and table (default: '
                         'output/experiments_DATE_TIME)')

@@ -37,11 +37,18 @@ from bifr_bench.experiments.results import ExperimentResult, read_result
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.sensors.load_cell import LoadCellSettings, tare_window
 from bifr_bench.stopping import StopRequest
+from bifr_bench.topics import ESTIMATOR_MEAN_THRUST, LOAD_CELL_WRENCH, absolute
 from bifr_msgs.msg import MeanThrust
 
 
 class ExperimentError(RuntimeError):
     """A test that did not produce its result (the message says why and where the log is)."""
+
+
+#: Steady flapping cycles a test measures unless told (``--cycles`` of experiments, sweep).
+STEADY_CYCLES = 30
+#: Seconds a test may take to reach its steady cycles (``bifr sweep --timeout``).
+RUN_TIMEOUT = 120.0
 
 
 @dataclass(frozen=True)
@@ -61,7 +68,7 @@ class ExperimentPlan:
     setup: str
     bag: Path
     log: Path
-    steady_cycles: int = 30
+    steady_cycles: int = STEADY_CYCLES
     launch_arguments: tuple[str, ...] = ()
 
 
@@ -83,6 +90,8 @@ def check_run_arguments(cycles: int, launch_arguments: list[str] | tuple[str, ..
 SETTLE_TIME = 0.5
 # Readings per second of the load cell (the zero windows are counted in readings).
 _LOAD_CELL_RATE = LoadCellSettings().rate
+# The estimator's mean, in the root namespace the tests run in.
+_MEAN_THRUST = absolute(ESTIMATOR_MEAN_THRUST)
 
 
 def launch_value(launch_arguments: tuple[str, ...] | list[str], name: str) -> str | None:
@@ -122,7 +131,7 @@ def _bifr_executable() -> str:
 
 
 def run_experiment(plan: ExperimentPlan, progress: Callable[[str], None] = print,
-                   timeout: float = 120.0) -> ExperimentResult:
+                   timeout: float = RUN_TIMEOUT) -> ExperimentResult:
     """Run one test to its steady cycles, record it, and read its result from the bag.
 
     Raises:
@@ -163,7 +172,7 @@ def _monitor(plan: ExperimentPlan, launcher: subprocess.Popen[bytes],
     executor = SingleThreadedExecutor(context=context)
     executor.add_node(node)
     latest: list[MeanThrust] = []
-    node.create_subscription(MeanThrust, '/estimator/mean_thrust', latest.append, SENSOR_QOS)
+    node.create_subscription(MeanThrust, _MEAN_THRUST, latest.append, SENSOR_QOS)
     deadline = time.monotonic() + timeout
 
     def spin_until(done: Callable[[], bool], what: str) -> None:
@@ -196,12 +205,12 @@ def _monitor(plan: ExperimentPlan, launcher: subprocess.Popen[bytes],
     if fixed:
         from geometry_msgs.msg import WrenchStamped
 
-        node.create_subscription(WrenchStamped, '/load_cell/wrench', readings.append,
+        node.create_subscription(WrenchStamped, absolute(LOAD_CELL_WRENCH), readings.append,
                                  SENSOR_QOS, raw=True)
     try:
         # The bag must hold every cycle of the mean: the recorder (the only subscriber of
         # the mean besides this monitor) is subscribed before the motor starts.
-        spin_until(lambda: node.count_subscribers('/estimator/mean_thrust') >= 2,
+        spin_until(lambda: node.count_subscribers(_MEAN_THRUST) >= 2,
                    "the recorder's subscription")
         if fixed:
             # The zero before: a whole window of readings with the motor off.
@@ -266,7 +275,7 @@ def default_output_directory(root: Path) -> Path:
 
 
 def plan_series(output: Path, models: tuple[str, ...], setups: tuple[str, ...] = SETUPS,
-                steady_cycles: int = 30, launch_arguments: tuple[str, ...] = ()
+                steady_cycles: int = STEADY_CYCLES, launch_arguments: tuple[str, ...] = ()
                 ) -> list[ExperimentPlan]:
     """The tests of a series: every setup of every model, bags and logs under ``output``."""
     return [ExperimentPlan(model, setup, output / 'bags' / f'{setup}_{model}',

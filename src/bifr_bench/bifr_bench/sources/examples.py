@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 from bifr_model.bench_physics import Bench
-from bifr_model.config import default_config
+from bifr_model.config import MODELS, default_config
 
 from bifr_bench.sensors.encoder import quantize_angle
 from bifr_bench.sensors.load_cell import LoadCellModel, LoadCellSettings
@@ -73,7 +73,7 @@ def main(args: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument('output', type=Path)
-    parser.add_argument('--model', default='A', choices=('A', 'B'))
+    parser.add_argument('--model', default='A', choices=MODELS)
     parser.add_argument('--seconds', type=float, default=1.0)
     parsed = parser.parse_args(args)
     write_examples(parsed.output, parsed.model, parsed.seconds)

@@ -15,6 +15,7 @@ import socket
 import time
 
 import numpy as np
+from bifr_model.config import MODELS
 
 from bifr_bench.sources import natnet
 
@@ -119,7 +120,7 @@ def main(args: list[str] | None = None) -> int:
     parser.add_argument('--command-port', type=int, default=1510)
     parser.add_argument('--version', default='4.1', choices=('3.0', '3.1', '4.0', '4.1'))
     parser.add_argument('--multicast', action='store_true')
-    parser.add_argument('--model', default='A', choices=('A', 'B'))
+    parser.add_argument('--model', default='A', choices=MODELS)
     parser.add_argument('--latency', type=float, default=0.005,
                         help='exposure to transmit, s')
     parsed = parser.parse_args(args)
