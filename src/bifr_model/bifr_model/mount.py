@@ -49,12 +49,6 @@ ROD_MODAL_MASS = 33.0 / 140.0     # ∫ψ² dξ
 ROD_GRAVITY = 3.0 / 8.0           # ∫ψ dξ
 
 
-def rod_shape(position: Array | float) -> Array:
-    """ψ(ξ) = (3ξ² − ξ³)/2, the rod's deflection at ξ = s/l per unit tip deflection q."""
-    xi = np.asarray(position, dtype=float)
-    return np.asarray(0.5 * xi * xi * (3.0 - xi), dtype=np.float64)
-
-
 @dataclass(frozen=True)
 class MountMechanics:
     """The 2-DOF pendulum's constant matrices (SI units).

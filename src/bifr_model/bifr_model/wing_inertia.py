@@ -166,22 +166,6 @@ def wing_reaction(config: BenchModelConfig, elements: BladeElements,
     return WingReaction(force, moment)
 
 
-def wing_center_of_mass(config: BenchModelConfig, elements: BladeElements,
-                        kinematics: WingKinematics) -> Array:
-    """Σ m_w·r_cm of all wings relative to P (kg·m), body frame, shape (3, n_t)."""
-    sigma = config.robot.wing_areal_density
-    k = kinematics
-    r, c, dr = elements.radius[:, None], elements.chord[:, None], elements.width[:, None]
-    zero = np.zeros_like(k.phi)
-    span = np.stack([zero, np.cos(k.phi), np.sin(k.phi)])[:, None, :]
-    sweep = np.stack([zero, -np.sin(k.phi), np.cos(k.phi)])[:, None, :]
-    chord_axis = (np.cos(k.eta) * np.array([1.0, 0.0, 0.0])[:, None, None]
-                  - np.sin(k.eta) * sweep)
-    first = (sigma * c * dr * r * span - 0.5 * sigma * c * c * dr * chord_axis).sum(axis=1)
-    return np.asarray(sum(np.array(d)[:, None] * first for d in _MIRRORS[config.robot.model]),
-                      dtype=np.float64)
-
-
 def bench_wing_reaction(config: BenchModelConfig, time: ArrayLike,
                         frequency: float | None = None, spin_up_time: float | None = None
                         ) -> WingReaction:
