@@ -9,15 +9,16 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 # a recorder flushing to disk, a busy estimator, a loaded machine — so nothing is lost
 # (1000 was measured to lose samples under load). Keep-last, not keep-all: a stalled reader
 # must never block a sensor driver. Volatile: late joiners want live data, not old samples.
+SENSOR_DEPTH = 5000
 SENSOR_QOS = QoSProfile(
     reliability=ReliabilityPolicy.RELIABLE,
     history=HistoryPolicy.KEEP_LAST,
-    depth=5000,
+    depth=SENSOR_DEPTH,
     durability=DurabilityPolicy.VOLATILE,
 )
 
 
-def reliable_qos(depth: int = 5000) -> QoSProfile:
+def reliable_qos(depth: int = SENSOR_DEPTH) -> QoSProfile:
     """Reliable, volatile, keep-last QoS deep enough that a probe (a test, msg_probe) loses
     nothing."""
     return QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
