@@ -20,8 +20,8 @@ from bifr_bench.bag.recover import recover
 from bifr_bench.bag.typestore import bench_typestore
 from bifr_bench.bag.writer import STORAGES, BagWriter
 from bifr_bench.cli.errors import CliError, finite_float
-from bifr_bench.cli.graph import absolute_topic
 from bifr_bench.stopping import StopRequest
+from bifr_bench.topics import absolute
 
 # rosbag2's default for ``--clock`` without a rate.
 DEFAULT_CLOCK_HZ = 40.0
@@ -72,8 +72,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     play.add_argument('--wait-for-subscribers', type=int, default=0, metavar='N',
                       help='start once the played topics have N matching subscriptions in '
                            'all')
-    play.add_argument('--wait-timeout', type=finite_float, default=30.0, metavar='S',
-                      help='s to wait for those subscribers (default: 30)')
+    play.add_argument('--wait-timeout', type=finite_float, default=PlayOptions.wait_timeout,
+                      metavar='S', help='s to wait for those subscribers '
+                      f'(default: {PlayOptions.wait_timeout:g})')
     play.set_defaults(run=run_play)
 
     info = verbs.add_parser('info', help='summarize a bag', description='Summarize a bag.')
@@ -111,7 +112,7 @@ def run_record(args: argparse.Namespace) -> int:
         raise CliError('give either topics or -a, not both')
     if args.flush_interval <= 0 or args.polling_interval <= 0:
         raise CliError('--flush-interval and --polling-interval must be positive')
-    selection = TopicSelection(topics=tuple(absolute_topic(t) for t in topics),
+    selection = TopicSelection(topics=tuple(absolute(t) for t in topics),
                                all_topics=args.all, include_hidden=args.include_hidden_topics)
     path: Path = args.output or default_bag_name()
     with StopRequest(interruptible=False) as stop:
@@ -158,7 +159,7 @@ def _remappings(rules: list[str]) -> tuple[tuple[str, str], ...]:
         old, sep, new = rule.partition(':=')
         if not sep or not old or not new:
             raise CliError(f'--remap {rule}: give OLD:=NEW, e.g. /load_cell/wrench:=/lc/wrench')
-        pairs.append((absolute_topic(old), absolute_topic(new)))
+        pairs.append((absolute(old), absolute(new)))
     return tuple(pairs)
 
 
@@ -176,7 +177,7 @@ def run_play(args: argparse.Namespace) -> int:
     """Play a bag to its end (or until SIGINT/SIGTERM, or forever with --loop)."""
     _check_storage(args.bag, args.storage)
     options = PlayOptions(remap=_remappings(args.remap),rate=args.rate, loop=args.loop,
-                          topics=tuple(absolute_topic(t) for t in args.topics),
+                          topics=tuple(absolute(t) for t in args.topics),
                           clock_hz=args.clock, wait_for_subscribers=args.wait_for_subscribers,
                           wait_timeout=args.wait_timeout)
     with StopRequest() as stop:

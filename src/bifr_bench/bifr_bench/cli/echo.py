@@ -20,11 +20,11 @@ from bifr_bench.cli.graph import (
     CommandNode,
     NoPublisher,
     TopicOnGraph,
-    absolute_topic,
     command_node,
     wait_for_publishers,
 )
 from bifr_bench.ros.messages import MessageTypeError, get_message_class
+from bifr_bench.topics import absolute
 
 # s bifr gives a publisher to appear: it has no graph daemon that knows the topic already.
 DEFAULT_SPIN_TIME = 10.0
@@ -68,7 +68,7 @@ def run(args: argparse.Namespace) -> int:
         raise CliError('--timeout must be positive')
     if args.truncate_length < 0 or args.spin_time < 0:
         raise CliError('--truncate-length and --spin-time must not be negative')
-    topic = absolute_topic(args.topic)
+    topic = absolute(args.topic)
     message_class = None
     if args.type:
         message_class = _message_class(args.type)

@@ -64,11 +64,6 @@ class TopicOnGraph:
     offered: tuple[QoSProfile, ...]
 
 
-def absolute_topic(topic: str) -> str:
-    """``/name`` for ``name``; absolute names unchanged."""
-    return topic if topic.startswith('/') else '/' + topic
-
-
 def wait_for_publishers(command: CommandNode, topic: str, timeout: float,
                         type_name: str | None = None) -> TopicOnGraph | None:
     """Wait until ``topic`` has a publisher; return its type and offered QoS.

@@ -15,8 +15,9 @@ from rclpy.topic_or_service_is_hidden import topic_or_service_is_hidden
 from bifr_bench.bag.qos import bench_qos, subscription_qos
 from bifr_bench.cli import echo
 from bifr_bench.cli.errors import CliError, finite_float
-from bifr_bench.cli.graph import CommandNode, absolute_topic, command_node, wait_for_publishers
+from bifr_bench.cli.graph import CommandNode, command_node, wait_for_publishers
 from bifr_bench.ros.messages import MessageTypeError, dict_to_message, get_message_class
+from bifr_bench.topics import absolute
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -133,7 +134,7 @@ def run_info(args: argparse.Namespace) -> int:
     on the graph and its endpoint counts have held for ``SETTLE`` s, at most ``--spin-time``
     s, instead of looking once after a fixed time (a loaded machine discovers late).
     """
-    topic = absolute_topic(args.topic)
+    topic = absolute(args.topic)
     with command_node('bifr_topic_info') as command:
         node = command.node
         deadline = time.monotonic() + args.spin_time
@@ -196,7 +197,7 @@ def run_hz(args: argparse.Namespace) -> int:
     """Print the receive rate of a topic every second, until Ctrl-C."""
     if args.window < 1:
         raise CliError('--window must be at least 1')
-    topic = absolute_topic(args.topic)
+    topic = absolute(args.topic)
     with command_node('bifr_topic_hz') as command:
         on_graph = wait_for_publishers(command, topic, args.timeout)
         if on_graph is None:
@@ -236,7 +237,7 @@ def run_pub(args: argparse.Namespace) -> int:
         raise CliError('--times and --wait-matching-subscriptions must not be negative')
     times = 1 if args.once else args.times
     wanted = wait_count(times, args.wait_matching_subscriptions)
-    topic = absolute_topic(args.topic)
+    topic = absolute(args.topic)
     try:
         message_class = get_message_class(args.type)
         values = yaml.safe_load(args.values)

@@ -13,8 +13,8 @@ from rclpy.signals import SignalHandlerOptions
 from bifr_bench.bag.recorder import Recorder, TopicSelection
 from bifr_bench.bag.typestore import bench_typestore
 from bifr_bench.cli.errors import CliError, finite_float
-from bifr_bench.cli.graph import absolute_topic
 from bifr_bench.stopping import StopRequest
+from bifr_bench.topics import absolute
 from bifr_bench.view import DEFAULT_PORT, FoxgloveSink, start_server
 
 
@@ -41,7 +41,7 @@ def run(args: argparse.Namespace) -> int:
         raise CliError(f'--port {args.port}: give 0 to 65535')
     if args.polling_interval <= 0:
         raise CliError('--polling-interval must be positive')
-    selection = TopicSelection(topics=tuple(absolute_topic(t) for t in args.topics),
+    selection = TopicSelection(topics=tuple(absolute(t) for t in args.topics),
                                all_topics=not args.topics,
                                include_hidden=args.include_hidden_topics)
     with StopRequest() as stop:
