@@ -6,6 +6,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+from test_layers import NOT_IN_NUMERICS, ROS_PACKAGES
+
 ROOT = Path(__file__).resolve().parents[1]
 
 # Runs in a fresh interpreter: a meta-path finder makes every ROS package unimportable,
@@ -14,9 +16,7 @@ ROOT = Path(__file__).resolve().parents[1]
 _SCRIPT = r"""
 import importlib, pkgutil, sys
 
-BLOCKED = ("rclpy", "rcl_interfaces", "rosidl_runtime_py", "rosidl_parser", "bifr_msgs",
-           "bifr_bench", "std_msgs", "geometry_msgs", "sensor_msgs", "builtin_interfaces",
-           "ament_index_python", "rosbags")
+BLOCKED = sys.argv[2].split(",")
 
 class NoRos:
     def find_spec(self, name, path=None, target=None):
@@ -61,25 +61,10 @@ assert not any(n.split(".")[0] in BLOCKED for n in sys.modules), "a ROS module g
 
 def test_bifr_model_needs_no_ros() -> None:
     result = subprocess.run(
-        [sys.executable, '-c', _SCRIPT, str(ROOT / 'src' / 'bifr_model')],
+        [sys.executable, '-c', _SCRIPT, str(ROOT / 'src' / 'bifr_model'),
+         ','.join(ROS_PACKAGES + NOT_IN_NUMERICS)],
         capture_output=True, text=True, timeout=120)
     assert result.returncode == 0, result.stderr
     assert 'imported' in result.stdout
     assert 'model A mean C_T0' in result.stdout and 'model B mean C_T0' in result.stdout
 
-
-def test_no_ros_import_in_sources() -> None:
-    import ast
-
-    offenders = []
-    for path in (ROOT / 'src' / 'bifr_model').rglob('*.py'):
-        tree = ast.parse(path.read_text(), str(path))
-        for node in ast.walk(tree):
-            names = []
-            if isinstance(node, ast.Import):
-                names = [alias.name for alias in node.names]
-            elif isinstance(node, ast.ImportFrom) and node.module:
-                names = [node.module]
-            offenders += [f'{path.name}: {n}' for n in names
-                          if n.split('.')[0] in ('rclpy', 'bifr_msgs', 'bifr_bench', 'rosbags')]
-    assert not offenders
