@@ -17,6 +17,7 @@ from bifr_bench.cli.formatting import (
     to_yaml,
 )
 from bifr_bench.cli.graph import (
+    DEFAULT_SPIN_TIME,
     CommandNode,
     NoPublisher,
     TopicOnGraph,
@@ -25,9 +26,6 @@ from bifr_bench.cli.graph import (
 )
 from bifr_bench.ros.messages import MessageTypeError, get_message_class
 from bifr_bench.topics import absolute
-
-# s bifr gives a publisher to appear: it has no graph daemon that knows the topic already.
-DEFAULT_SPIN_TIME = 10.0
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

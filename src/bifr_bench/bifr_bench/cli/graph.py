@@ -16,6 +16,9 @@ from rclpy.signals import SignalHandlerOptions
 from bifr_bench.cli.errors import CliError
 from bifr_bench.stopping import StopRequest
 
+# s bifr gives a publisher to appear: it has no graph daemon that knows the topic already.
+DEFAULT_SPIN_TIME = 10.0
+
 
 @dataclass(frozen=True)
 class CommandNode:

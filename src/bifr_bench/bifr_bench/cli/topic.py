@@ -15,7 +15,12 @@ from rclpy.topic_or_service_is_hidden import topic_or_service_is_hidden
 from bifr_bench.bag.qos import bench_qos, subscription_qos
 from bifr_bench.cli import echo
 from bifr_bench.cli.errors import CliError, finite_float
-from bifr_bench.cli.graph import CommandNode, command_node, wait_for_publishers
+from bifr_bench.cli.graph import (
+    DEFAULT_SPIN_TIME,
+    CommandNode,
+    command_node,
+    wait_for_publishers,
+)
 from bifr_bench.ros.messages import MessageTypeError, dict_to_message, get_message_class
 from bifr_bench.topics import absolute
 
@@ -44,8 +49,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     info.add_argument('topic')
     info.add_argument('-v', '--verbose', action='store_true',
                       help='print each endpoint: node, type hash, GID, QoS')
-    info.add_argument('--spin-time', type=finite_float, default=10.0, metavar='S',
-                      help='s to wait at most for the topic to appear (default: 10)')
+    info.add_argument('--spin-time', type=finite_float, default=DEFAULT_SPIN_TIME, metavar='S',
+                      help='s to wait at most for the topic to appear '
+                      f'(default: {DEFAULT_SPIN_TIME:g})')
     info.set_defaults(run=run_info)
 
     hz = verbs.add_parser('hz', help="a topic's publishing rate",
@@ -56,8 +62,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     hz.add_argument('--wall-time', action='store_true',
                     help='rate by the wall clock: what bifr always does (it never reads '
                          '/clock), accepted as ros2 topic hz accepts it')
-    hz.add_argument('--timeout', type=finite_float, default=10.0, metavar='S',
-                    help='s to wait for a publisher of the topic; 0: forever (default: 10)')
+    hz.add_argument('--timeout', type=finite_float, default=DEFAULT_SPIN_TIME, metavar='S',
+                    help='s to wait for a publisher of the topic; 0: forever '
+                    f'(default: {DEFAULT_SPIN_TIME:g})')
     hz.set_defaults(run=run_hz)
 
     pub = verbs.add_parser('pub', help='publish a message, once or at a rate',
