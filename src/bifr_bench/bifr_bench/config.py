@@ -16,8 +16,25 @@ from bifr_model.config import MODELS, read_section
 from bifr_model.errors import ConfigError
 
 from bifr_bench.errors import StartupError
+from bifr_bench.parameters import Parameter
 
 ROBOT_MODELS = MODELS  # a configuration file is installed for each
+
+
+def config_parameters(config_file_use: str = '',
+                      robot_model_description: str = 'robot on the bench, selects the default '
+                                                     'config_file') -> list[Parameter]:
+    """The two parameters of a node that pick its configuration file
+    (:func:`resolve_config_path`): ``robot_model`` and ``config_file``.
+
+    Args:
+        config_file_use: what the node reads in the file, appended to config_file's
+            description (e.g. ``': rod length, masses'``).
+        robot_model_description: robot_model's description.
+    """
+    return [Parameter('robot_model', 'A', robot_model_description, choices=ROBOT_MODELS),
+            Parameter('config_file', '', 'per-robot configuration file (empty: the installed '
+                      'one of robot_model)' + config_file_use)]
 
 
 def bench_config_path(robot_model: str) -> Path:

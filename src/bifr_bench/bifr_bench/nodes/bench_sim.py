@@ -25,7 +25,12 @@ from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from std_srvs.srv import Trigger
 
-from bifr_bench.config import ROBOT_MODELS, load_model_config, node_section, resolve_config_path
+from bifr_bench.config import (
+    config_parameters,
+    load_model_config,
+    node_section,
+    resolve_config_path,
+)
 from bifr_bench.errors import StartupError
 from bifr_bench.ros.diagnostics import OK, WARN, DiagnosticsPublisher, Status
 from bifr_bench.ros.node_main import run_node
@@ -40,10 +45,8 @@ SETUPS = (BenchState.SETUP_FIXED, BenchState.SETUP_OSCILLATORY)
 PARAMETERS = [
     Parameter('setup', BenchState.SETUP_FIXED, 'the test: robot on the load cell ("fixed") or '
               'on the free pendulum ("oscillatory")', choices=SETUPS),
-    Parameter('robot_model', 'A', 'robot on the bench: "A" two wings, "B" four wings',
-              choices=ROBOT_MODELS),
-    Parameter('config_file', '', 'per-robot configuration file (empty: the installed one of '
-              'robot_model)'),
+    *config_parameters(robot_model_description='robot on the bench: "A" two wings, "B" four '
+                       'wings'),
     Parameter('mount', '', 'how the robot sits on the rod\'s end: "rigid" (the rigid pendulum), '
               '"spring" or "rod" (compliant; docs/bench.md); empty: the config file\'s '
               'bench.mount', choices=('', *MOUNT_KINDS)),

@@ -13,7 +13,7 @@ from collections import Counter
 from bifr_model.errors import BifrModelError
 from rclpy.node import Node
 
-from bifr_bench.config import ROBOT_MODELS, load_model_config, resolve_config_path
+from bifr_bench.config import config_parameters, load_model_config, resolve_config_path
 from bifr_bench.ros.diagnostics import OK, WARN, DiagnosticsPublisher, Status
 from bifr_bench.ros.model_io import prediction_message, rejection_reason
 from bifr_bench.ros.node_main import run_node
@@ -23,10 +23,7 @@ from bifr_bench.topics import ESTIMATOR_CYCLES, MODEL_PREDICTION
 from bifr_msgs.msg import CycleKinematics, CyclePrediction
 
 PARAMETERS = [
-    Parameter('robot_model', 'A', 'robot on the bench, selects the default config_file',
-              choices=ROBOT_MODELS),
-    Parameter('config_file', '', 'per-robot configuration file (empty: the installed one of '
-              'robot_model)'),
+    *config_parameters(),
     Parameter('model_parameters', '', 'configuration written by a fit (bifr fit, bifr_model '
               'fit) whose model coefficients replace those of config_file (empty: none)'),
     Parameter('max_harmonic', 10, 'harmonics of the measured φ and Δv kept before '

@@ -16,7 +16,7 @@ from builtin_interfaces.msg import Time
 from rclpy.node import Node
 from rclpy.publisher import Publisher
 
-from bifr_bench.config import ROBOT_MODELS, node_section, resolve_config_path
+from bifr_bench.config import config_parameters, node_section, resolve_config_path
 from bifr_bench.message_batches import BENCH_STATE_ARRAYS, BenchStateBatch, CdrError
 from bifr_bench.parameters import from_parameters
 from bifr_bench.ros.diagnostics import (
@@ -54,10 +54,7 @@ COMMON_PARAMETERS = [
               'instrument itself: "natnet" (mocap), "serial" (pendulum, stroboscope), '
               '"daqmx" (load_cell, pendulum), "manual" (stroboscope); docs/instruments.md',
               choices=SOURCES),
-    Parameter('robot_model', 'A', 'robot on the bench, selects the default config_file',
-              choices=ROBOT_MODELS),
-    Parameter('config_file', '', 'per-robot configuration file (empty: the installed one of '
-              "robot_model); its sensors.<node> section gives this node's defaults"),
+    *config_parameters("; its sensors.<node> section gives this node's defaults"),
     Parameter('csv_file', '', 'lab export replayed when source is "csv"'),
     Parameter('seed', 0, "seed of the sensor's noise", minimum=0),
     Parameter('wait_for_subscribers', 0, 'with source "csv": start the replay once this many '
