@@ -89,6 +89,23 @@ class TruthState:
                                  'its TRUTH_ARRAYS)') from None
 
 
+def truth_states(raw: list[bytes], arrays: tuple[str, ...]) -> list[TruthState]:
+    """The ground-truth batches of serialized bifr_msgs/BenchState messages ``raw``, decoded
+    together, with only the per-sample ``arrays`` (bifr_bench.message_batches names).
+
+    Raises:
+        CdrError: a message that is not a BenchState.
+    """
+    batch = cast(BenchStateBatch, decode('bifr_msgs/msg/BenchState', raw, arrays=arrays))
+    frequency, period = batch.flapping_frequency.tolist(), batch.sample_period.tolist()
+    motor, counts = batch.motor_time.tolist(), batch.counts.tolist()
+    offsets = {name: values.offsets.tolist() for name, values in batch.arrays.items()}
+    return [TruthState(stamp, frequency[i], period[i], motor[i], counts[i],
+                       {name: values.values[offsets[name][i]:offsets[name][i + 1]]
+                        for name, values in batch.arrays.items()})
+            for i, stamp in enumerate(batch.header.stamp_ns.tolist())]
+
+
 class SensorNode(Node):
     """Base of a sensor node.
 
@@ -264,19 +281,12 @@ class SensorNode(Node):
 
     def _truth_batch(self, raw: list[bytes]) -> None:
         try:
-            batch = cast(BenchStateBatch,
-                         decode('bifr_msgs/msg/BenchState', raw, arrays=self.TRUTH_ARRAYS))
+            states = truth_states(raw, self.TRUTH_ARRAYS)
         except CdrError:
             self.invalid_samples += len(raw)   # not from bench_sim: nothing to measure
             return
-        frequency, period = batch.flapping_frequency.tolist(), batch.sample_period.tolist()
-        motor, counts = batch.motor_time.tolist(), batch.counts.tolist()
-        offsets = {name: values.offsets.tolist() for name, values in batch.arrays.items()}
-        for i, stamp in enumerate(batch.header.stamp_ns.tolist()):
-            arrays = {name: values.values[offsets[name][i]:offsets[name][i + 1]]
-                      for name, values in batch.arrays.items()}
-            self._on_truth(TruthState(stamp, frequency[i], period[i], motor[i], counts[i],
-                                      arrays))
+        for state in states:
+            self._on_truth(state)
 
     def _on_truth(self, state: TruthState) -> None:
         count = state.count
