@@ -1,7 +1,7 @@
-"""The topic names of the node graph, each written here once.
+"""The topic and service names of the node graph, each written here once.
 
-They are a public interface (README.md's table of topics): users script against them. The
-nodes' own topics are relative, so that a namespace (a launch file's
+They are a public interface (README.md's tables): users script against them. The
+nodes' own names are relative, so that a namespace (a launch file's
 ``<push-ros-namespace>``, ``__ns``) moves a whole bench; a bag recorded in the root namespace
 holds them absolute (:func:`absolute`). ``/diagnostics`` and ``/clock`` are absolute by ROS's
 conventions (the diagnostics aggregator and ``use_sim_time`` read them there).
@@ -21,6 +21,15 @@ ESTIMATOR_MEAN_THRUST = 'estimator/mean_thrust'
 MODEL_PREDICTION = 'model/prediction'
 DIAGNOSTICS = '/diagnostics'
 CLOCK = '/clock'
+
+BENCH_SIM_START_MOTOR = 'bench_sim/start_motor'
+BENCH_SIM_STOP_MOTOR = 'bench_sim/stop_motor'
+LOAD_CELL_TARE = 'load_cell/tare'
+LOAD_CELL_READ_ZERO = 'load_cell/read_zero'
+STROBOSCOPE_ENTER_READING = 'stroboscope/enter_reading'
+
+#: The pendulum hinge's joint in ``pendulum/joint_states`` (sensor_msgs/JointState.name).
+PENDULUM_JOINT = 'pendulum_hinge'
 
 
 def absolute(topic: str, namespace: str = '') -> str:

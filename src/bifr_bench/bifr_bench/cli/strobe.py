@@ -8,8 +8,9 @@ import time
 
 from bifr_bench.cli.errors import CliError, finite_float
 from bifr_bench.cli.graph import command_node
+from bifr_bench.topics import STROBOSCOPE_ENTER_READING, absolute
 
-SERVICE = '/stroboscope/enter_reading'
+SERVICE = absolute(STROBOSCOPE_ENTER_READING)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

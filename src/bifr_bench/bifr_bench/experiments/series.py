@@ -37,7 +37,15 @@ from bifr_bench.experiments.results import ExperimentResult, read_result
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.sensors.load_cell import LoadCellSettings, tare_window
 from bifr_bench.stopping import StopRequest
-from bifr_bench.topics import ESTIMATOR_MEAN_THRUST, LOAD_CELL_WRENCH, absolute
+from bifr_bench.topics import (
+    BENCH_SIM_START_MOTOR,
+    BENCH_SIM_STOP_MOTOR,
+    ESTIMATOR_MEAN_THRUST,
+    LOAD_CELL_READ_ZERO,
+    LOAD_CELL_TARE,
+    LOAD_CELL_WRENCH,
+    absolute,
+)
 from bifr_msgs.msg import MeanThrust
 
 
@@ -217,19 +225,19 @@ def _monitor(plan: ExperimentPlan, launcher: subprocess.Popen[bytes],
             rest = len(readings)
             spin_until(lambda: len(readings) - rest >= window * _LOAD_CELL_RATE + 100,
                        f'{window:g} s of load-cell readings at rest')
-            _call(node, spin_until, '/load_cell/tare')
-        _call(node, spin_until, '/bench_sim/start_motor')
+            _call(node, spin_until, absolute(LOAD_CELL_TARE))
+        _call(node, spin_until, absolute(BENCH_SIM_START_MOTOR))
         progress('  motor started' + (f' (load cell tared at rest over {window:g} s)'
                                       if fixed else ''))
         spin_until(steady_enough, f'{plan.steady_cycles} steady cycles')
         if fixed:
             count = latest[-1].cycle_count
-            _call(node, spin_until, '/bench_sim/stop_motor')
+            _call(node, spin_until, absolute(BENCH_SIM_STOP_MOTOR))
             stopped = len(readings)
             after = (SETTLE_TIME + window) * _LOAD_CELL_RATE + 100
             spin_until(lambda: len(readings) - stopped >= after,
                        f'{SETTLE_TIME + window:g} s of load-cell readings after the stop')
-            _call(node, spin_until, '/load_cell/read_zero')
+            _call(node, spin_until, absolute(LOAD_CELL_READ_ZERO))
             spin_until(lambda: latest[-1].drift_corrected and latest[-1].cycle_count >= count,
                        'the drift-corrected mean')
             progress(f'  motor stopped, zero read again: drift {latest[-1].drift_rate:.3g} N/s, '

@@ -37,7 +37,7 @@ from bifr_bench.ros.node_main import run_node
 from bifr_bench.ros.parameters import Parameter, declare_parameters
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.ros.time import to_stamp
-from bifr_bench.topics import BENCH_STATE, CLOCK
+from bifr_bench.topics import BENCH_SIM_START_MOTOR, BENCH_SIM_STOP_MOTOR, BENCH_STATE, CLOCK
 from bifr_msgs.msg import BenchState
 
 SETUPS = (BenchState.SETUP_FIXED, BenchState.SETUP_OSCILLATORY)
@@ -125,10 +125,10 @@ class BenchSimNode(Node):
         self.timer = self.create_timer(batch_time / s['time_scale'], self._on_timer)
         # Bench time at which the motor starts (None: waiting for the start_motor service).
         self.motor_start: float | None = s['start_delay'] if s['autostart'] else None
-        self.create_service(Trigger, 'bench_sim/start_motor', self._on_start_motor)
+        self.create_service(Trigger, BENCH_SIM_START_MOTOR, self._on_start_motor)
         # Bench time at which the motor stopped (None: running or not started).
         self.motor_stop: float | None = None
-        self.create_service(Trigger, 'bench_sim/stop_motor', self._on_stop_motor)
+        self.create_service(Trigger, BENCH_SIM_STOP_MOTOR, self._on_stop_motor)
         DiagnosticsPublisher(self, self._status)
         mount = (f', {self.bench.mechanics.kind} mount' if s['setup'] == 'oscillatory' else '')
         self.get_logger().info(

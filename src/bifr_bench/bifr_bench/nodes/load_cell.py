@@ -25,7 +25,12 @@ from bifr_bench.sensors.load_cell import LoadCellModel, LoadCellSettings, Tare
 from bifr_bench.sensors.sampling import TruthSampler
 from bifr_bench.sources.daqmx_acquisition import DaqmxLoadCellSettings
 from bifr_bench.sources.lab_files import read_load_cell
-from bifr_bench.topics import LOAD_CELL_WRENCH, LOAD_CELL_ZERO
+from bifr_bench.topics import (
+    LOAD_CELL_READ_ZERO,
+    LOAD_CELL_TARE,
+    LOAD_CELL_WRENCH,
+    LOAD_CELL_ZERO,
+)
 from bifr_msgs.msg import LoadCellZero
 
 DAQMX_POLL_PERIOD = 0.01   # s; the blocks carry their sample-clock stamps
@@ -77,8 +82,8 @@ class LoadCellNode(SensorNode):
         self.tared = False
         self.publisher = self.create_publisher(WrenchStamped, LOAD_CELL_WRENCH, SENSOR_QOS)
         self.zero_publisher = self.create_publisher(LoadCellZero, LOAD_CELL_ZERO, 10)
-        self.create_service(Trigger, 'load_cell/tare', self._on_tare)
-        self.create_service(Trigger, 'load_cell/read_zero', self._on_read_zero)
+        self.create_service(Trigger, LOAD_CELL_TARE, self._on_tare)
+        self.create_service(Trigger, LOAD_CELL_READ_ZERO, self._on_read_zero)
 
     def _publish(self, stamps: np.ndarray, readings: np.ndarray) -> int:
         self.tare.add(readings, stamps)

@@ -23,7 +23,7 @@ from bifr_bench.sources.daqmx_acquisition import DaqmxEncoderSettings
 from bifr_bench.sources.lab_files import read_encoder
 from bifr_bench.sources.serial_lines import SerialEncoderSettings, encoder_angle
 from bifr_bench.sources.serial_link import SerialInstrument
-from bifr_bench.topics import PENDULUM_JOINT_STATES
+from bifr_bench.topics import PENDULUM_JOINT, PENDULUM_JOINT_STATES
 
 # How often the serial reader's chunks are taken, s (they carry their arrival times).
 SERIAL_POLL_PERIOD = 0.005
@@ -31,7 +31,7 @@ SERIAL_POLL_PERIOD = 0.005
 # The encoder's parameters are EncoderSettings' fields (stated once, there); the rest are
 # the node's own and its live sources'.
 PARAMETERS = parameters_of(EncoderSettings) + [
-    Parameter('joint_name', 'pendulum_hinge', 'name of the joint in the JointState'),
+    Parameter('joint_name', PENDULUM_JOINT, 'name of the joint in the JointState'),
 ] + parameters_of(SerialEncoderSettings, prefix='serial_') + parameters_of(
     DaqmxEncoderSettings, prefix='daqmx_')
 

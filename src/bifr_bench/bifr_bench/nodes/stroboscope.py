@@ -22,7 +22,7 @@ from bifr_bench.sources.lab_files import read_stroboscope
 from bifr_bench.sources.manual_reading import ManualReading
 from bifr_bench.sources.serial_lines import SerialStroboscopeSettings
 from bifr_bench.sources.serial_link import SerialInstrument
-from bifr_bench.topics import STROBOSCOPE_FREQUENCY
+from bifr_bench.topics import STROBOSCOPE_ENTER_READING, STROBOSCOPE_FREQUENCY
 from bifr_msgs.msg import StroboscopeFrequency
 from bifr_msgs.srv import EnterStroboscopeReading
 
@@ -50,7 +50,7 @@ class StroboscopeNode(SensorNode):
     def setup_live_source(self, source: str) -> None:
         if source == 'manual':
             self.manual = ManualReading(self.settings['resolution'])
-            self.create_service(EnterStroboscopeReading, 'stroboscope/enter_reading',
+            self.create_service(EnterStroboscopeReading, STROBOSCOPE_ENTER_READING,
                                 self._on_enter)
             self.create_timer(1.0 / self.settings['rate'], self._on_manual_timer)
             return

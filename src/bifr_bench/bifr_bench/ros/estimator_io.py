@@ -35,6 +35,7 @@ from bifr_bench.topics import (
     LOAD_CELL_WRENCH,
     LOAD_CELL_ZERO,
     MOCAP_MARKERS,
+    PENDULUM_JOINT,
     PENDULUM_JOINT_STATES,
     STROBOSCOPE_FREQUENCY,
 )
@@ -169,7 +170,7 @@ class EstimatorIO:
         joint_name: the encoder's joint in the JointState messages.
     """
 
-    def __init__(self, estimator: Estimator, joint_name: str = 'pendulum_hinge'):
+    def __init__(self, estimator: Estimator, joint_name: str = PENDULUM_JOINT):
         self.estimator = estimator
         self.joint_name = joint_name
         self.origin_ns: int | None = None
