@@ -31,8 +31,10 @@ from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import WrenchStamped
 from sensor_msgs.msg import JointState
 
+from bifr_bench import topics
 from bifr_bench.ros.time import to_nanoseconds
 from bifr_bench.testing import GraphProbe, ManagedProcess, node_command, reserve_domain
+from bifr_bench.topics import absolute
 from bifr_msgs.msg import (
     BenchState,
     CycleKinematics,
@@ -43,11 +45,11 @@ from bifr_msgs.msg import (
 )
 
 TOPICS = {  # topic: (type, sample period in ns)
-    '/bench/state': (BenchState, 10_000_000),
-    '/load_cell/wrench': (WrenchStamped, 1_000_000),
-    '/pendulum/joint_states': (JointState, 1_000_000),
-    '/mocap/markers': (MarkerFrame, 5_000_000),
-    '/stroboscope/frequency': (StroboscopeFrequency, 500_000_000),
+    absolute(topics.BENCH_STATE): (BenchState, 10_000_000),
+    absolute(topics.LOAD_CELL_WRENCH): (WrenchStamped, 1_000_000),
+    absolute(topics.PENDULUM_JOINT_STATES): (JointState, 1_000_000),
+    absolute(topics.MOCAP_MARKERS): (MarkerFrame, 5_000_000),
+    absolute(topics.STROBOSCOPE_FREQUENCY): (StroboscopeFrequency, 500_000_000),
 }
 
 
@@ -121,10 +123,10 @@ def main() -> int:
     with contextlib.ExitStack() as stack, GraphProbe('bench_probe') as probe:
         collectors = {} if args.all else {topic: probe.subscribe(topic, cls, raw=True)
                                           for topic, (cls, _) in TOPICS.items()}
-        diagnostics = probe.subscribe('/diagnostics', DiagnosticArray)
-        delta_v = probe.subscribe('/estimator/delta_v', VibrationVelocity)
-        cycles = probe.subscribe('/estimator/cycles', CycleKinematics)
-        predictions = probe.subscribe('/model/prediction', CyclePrediction)
+        diagnostics = probe.subscribe(topics.DIAGNOSTICS, DiagnosticArray)
+        delta_v = probe.subscribe(absolute(topics.ESTIMATOR_DELTA_V), VibrationVelocity)
+        cycles = probe.subscribe(absolute(topics.ESTIMATOR_CYCLES), CycleKinematics)
+        predictions = probe.subscribe(absolute(topics.MODEL_PREDICTION), CyclePrediction)
         processes = {}
         for name in nodes:
             params = {'robot_model': args.model}

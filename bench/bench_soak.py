@@ -29,14 +29,19 @@ from pathlib import Path
 import numpy as np
 import psutil
 
+from bifr_bench import topics
 from bifr_bench.bag.reader import read_messages
 from bifr_bench.ros.time import to_nanoseconds
 from bifr_bench.testing import executable, reserve_domain
+from bifr_bench.topics import absolute
 
 # Sensor topics: (publishing node, sample period in ns). bench/state: batches of 10 samples.
-SENSOR_TOPICS = {'/pendulum/joint_states': ('pendulum', 1_000_000),
-                 '/mocap/markers': ('mocap', 5_000_000),
-                 '/stroboscope/frequency': ('stroboscope', 500_000_000)}
+SENSOR_TOPICS = {absolute(topics.PENDULUM_JOINT_STATES): ('pendulum', 1_000_000),
+                 absolute(topics.MOCAP_MARKERS): ('mocap', 5_000_000),
+                 absolute(topics.STROBOSCOPE_FREQUENCY): ('stroboscope', 500_000_000)}
+CYCLES = absolute(topics.ESTIMATOR_CYCLES)
+MEAN_THRUST = absolute(topics.ESTIMATOR_MEAN_THRUST)
+PREDICTION = absolute(topics.MODEL_PREDICTION)
 START_DELAY = 3.0  # s, the launch file's default rest before the motor starts
 
 
@@ -130,7 +135,7 @@ def main() -> int:
         header = getattr(item.message, 'header', None)
         if item.topic in SENSOR_TOPICS and header is not None:
             stamps[item.topic].append(to_nanoseconds(header.stamp))
-        if item.topic == '/diagnostics':
+        if item.topic == topics.DIAGNOSTICS:
             diagnostics.append(item.message)
     reports = _last_reports(diagnostics)
     print(f'\n{sum(counts.values())} messages decoded end to end\n')
@@ -144,12 +149,10 @@ def main() -> int:
         print(f'{topic:28} {published:>10} {counts[topic]:>10} '
               f'{published - counts[topic]:>6} {holes:>6} {published - inside:>12}')
     estimator, model = reports.get('estimator', {}), reports.get('model', {})
-    print(f'{"/estimator/cycles":28} {estimator.get("cycles.completed", "?"):>10} '
-          f'{counts["/estimator/cycles"]:>10}')
-    print(f'{"/estimator/mean_thrust":28} {estimator.get("cycles.steady", "?"):>10} '
-          f'{counts["/estimator/mean_thrust"]:>10}')
-    print(f'{"/model/prediction":28} {model.get("cycles_predicted", "?"):>10} '
-          f'{counts["/model/prediction"]:>10}')
+    print(f'{CYCLES:28} {estimator.get("cycles.completed", "?"):>10} {counts[CYCLES]:>10}')
+    print(f'{MEAN_THRUST:28} {estimator.get("cycles.steady", "?"):>10} '
+          f'{counts[MEAN_THRUST]:>10}')
+    print(f'{PREDICTION:28} {model.get("cycles_predicted", "?"):>10} {counts[PREDICTION]:>10}')
     print(f'\nestimator: cycles incomplete {estimator.get("cycles.incomplete", "?")}, '
           f'encoder gaps {estimator.get("encoder.gaps", "?")}, lost in transport '
           f'{estimator.get("lost_in_transport.pendulum/joint_states", "?")} encoder samples; '
