@@ -13,10 +13,11 @@ from bifr_model.kinematics import flapping_profile, flapping_state
 from bifr_model.normalization import reference_speed
 
 from bifr_bench.analysis.figures import save_png, vibration_figure
+from bifr_bench.analysis.robots import PAPER_STATIONS
 
 ROOT = Path(__file__).resolve().parents[1]
 
-for model, stations in (('A', (0.25, 0.35)), ('B', (0.15,))):   # the paper's stations
+for model, stations in PAPER_STATIONS.items():
     config = default_config(model)
     f = config.bench.flapping_frequency
     cycle = pendulum_cycle(config)

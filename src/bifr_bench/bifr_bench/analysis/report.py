@@ -45,7 +45,7 @@ from bifr_bench.analysis.change_table import (
 )
 from bifr_bench.analysis.errors import AnalysisError
 from bifr_bench.analysis.html import Section, report_page
-from bifr_bench.analysis.robots import config_path, robot_config
+from bifr_bench.analysis.robots import PAPER_STATIONS, config_path, robot_config
 from bifr_bench.analysis.runs import group_runs, pick_group, read_runs
 from bifr_bench.analysis.variants import (
     VARIANTS_NOTE,
@@ -54,8 +54,6 @@ from bifr_bench.analysis.variants import (
     variants_csv,
     variants_markdown,
 )
-
-PAPER_STATIONS: Mapping[str, tuple[float, ...]] = {'A': (0.25, 0.35), 'B': (0.15,)}
 
 
 @dataclass(frozen=True)

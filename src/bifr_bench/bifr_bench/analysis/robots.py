@@ -10,6 +10,9 @@ from bifr_model.errors import ConfigError
 
 from bifr_bench.analysis.errors import AnalysisError
 
+#: The paper's spanwise stations r/R of each robot in its Δv vs r·φ̇ figure.
+PAPER_STATIONS: Mapping[str, tuple[float, ...]] = {'A': (0.25, 0.35), 'B': (0.15,)}
+
 
 def config_path(robot_model: str, overrides: Mapping[str, Path] | None = None) -> Path:
     """The configuration file of ``robot_model``: ``overrides[model]`` or the installed one."""

@@ -9,7 +9,12 @@ from pathlib import Path
 from bifr_model.variants import VARIANTS
 
 from bifr_bench.analysis.errors import AnalysisError
+from bifr_bench.analysis.robots import PAPER_STATIONS
 from bifr_bench.cli.errors import CliError
+
+
+def _listed(values: tuple[float, ...]) -> str:
+    return ' '.join(f'{v:g}' for v in values)
 
 
 def _fraction(text: str) -> float:
@@ -25,11 +30,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help='bags of tests (any mix of robots, setups and frequencies)')
     parser.add_argument('-o', '--output', type=Path,
                         help='directory of the report (default: output/report_DATE_TIME)')
-    parser.add_argument('--stations-a', type=_fraction, nargs='+', default=[0.25, 0.35],
-                        metavar='R_FRACTION', help='spanwise stations r/R of Model A in the '
-                        "Δv vs r·φ̇ figure (default: 0.25 0.35, the paper's)")
-    parser.add_argument('--stations-b', type=_fraction, nargs='+', default=[0.15],
-                        metavar='R_FRACTION', help='stations of Model B (default: 0.15)')
+    parser.add_argument('--stations-a', type=_fraction, nargs='+',
+                        default=list(PAPER_STATIONS['A']), metavar='R_FRACTION',
+                        help='spanwise stations r/R of Model A in the Δv vs r·φ̇ figure '
+                        f"(default: {_listed(PAPER_STATIONS['A'])}, the paper's)")
+    parser.add_argument('--stations-b', type=_fraction, nargs='+',
+                        default=list(PAPER_STATIONS['B']), metavar='R_FRACTION',
+                        help=f"stations of Model B (default: {_listed(PAPER_STATIONS['B'])})")
     parser.add_argument('--frequency', type=float,
                         help='f of the per-cycle figures, Hz (default: the tests nearest 6 Hz)')
     parser.add_argument('--cycles', type=int,
