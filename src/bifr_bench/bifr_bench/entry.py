@@ -16,8 +16,7 @@ import signal
 from collections.abc import Callable
 from types import FrameType
 
-INTERRUPTED = 130
-STOP_STATUS = {signal.SIGINT: INTERRUPTED, signal.SIGTERM: 143}
+from bifr_bench.stopping import INTERRUPTED, STOP_STATUS
 
 
 def _entry(module: str) -> Callable[[], int]:

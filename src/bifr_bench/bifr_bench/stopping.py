@@ -16,6 +16,12 @@ import time
 from types import FrameType, TracebackType
 from typing import Any, Protocol
 
+#: The exit status of a process that a stop request ended, as a shell reports a death by
+#: that signal (128 + its number): 130 for SIGINT, 143 for SIGTERM.
+STOP_STATUS = {signum: 128 + int(signum) for signum in (signal.SIGINT, signal.SIGTERM)}
+#: The exit status after Ctrl-C (SIGINT).
+INTERRUPTED = STOP_STATUS[signal.SIGINT]
+
 
 class StopFlag(Protocol):
     """What a loop that can be stopped reads: a StopRequest or a threading.Event."""

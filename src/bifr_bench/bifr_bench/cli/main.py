@@ -33,6 +33,7 @@ from bifr_bench.cli import (
     view,
 )
 from bifr_bench.cli.errors import CliError, OneLineParser
+from bifr_bench.stopping import INTERRUPTED
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -101,7 +102,7 @@ def main(args: list[str] | None = None) -> int:
         print(f'bifr {verb}: error: {error}', file=sys.stderr, flush=True)
         return error.status
     except KeyboardInterrupt:
-        return 130
+        return INTERRUPTED
     except BrokenPipeError:
         # The reader went away (`bifr bag info B | head`): not an error; keep Python from
         # complaining again when it flushes stdout at exit.

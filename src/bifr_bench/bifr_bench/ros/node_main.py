@@ -14,7 +14,7 @@ from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
 from bifr_bench.errors import ParameterError, StartupError
-from bifr_bench.stopping import StopRequest
+from bifr_bench.stopping import INTERRUPTED, StopRequest
 
 # How long the executor waits before it looks at the stop request again, s.
 STOP_POLL_PERIOD = 0.1
@@ -142,5 +142,5 @@ def run_node(make_node: Callable[[], Node], args: list[str] | None = None) -> in
                 rclpy.try_shutdown()
                 faulthandler.cancel_dump_traceback_later()
     except KeyboardInterrupt:
-        return 130
+        return INTERRUPTED
     return 0

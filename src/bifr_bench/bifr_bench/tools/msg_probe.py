@@ -19,6 +19,7 @@ from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallba
 from bifr_bench.cli.graph import CommandNode, command_node
 from bifr_bench.ros.messages import dict_to_message, get_message_class, message_to_dict
 from bifr_bench.ros.qos import reliable_qos
+from bifr_bench.stopping import INTERRUPTED
 
 
 def _publish(command: CommandNode, message_class: type, topic: str, values: dict[str, Any],
@@ -77,7 +78,7 @@ def main(args: list[str] | None = None) -> int:
                      parsed.count)
         else:
             _receive(command, message_class, parsed.topic, parsed.count)
-        return 130 if command.stop.requested else 0
+        return INTERRUPTED if command.stop.requested else 0
 
 
 if __name__ == '__main__':
