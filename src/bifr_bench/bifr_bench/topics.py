@@ -22,11 +22,19 @@ MODEL_PREDICTION = 'model/prediction'
 DIAGNOSTICS = '/diagnostics'
 CLOCK = '/clock'
 
+#: Every topic above, in the order of README.md's table.
+TOPICS = (BENCH_STATE, LOAD_CELL_WRENCH, PENDULUM_JOINT_STATES, MOCAP_MARKERS,
+          STROBOSCOPE_FREQUENCY, ESTIMATOR_DELTA_V, ESTIMATOR_CYCLES, LOAD_CELL_ZERO,
+          ESTIMATOR_MEAN_THRUST, MODEL_PREDICTION, CLOCK, DIAGNOSTICS)
+
 BENCH_SIM_START_MOTOR = 'bench_sim/start_motor'
 BENCH_SIM_STOP_MOTOR = 'bench_sim/stop_motor'
 LOAD_CELL_TARE = 'load_cell/tare'
 LOAD_CELL_READ_ZERO = 'load_cell/read_zero'
 STROBOSCOPE_ENTER_READING = 'stroboscope/enter_reading'
+#: Every service above.
+SERVICES = (BENCH_SIM_START_MOTOR, BENCH_SIM_STOP_MOTOR, LOAD_CELL_TARE, LOAD_CELL_READ_ZERO,
+            STROBOSCOPE_ENTER_READING)
 
 #: The pendulum hinge's joint in ``pendulum/joint_states`` (sensor_msgs/JointState.name).
 PENDULUM_JOINT = 'pendulum_hinge'

@@ -7,6 +7,7 @@ import pytest
 
 from bifr_bench.nodes.catalog import all_node_parameters
 from bifr_bench.ros.estimator_io import INPUT_TOPICS, OUTPUT_TOPICS
+from bifr_bench.topics import SERVICES, TOPICS, absolute
 
 ROOT = Path(__file__).resolve().parents[3]
 README = (ROOT / 'README.md').read_text()
@@ -35,5 +36,12 @@ def test_every_parameter_is_in_the_readme_with_its_default(node: str) -> None:
 
 
 def test_every_topic_is_in_the_readme() -> None:
-    for topic in [*INPUT_TOPICS, *OUTPUT_TOPICS, 'bench/state', 'model/prediction']:
-        assert f'| `/{topic}` |' in README, topic
+    assert set(INPUT_TOPICS) | set(OUTPUT_TOPICS) <= set(TOPICS)
+    for topic in TOPICS:
+        assert f'| `{absolute(topic)}` |' in README, topic
+
+
+def test_every_service_is_in_the_docs() -> None:
+    docs = README + ''.join(p.read_text() for p in sorted((ROOT / 'docs').glob('*.md')))
+    for service in SERVICES:
+        assert f'`{absolute(service)}`' in docs or f'`{service}`' in docs, service
