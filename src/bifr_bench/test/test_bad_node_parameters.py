@@ -251,4 +251,4 @@ def test_bench_sim_ends_after_a_duration_that_is_no_multiple_of_its_batch(
     status = run_node(make, ['--ros-args', '-p', f'duration:={duration}', '-p',
                              'time_scale:=20.0', '-p', 'start_delay:=0.0'])
     assert status == 0
-    assert seen['node'].samples_done == samples
+    assert seen['node'].run.samples_done == samples

@@ -17,9 +17,9 @@ import time
 
 import numpy as np
 from bifr_model.bench_physics import MIN_STEPS_PER_CYCLE, Bench
+from bifr_model.bench_run import BenchRun
 from bifr_model.config import MOUNT_KINDS
 from bifr_model.errors import BifrModelError
-from bifr_model.kinematics import flapping_profile, flapping_state
 from rclpy.duration import Duration
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
@@ -100,43 +100,31 @@ class BenchSimNode(Node):
         self.robot_model = config.robot.model
         self.sample_period = 1.0 / s['state_rate']
         try:
-            self.bench = Bench(config, setup=s['setup'], frequency=s['frequency'],
-                               dt=self.sample_period / s['steps_per_sample'],
-                               spin_up_time=s['spin_up_time'], mount=s['mount'] or None)
+            bench = Bench(config, setup=s['setup'], frequency=s['frequency'],
+                          dt=self.sample_period / s['steps_per_sample'],
+                          spin_up_time=s['spin_up_time'], mount=s['mount'] or None)
         except BifrModelError as error:
             raise StartupError(str(error)) from error
-        # At rest the wings stand at the start of a cycle (the crank at θ = 0).
-        rest_angle = float(flapping_state(flapping_profile(config.robot), 0.0, 0.0)[0])
-        self.rest = {'flapping_angle': rest_angle, 'flapping_rate': 0.0, 'pendulum_angle': 0.0,
-                     'pendulum_rate': 0.0, 'delta_v': 0.0, 'mount_deflection': 0.0, 'thrust': 0.0,
-                     'mount_force': 0.0}
+        self.run = BenchRun(bench, self.sample_period, s['steps_per_sample'],
+                            s['start_delay'] if s['autostart'] else None)
         self.publisher = self.create_publisher(BenchState, BENCH_STATE, SENSOR_QOS)
         self.clock_publisher = (self.create_publisher(Clock, CLOCK, 10)
                                 if s['time_scale'] != 1.0 else None)
         self.epoch_ns = self.get_clock().now().nanoseconds
         self.start_wall = time.monotonic()
-        self.samples_done = 0
         # Samples of a run of given duration (the last batch may be shorter); None: no end.
         self.total_samples = (int(np.ceil(s['duration'] * s['state_rate'] - 1e-9))
                               if s['duration'] > 0 else None)
         self.done = False
-        self.step_seconds = 0.0
         batch_time = s['batch_size'] * self.sample_period
         self.timer = self.create_timer(batch_time / s['time_scale'], self._on_timer)
-        # Bench time at which the motor starts (None: waiting for the start_motor service).
-        self.motor_start: float | None = s['start_delay'] if s['autostart'] else None
         self.create_service(Trigger, BENCH_SIM_START_MOTOR, self._on_start_motor)
-        # Bench time at which the motor stopped (None: running or not started).
-        self.motor_stop: float | None = None
         self.create_service(Trigger, BENCH_SIM_STOP_MOTOR, self._on_stop_motor)
         DiagnosticsPublisher(self, self._status)
-        mount = (f', {self.bench.mechanics.kind} mount' if s['setup'] == 'oscillatory' else '')
+        mount = (f', {bench.mechanics.kind} mount' if s['setup'] == 'oscillatory' else '')
         self.get_logger().info(
             f'{s["setup"]} test of Model {self.robot_model} at {s["frequency"]:g} Hz{mount} '
             f'({path})')
-
-    def _bench_time(self) -> float:
-        return self.samples_done * self.sample_period
 
     def _on_timer(self) -> None:
         s = self.settings
@@ -148,89 +136,69 @@ class BenchSimNode(Node):
         for _ in range(5):
             count = s['batch_size']
             if self.total_samples is not None:
-                count = min(count, self.total_samples - self.samples_done)
+                count = min(count, self.total_samples - self.run.samples_done)
             # A batch is due when its last sample's time has come; the last one (maybe
             # shorter, when the duration is no multiple of the batch time) at the end.
             last = self.total_samples is not None \
-                and self.samples_done + count >= self.total_samples
-            due = (self.samples_done + count) * self.sample_period <= target + 1e-12
+                and self.run.samples_done + count >= self.total_samples
+            due = (self.run.samples_done + count) * self.sample_period <= target + 1e-12
             if count <= 0 or not (due or (last and ended)):
                 break
             self._publish_batch(count)
-        if self.total_samples is not None and self.samples_done >= self.total_samples:
+        if self.total_samples is not None and self.run.samples_done >= self.total_samples:
             self.get_logger().info(f'ran {s["duration"]:g} s of bench time; stopping')
             self.timer.cancel()
             self.publisher.wait_for_all_acked(Duration(seconds=5))
             self.done = True
 
     def _publish_batch(self, count: int) -> None:
-        s = self.settings
-        start = time.perf_counter()
-        t0 = self._bench_time()
-        # Samples k of the batch are at t0 + k·period; the motor starts at motor_start.
-        resting = count if self.motor_start is None or self.motor_stop is not None \
-            else int(np.clip(np.ceil((self.motor_start - t0) / self.sample_period - 1e-9),
-                             0, count))
-        every = s['steps_per_sample']
-        samples = self.bench.advance((count - resting) * every) if count > resting else None
-        self.step_seconds += time.perf_counter() - start
-        message = BenchState(setup=s['setup'], robot_model=self.robot_model,
-                             sample_period=self.sample_period)
-        message.header.stamp = to_stamp(t0, self.epoch_ns)
+        batch = self.run.advance(count)
+        message = BenchState(setup=self.settings['setup'], robot_model=self.robot_model,
+                             sample_period=self.sample_period, motor_time=batch.motor_time,
+                             flapping_frequency=batch.flapping_frequency)
+        message.header.stamp = to_stamp(batch.start_time, self.epoch_ns)
         message.header.frame_id = 'bench'
-        message.motor_time = t0 - self.motor_start if self.motor_start is not None \
-            and self.motor_stop is None else -1.0
-        for name, rest_value in self.rest.items():
-            values = np.full(resting, rest_value)
-            if samples is not None:
-                # advance() returns the state at the end of each step; keep every sample's.
-                values = np.concatenate((values, getattr(samples, name)[every - 1::every]))
+        for name, values in batch.samples.items():
             setattr(message, name, values.tolist())
-        motor_time = message.motor_time + (count - 1) * self.sample_period
-        message.flapping_frequency = float(self.bench.clock.evaluate(motor_time)[1]
-                                           / (2 * np.pi)) \
-            if message.motor_time >= 0 and motor_time >= 0 else 0.0
         self.publisher.publish(message)
-        self.samples_done += count
         if self.clock_publisher is not None:
-            clock = to_stamp(self._bench_time(), self.epoch_ns)
+            clock = to_stamp(self.run.time, self.epoch_ns)
             self.clock_publisher.publish(Clock(clock=clock))
 
     def _on_start_motor(self, request: Trigger.Request,
                         response: Trigger.Response) -> Trigger.Response:
-        if self.motor_start is not None:
+        if not self.run.start_motor():
             response.success = False
-            response.message = f'the motor already started at bench time {self.motor_start:g} s'
+            response.message = (f'the motor already started at bench time '
+                                f'{self.run.motor_start:g} s')
             return response
-        self.motor_start = self._bench_time()
         response.success = True
-        response.message = f'motor started at bench time {self.motor_start:g} s'
+        response.message = f'motor started at bench time {self.run.motor_start:g} s'
         self.get_logger().info(response.message)
         return response
 
     def _on_stop_motor(self, request: Trigger.Request,
                        response: Trigger.Response) -> Trigger.Response:
-        if self.motor_start is None or self.motor_stop is not None:
+        if not self.run.stop_motor():
             response.success = False
-            response.message = ('the motor is not running' if self.motor_stop is None
+            response.message = ('the motor is not running' if self.run.motor_stop is None
                                 else f'the motor already stopped at bench time '
-                                f'{self.motor_stop:g} s')
+                                f'{self.run.motor_stop:g} s')
             return response
-        self.motor_stop = self._bench_time()
         response.success = True
-        response.message = f'motor stopped at bench time {self.motor_stop:g} s'
+        response.message = f'motor stopped at bench time {self.run.motor_stop:g} s'
         self.get_logger().info(response.message)
         return response
 
     def _status(self, period: float) -> Status:
-        bench_time = self._bench_time()
+        bench_time = self.run.time
         wall = time.monotonic() - self.start_wall
         values: dict[str, object] = {
             'bench_time_s': bench_time,
             'real_time_factor': bench_time / wall if wall > 0 else 0.0,
-            'physics_cost_fraction_of_real_time': self.step_seconds / bench_time
+            'physics_cost_fraction_of_real_time': self.run.physics_seconds / bench_time
             if bench_time > 0 else 0.0,
-            'published_samples': self.samples_done,
+            'published_samples': self.run.samples_done,
         }
         behind = wall * self.settings['time_scale'] - bench_time
         if self.settings['duration'] == 0 and behind > 0.1:
