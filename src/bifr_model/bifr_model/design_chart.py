@@ -77,7 +77,13 @@ def chart_point(config: BenchModelConfig, ratio: float, samples: int = 128,
                 cycles: int = 6, settle_time: float | None = None,
                 block_cache: dict[Any, Any] | None = None) -> ChartPoint:
     """Simulate one mount whose compliant mode is at f_n = ratio·f (f from the config);
-    ``block_cache`` shares the state-independent terms between the points."""
+    ``block_cache`` shares the state-independent terms between the points.
+
+    Args:
+        ratio: f_n/f (1).
+        samples: steps per flapping cycle; cycles: cycles averaged.
+        settle_time: simulated time before averaging (s); default pendulum_cycle's.
+    """
     f = config.bench.flapping_frequency
     mounted = with_natural_frequency(config, ratio * f)
     cycle = pendulum_cycle(mounted, samples=samples, cycles=cycles, settle_time=settle_time,

@@ -93,7 +93,7 @@ class MountMechanics:
                          [self.coupling, self.modal_mass]])
 
     def stiffness_matrix(self, angle: float = 0.0, deflection: float = 0.0) -> Array:
-        """K = ∂²U/∂x² at (γ, q) (2, 2)."""
+        """K = ∂²U/∂x² at (γ rad, q m), shape (2, 2) (N·m/rad, N/rad, N/m)."""
         g_mu = self.gravity * self.gravity_mass
         return np.array([
             [self.weight * self.length * math.cos(angle) - g_mu * deflection * math.sin(angle),
@@ -106,7 +106,8 @@ class MountMechanics:
 
     def energy(self, angle: Array, deflection: Array, rate: Array, deflection_rate: Array
                ) -> Array:
-        """Mechanical energy ½ẋᵀMẋ + U (J), U = 0 hanging at rest, vectorised."""
+        """Mechanical energy ½ẋᵀMẋ + U (J), U = 0 hanging at rest, vectorised over states
+        γ (rad), q (m), γ̇ (rad/s), q̇ (m/s) of one shape."""
         g, q, v, w = (np.asarray(a, dtype=float) for a in (angle, deflection, rate,
                                                            deflection_rate))
         kinetic = 0.5 * (self.swing_inertia * v * v + 2.0 * self.coupling * v * w

@@ -98,7 +98,13 @@ def check_samples(values: ArrayLike, name: str, size: int) -> Array:
 def cycle_terms(config: BenchModelConfig, phase: Array, flapping_angle: Array,
                 flapping_rate: Array, flapping_accel: Array, period: float,
                 elements: BladeElements | None = None) -> ThrustTerms:
-    """Thrust terms of the robot along one steady cycle (θ = 2π·t/τ, θ̇ = 2π/τ)."""
+    """Thrust terms of the robot along one steady cycle (θ = 2π·t/τ, θ̇ = 2π/τ).
+
+    Args:
+        phase: t/τ (1); flapping_angle: φ (rad); flapping_rate: φ̇ (rad/s);
+            flapping_accel: φ̈ (rad/s²); each shape (n,).
+        period: τ (s).
+    """
     if elements is None:
         elements = blade_elements(config.robot, config.aerodynamics.blade_elements)
     return thrust_terms(config.robot, config.aerodynamics, elements,

@@ -89,7 +89,8 @@ class WingKinematics:
 
 def wing_kinematics(config: BenchModelConfig, elements: BladeElements, theta: ArrayLike,
                     omega: ArrayLike, omega_rate: ArrayLike) -> WingKinematics:
-    """φ and η with their first two time derivatives from the phase θ, θ̇ and θ̈."""
+    """φ and η with their first two time derivatives from the phase θ (rad), θ̇ (rad/s) and
+    θ̈ (rad/s²), each shape (n_t,) (θ̇, θ̈ broadcast)."""
     theta = np.atleast_1d(np.asarray(theta, dtype=float))
     omega = np.broadcast_to(np.asarray(omega, dtype=float), theta.shape)
     omega_rate = np.broadcast_to(np.asarray(omega_rate, dtype=float), theta.shape)

@@ -179,7 +179,8 @@ class MocapModel:
                ) -> tuple[np.ndarray, np.ndarray]:
         """Return (positions (n, 6, 3) in the tracker frame, m; visible (n, 6) bool).
 
-        ``mount_deflection``: q, m, shape (n,) (None: rigid mount). Occluded markers have
+        ``times``: t (s), ``pendulum_angle``: γ (rad), ``flapping_angle``: φ (rad),
+        ``mount_deflection``: q (m; None: rigid mount), each shape (n,). Occluded markers have
         NaN positions.
         """
         times = np.asarray(times, dtype=float)

@@ -176,13 +176,13 @@ class DaqmxReader:
 
 
 def load_cell_reader(settings: DaqmxLoadCellSettings, rate: float) -> DaqmxReader:
-    """The load cell's task (call check_driver first)."""
+    """The load cell's task, sampled at ``rate`` (Hz) (call check_driver first)."""
     return DaqmxReader(settings, rate, lambda task: _load_cell_channel(task, settings))
 
 
 def encoder_reader(settings: DaqmxEncoderSettings, rate: float,
                    counts_per_revolution: int) -> DaqmxReader:
-    """The encoder's task (call check_driver first)."""
+    """The encoder's task, sampled at ``rate`` (Hz) (call check_driver first)."""
     encoder_pulses(settings, counts_per_revolution)
     return DaqmxReader(settings, rate,
                        lambda task: _encoder_channel(task, settings, counts_per_revolution),
