@@ -21,6 +21,10 @@ from typing import Any, Protocol
 STOP_STATUS = {signum: 128 + int(signum) for signum in (signal.SIGINT, signal.SIGTERM)}
 #: The exit status after Ctrl-C (SIGINT).
 INTERRUPTED = STOP_STATUS[signal.SIGINT]
+#: s a launch gives a process between SIGINT and SIGTERM, and between SIGTERM and SIGKILL
+#: (``bifr launch --sigterm-timeout/--sigkill-timeout``; upstream launch's defaults too).
+SIGTERM_TIMEOUT = 5.0
+SIGKILL_TIMEOUT = 5.0
 
 
 class StopFlag(Protocol):

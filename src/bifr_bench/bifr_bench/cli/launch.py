@@ -15,7 +15,7 @@ from bifr_bench.launching.executables import find_launch_file
 from bifr_bench.launching.parser import load
 from bifr_bench.launching.runner import LaunchRunner
 from bifr_bench.network import NetworkSettingsError, network_settings
-from bifr_bench.stopping import StopRequest
+from bifr_bench.stopping import SIGKILL_TIMEOUT, SIGTERM_TIMEOUT, StopRequest
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -26,10 +26,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help='show the arguments the file declares and exit')
     parser.add_argument('-p', '--print', action='store_true', dest='print_plan',
                         help='print the command line of every process and exit')
-    parser.add_argument('--sigterm-timeout', type=finite_float, default=5.0, metavar='S',
-                        help='s after SIGINT before a process gets SIGTERM (default: 5)')
-    parser.add_argument('--sigkill-timeout', type=finite_float, default=5.0, metavar='S',
-                        help='s after SIGTERM before a process gets SIGKILL (default: 5)')
+    parser.add_argument('--sigterm-timeout', type=finite_float, default=SIGTERM_TIMEOUT,
+                        metavar='S', help='s after SIGINT before a process gets SIGTERM '
+                        f'(default: {SIGTERM_TIMEOUT:g})')
+    parser.add_argument('--sigkill-timeout', type=finite_float, default=SIGKILL_TIMEOUT,
+                        metavar='S', help='s after SIGTERM before a process gets SIGKILL '
+                        f'(default: {SIGKILL_TIMEOUT:g})')
     parser.set_defaults(run=run)
 
 

@@ -24,7 +24,7 @@ from typing import IO, TextIO
 
 from bifr_bench.children import dying_with_parent
 from bifr_bench.launching.description import ProcessSpec
-from bifr_bench.stopping import StopRequest
+from bifr_bench.stopping import SIGKILL_TIMEOUT, SIGTERM_TIMEOUT, StopRequest
 
 
 def _handles_sigint_itself(spec: ProcessSpec) -> bool:
@@ -60,7 +60,8 @@ class LaunchRunner:
     """
 
     def __init__(self, processes: list[ProcessSpec], log_path: Path,
-                 sigterm_timeout: float = 5.0, sigkill_timeout: float = 5.0,
+                 sigterm_timeout: float = SIGTERM_TIMEOUT,
+                 sigkill_timeout: float = SIGKILL_TIMEOUT,
                  screen: TextIO | None = None):
         self.specs = processes
         self.log_path = log_path

@@ -14,14 +14,14 @@ from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
 from bifr_bench.errors import ParameterError, StartupError
-from bifr_bench.stopping import INTERRUPTED, StopRequest
+from bifr_bench.stopping import INTERRUPTED, SIGTERM_TIMEOUT, StopRequest
 
 # How long the executor waits before it looks at the stop request again, s.
 STOP_POLL_PERIOD = 0.1
 # A node still stopping this long after the request prints where it is (stderr, every
-# thread's stack): a launch escalates to SIGTERM at 5 s, and a hang inside DDS would
-# otherwise leave no trace, s.
-STOP_REPORT_AFTER = 4.0
+# thread's stack): a second before a launch escalates to SIGTERM, since a hang inside DDS
+# would otherwise leave no trace, s.
+STOP_REPORT_AFTER = SIGTERM_TIMEOUT - 1.0
 
 __all__ = ['ROS_PARAMETERS', 'StartupError', 'check_parameter_rules', 'run_node']
 
