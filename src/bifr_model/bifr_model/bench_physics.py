@@ -45,7 +45,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .aerodynamics import ThrustTerms, thrust_terms
-from .config import MOUNT_KINDS, BenchModelConfig
+from .config import FLAPPING_FREQUENCY_RANGE, MOUNT_KINDS, BenchModelConfig
 from .cycles import fourier_shift
 from .errors import InputError
 from .geometry import BladeElements, blade_elements
@@ -220,8 +220,9 @@ class Bench:
             config = config.with_mount(mount)
         f = config.bench.flapping_frequency if frequency is None else float(frequency)
         spin = config.bench.spin_up_time if spin_up_time is None else float(spin_up_time)
-        if not np.isfinite(f) or not 0.0 < f <= 200.0:
-            raise InputError(f'frequency = {frequency!r} is outside the allowed range (0, 200] Hz')
+        if not np.isfinite(f) or not FLAPPING_FREQUENCY_RANGE.contains(f):
+            raise InputError(f'frequency = {frequency!r} is outside the allowed range '
+                             f'{FLAPPING_FREQUENCY_RANGE}')
         if not np.isfinite(dt) or not 0.0 < dt <= 1.0 / (MIN_STEPS_PER_CYCLE * f):
             raise InputError(f'dt = {dt!r} is outside the allowed range '
                              f'(0, {1.0 / (MIN_STEPS_PER_CYCLE * f):g}] s (at least '

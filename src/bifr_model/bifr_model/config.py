@@ -303,6 +303,10 @@ class _Range:
         return f'{left}{self.low:g}, {self.high:g}{right}{unit}'
 
 
+#: The flapping frequencies f a configuration and the bench physics allow.
+FLAPPING_FREQUENCY_RANGE = _Range(0.0, 200.0, low_open=True, unit='Hz')
+
+
 def _float(section: str, data: Mapping[str, Any], key: str, allowed: _Range,
            default: float | None = None) -> float:
     if key not in data:
@@ -467,7 +471,7 @@ def _bench(data: Any) -> BenchConfig:
         air_density=_float('bench', data, 'air_density',
                            _Range(0.0, 10.0, low_open=True, unit='kg/m³')),
         flapping_frequency=_float('bench', data, 'flapping_frequency',
-                                  _Range(0.0, 200.0, low_open=True, unit='Hz')),
+                                  FLAPPING_FREQUENCY_RANGE),
         spin_up_time=_float('bench', data, 'spin_up_time', _Range(0.0, 600.0, unit='s')),
         mount=mount,
         mount_stiffness=stiffness,
