@@ -24,6 +24,7 @@ from bifr_bench.bag.qos import playback_qos
 from bifr_bench.bag.reader import checked_messages, open_bag
 from bifr_bench.ros.messages import MessageTypeError, get_message_class
 from bifr_bench.stopping import StopFlag
+from bifr_bench.topics import CLOCK
 
 
 @dataclass(frozen=True)
@@ -97,7 +98,7 @@ class Player:
             if options.clock_hz <= 0:
                 raise BagError(f'--clock must be positive, not {options.clock_hz}')
             self.clock = node.create_publisher(
-                Clock, '/clock', QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                Clock, CLOCK, QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                                             reliability=ReliabilityPolicy.RELIABLE,
                                             durability=DurabilityPolicy.VOLATILE))
 
