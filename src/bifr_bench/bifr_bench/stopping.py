@@ -16,6 +16,16 @@ import time
 from types import FrameType, TracebackType
 from typing import Any, Protocol
 
+#: The exit status of a process that a stop request ended, as a shell reports a death by
+#: that signal (128 + its number): 130 for SIGINT, 143 for SIGTERM.
+STOP_STATUS = {signum: 128 + int(signum) for signum in (signal.SIGINT, signal.SIGTERM)}
+#: The exit status after Ctrl-C (SIGINT).
+INTERRUPTED = STOP_STATUS[signal.SIGINT]
+#: s a launch gives a process between SIGINT and SIGTERM, and between SIGTERM and SIGKILL
+#: (``bifr launch --sigterm-timeout/--sigkill-timeout``; upstream launch's defaults too).
+SIGTERM_TIMEOUT = 5.0
+SIGKILL_TIMEOUT = 5.0
+
 
 class StopFlag(Protocol):
     """What a loop that can be stopped reads: a StopRequest or a threading.Event."""

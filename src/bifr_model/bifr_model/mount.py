@@ -49,12 +49,6 @@ ROD_MODAL_MASS = 33.0 / 140.0     # ∫ψ² dξ
 ROD_GRAVITY = 3.0 / 8.0           # ∫ψ dξ
 
 
-def rod_shape(position: Array | float) -> Array:
-    """ψ(ξ) = (3ξ² − ξ³)/2, the rod's deflection at ξ = s/l per unit tip deflection q."""
-    xi = np.asarray(position, dtype=float)
-    return np.asarray(0.5 * xi * xi * (3.0 - xi), dtype=np.float64)
-
-
 @dataclass(frozen=True)
 class MountMechanics:
     """The 2-DOF pendulum's constant matrices (SI units).
@@ -99,7 +93,7 @@ class MountMechanics:
                          [self.coupling, self.modal_mass]])
 
     def stiffness_matrix(self, angle: float = 0.0, deflection: float = 0.0) -> Array:
-        """K = ∂²U/∂x² at (γ, q) (2, 2)."""
+        """K = ∂²U/∂x² at (γ rad, q m), shape (2, 2) (N·m/rad, N/rad, N/m)."""
         g_mu = self.gravity * self.gravity_mass
         return np.array([
             [self.weight * self.length * math.cos(angle) - g_mu * deflection * math.sin(angle),
@@ -112,7 +106,8 @@ class MountMechanics:
 
     def energy(self, angle: Array, deflection: Array, rate: Array, deflection_rate: Array
                ) -> Array:
-        """Mechanical energy ½ẋᵀMẋ + U (J), U = 0 hanging at rest, vectorised."""
+        """Mechanical energy ½ẋᵀMẋ + U (J), U = 0 hanging at rest, vectorised over states
+        γ (rad), q (m), γ̇ (rad/s), q̇ (m/s) of one shape."""
         g, q, v, w = (np.asarray(a, dtype=float) for a in (angle, deflection, rate,
                                                            deflection_rate))
         kinetic = 0.5 * (self.swing_inertia * v * v + 2.0 * self.coupling * v * w

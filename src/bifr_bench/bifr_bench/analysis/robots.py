@@ -5,10 +5,13 @@ from __future__ import annotations
 from collections.abc import Mapping
 from pathlib import Path
 
-from bifr_model.config import BenchModelConfig, load_config
+from bifr_model.config import MODELS, BenchModelConfig, load_config
 from bifr_model.errors import ConfigError
 
 from bifr_bench.analysis.errors import AnalysisError
+
+#: The paper's spanwise stations r/R of each robot in its Δv vs r·φ̇ figure.
+PAPER_STATIONS: Mapping[str, tuple[float, ...]] = {'A': (0.25, 0.35), 'B': (0.15,)}
 
 
 def config_path(robot_model: str, overrides: Mapping[str, Path] | None = None) -> Path:
@@ -47,7 +50,7 @@ def parse_config_overrides(words: list[str] | None) -> dict[str, Path]:
     overrides: dict[str, Path] = {}
     for word in words or []:
         model, sep, path = word.partition('=')
-        if not sep or model not in ('A', 'B') or not path:
+        if not sep or model not in MODELS or not path:
             raise AnalysisError(f'--config {word!r}: expected MODEL=FILE with MODEL A or B')
         overrides[model] = Path(path)
     return overrides

@@ -17,17 +17,15 @@ from bifr_bench.cli.formatting import (
     to_yaml,
 )
 from bifr_bench.cli.graph import (
+    DEFAULT_SPIN_TIME,
     CommandNode,
     NoPublisher,
     TopicOnGraph,
-    absolute_topic,
     command_node,
     wait_for_publishers,
 )
 from bifr_bench.ros.messages import MessageTypeError, get_message_class
-
-# s bifr gives a publisher to appear: it has no graph daemon that knows the topic already.
-DEFAULT_SPIN_TIME = 10.0
+from bifr_bench.topics import absolute
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -68,7 +66,7 @@ def run(args: argparse.Namespace) -> int:
         raise CliError('--timeout must be positive')
     if args.truncate_length < 0 or args.spin_time < 0:
         raise CliError('--truncate-length and --spin-time must not be negative')
-    topic = absolute_topic(args.topic)
+    topic = absolute(args.topic)
     message_class = None
     if args.type:
         message_class = _message_class(args.type)

@@ -16,6 +16,9 @@ from rclpy.signals import SignalHandlerOptions
 from bifr_bench.cli.errors import CliError
 from bifr_bench.stopping import StopRequest
 
+# s bifr gives a publisher to appear: it has no graph daemon that knows the topic already.
+DEFAULT_SPIN_TIME = 10.0
+
 
 @dataclass(frozen=True)
 class CommandNode:
@@ -62,11 +65,6 @@ class TopicOnGraph:
     name: str
     type_name: str
     offered: tuple[QoSProfile, ...]
-
-
-def absolute_topic(topic: str) -> str:
-    """``/name`` for ``name``; absolute names unchanged."""
-    return topic if topic.startswith('/') else '/' + topic
 
 
 def wait_for_publishers(command: CommandNode, topic: str, timeout: float,

@@ -13,19 +13,17 @@ from collections import Counter
 from bifr_model.errors import BifrModelError
 from rclpy.node import Node
 
-from bifr_bench.config import ROBOT_MODELS, load_model_config, resolve_config_path
+from bifr_bench.config import config_parameters, load_model_config, resolve_config_path
 from bifr_bench.ros.diagnostics import OK, WARN, DiagnosticsPublisher, Status
 from bifr_bench.ros.model_io import prediction_message, rejection_reason
 from bifr_bench.ros.node_main import run_node
 from bifr_bench.ros.parameters import Parameter, declare_parameters
 from bifr_bench.ros.qos import SENSOR_QOS
+from bifr_bench.topics import ESTIMATOR_CYCLES, MODEL_PREDICTION
 from bifr_msgs.msg import CycleKinematics, CyclePrediction
 
 PARAMETERS = [
-    Parameter('robot_model', 'A', 'robot on the bench, selects the default config_file',
-              choices=ROBOT_MODELS),
-    Parameter('config_file', '', 'per-robot configuration file (empty: the installed one of '
-              'robot_model)'),
+    *config_parameters(),
     Parameter('model_parameters', '', 'configuration written by a fit (bifr fit, bifr_model '
               'fit) whose model coefficients replace those of config_file (empty: none)'),
     Parameter('max_harmonic', 10, 'harmonics of the measured φ and Δv kept before '
@@ -46,8 +44,8 @@ class ModelNode(Node):
             fitted = load_model_config(s['model_parameters'])
             config = config.replace(aerodynamics=fitted.aerodynamics)
         self.config = config
-        self.publisher = self.create_publisher(CyclePrediction, 'model/prediction', SENSOR_QOS)
-        self.create_subscription(CycleKinematics, 'estimator/cycles', self._on_cycle, SENSOR_QOS)
+        self.publisher = self.create_publisher(CyclePrediction, MODEL_PREDICTION, SENSOR_QOS)
+        self.create_subscription(CycleKinematics, ESTIMATOR_CYCLES, self._on_cycle, SENSOR_QOS)
         self.predicted = 0
         # Every cycle received is predicted or rejected for one counted reason.
         self.rejected: Counter[str] = Counter()

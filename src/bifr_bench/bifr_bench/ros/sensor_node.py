@@ -16,7 +16,7 @@ from builtin_interfaces.msg import Time
 from rclpy.node import Node
 from rclpy.publisher import Publisher
 
-from bifr_bench.config import ROBOT_MODELS, node_section, resolve_config_path
+from bifr_bench.config import config_parameters, node_section, resolve_config_path
 from bifr_bench.message_batches import BENCH_STATE_ARRAYS, BenchStateBatch, CdrError
 from bifr_bench.parameters import from_parameters
 from bifr_bench.ros.diagnostics import (
@@ -37,6 +37,7 @@ from bifr_bench.ros.time import to_stamp
 from bifr_bench.small_batches import decode
 from bifr_bench.sources.daqmx_acquisition import BlockStream
 from bifr_bench.sources.errors import LabFileError
+from bifr_bench.topics import BENCH_STATE
 from bifr_msgs.msg import BenchState
 
 T = TypeVar('T')
@@ -53,10 +54,7 @@ COMMON_PARAMETERS = [
               'instrument itself: "natnet" (mocap), "serial" (pendulum, stroboscope), '
               '"daqmx" (load_cell, pendulum), "manual" (stroboscope); docs/instruments.md',
               choices=SOURCES),
-    Parameter('robot_model', 'A', 'robot on the bench, selects the default config_file',
-              choices=ROBOT_MODELS),
-    Parameter('config_file', '', 'per-robot configuration file (empty: the installed one of '
-              "robot_model); its sensors.<node> section gives this node's defaults"),
+    *config_parameters("; its sensors.<node> section gives this node's defaults"),
     Parameter('csv_file', '', 'lab export replayed when source is "csv"'),
     Parameter('seed', 0, "seed of the sensor's noise", minimum=0),
     Parameter('wait_for_subscribers', 0, 'with source "csv": start the replay once this many '
@@ -89,6 +87,23 @@ class TruthState:
         except KeyError:
             raise AttributeError(f'the truth of this sensor has no array {name!r} (add it to '
                                  'its TRUTH_ARRAYS)') from None
+
+
+def truth_states(raw: list[bytes], arrays: tuple[str, ...]) -> list[TruthState]:
+    """The ground-truth batches of serialized bifr_msgs/BenchState messages ``raw``, decoded
+    together, with only the per-sample ``arrays`` (bifr_bench.message_batches names).
+
+    Raises:
+        CdrError: a message that is not a BenchState.
+    """
+    batch = cast(BenchStateBatch, decode('bifr_msgs/msg/BenchState', raw, arrays=arrays))
+    frequency, period = batch.flapping_frequency.tolist(), batch.sample_period.tolist()
+    motor, counts = batch.motor_time.tolist(), batch.counts.tolist()
+    offsets = {name: values.offsets.tolist() for name, values in batch.arrays.items()}
+    return [TruthState(stamp, frequency[i], period[i], motor[i], counts[i],
+                       {name: values.values[offsets[name][i]:offsets[name][i + 1]]
+                        for name, values in batch.arrays.items()})
+            for i, stamp in enumerate(batch.header.stamp_ns.tolist())]
 
 
 class SensorNode(Node):
@@ -135,10 +150,10 @@ class SensorNode(Node):
             poll_period = self.truth_poll_period()
             if poll_period is None:
                 self._truth = self.create_subscription(
-                    BenchState, 'bench/state', self._on_truth_data, SENSOR_QOS, raw=True)
+                    BenchState, BENCH_STATE, self._on_truth_data, SENSOR_QOS, raw=True)
             else:   # taken on a timer: no wake-up per ground-truth message (ros/intake.py)
                 self._intake = PolledIntake(self, f'{name}_intake')
-                self._intake.subscribe('bench/state', BenchState, SENSOR_QOS)
+                self._intake.subscribe(BENCH_STATE, BenchState, SENSOR_QOS)
                 self.create_timer(poll_period, self._take_truth)
         elif common['source'] != 'csv':
             if common['source'] not in self.LIVE_SOURCES:
@@ -256,7 +271,7 @@ class SensorNode(Node):
         super().destroy_node()
 
     def _take_truth(self) -> None:
-        raw = self._intake.take('bench/state', 10 * _TRUTH_DRAIN_LIMIT)
+        raw = self._intake.take(BENCH_STATE, 10 * _TRUTH_DRAIN_LIMIT)
         if raw:
             self._truth_batch(raw)
 
@@ -266,19 +281,12 @@ class SensorNode(Node):
 
     def _truth_batch(self, raw: list[bytes]) -> None:
         try:
-            batch = cast(BenchStateBatch,
-                         decode('bifr_msgs/msg/BenchState', raw, arrays=self.TRUTH_ARRAYS))
+            states = truth_states(raw, self.TRUTH_ARRAYS)
         except CdrError:
             self.invalid_samples += len(raw)   # not from bench_sim: nothing to measure
             return
-        frequency, period = batch.flapping_frequency.tolist(), batch.sample_period.tolist()
-        motor, counts = batch.motor_time.tolist(), batch.counts.tolist()
-        offsets = {name: values.offsets.tolist() for name, values in batch.arrays.items()}
-        for i, stamp in enumerate(batch.header.stamp_ns.tolist()):
-            arrays = {name: values.values[offsets[name][i]:offsets[name][i + 1]]
-                      for name, values in batch.arrays.items()}
-            self._on_truth(TruthState(stamp, frequency[i], period[i], motor[i], counts[i],
-                                      arrays))
+        for state in states:
+            self._on_truth(state)
 
     def _on_truth(self, state: TruthState) -> None:
         count = state.count
