@@ -9,8 +9,8 @@ receiver counts what arrives: a bare subscriber (this script in `--bare` mode: a
 subscription that only counts, spun like the recorder) and `bifr bag record`, back to back at
 each rate. A rate is held when every published message arrived in one of --attempts tries.
 Prints each step with the receiver's CPU per message while the publisher ran, the highest
-rate each receiver holds and their ratio (the goal: >= 0.9). Run it on an otherwise idle machine; the figures depend on
-the CPU. Not a test: it asserts nothing.
+rate each receiver holds and their ratio (the goal: >= 0.9). Run it on an otherwise idle
+machine; the figures depend on the CPU. Not a test: it asserts nothing.
 """
 
 from __future__ import annotations
