@@ -63,18 +63,19 @@ def bench_qos() -> QoSProfile:
                       durability=DurabilityPolicy.VOLATILE)
 
 
-def subscription_qos(offered: Sequence[QoSProfile]) -> QoSProfile:
+def subscription_qos(offered: Sequence[QoSProfile], depth: int = DEFAULT_DEPTH
+                     ) -> QoSProfile:
     """The profile that matches every publisher and loses the least (rosbag2's adaptation).
 
     Reliable when every publisher is reliable, else best effort; transient local when every
-    publisher is, else volatile; keep last, deep (``DEFAULT_DEPTH``).
+    publisher is, else volatile; keep last, ``depth`` deep.
     """
     reliable = bool(offered) and all(p.reliability == ReliabilityPolicy.RELIABLE
                                      for p in offered)
     latched = bool(offered) and all(p.durability == DurabilityPolicy.TRANSIENT_LOCAL
                                     for p in offered)
     return QoSProfile(
-        history=HistoryPolicy.KEEP_LAST, depth=DEFAULT_DEPTH,
+        history=HistoryPolicy.KEEP_LAST, depth=depth,
         reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
         durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
 

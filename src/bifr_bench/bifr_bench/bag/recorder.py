@@ -17,12 +17,14 @@ from rclpy.qos import QoSProfile
 from rclpy.topic_or_service_is_hidden import topic_or_service_is_hidden
 
 from bifr_bench.bag.errors import BagError, UnknownTypeError
-from bifr_bench.bag.qos import DEFAULT_DEPTH, subscription_qos, to_bag_qos
+from bifr_bench.bag.qos import subscription_qos, to_bag_qos
 from bifr_bench.ros.intake import PolledIntake
 from bifr_bench.ros.messages import MessageTypeError, get_message_class
+from bifr_bench.ros.qos import SENSOR_DEPTH
 
-# s between two takes of what the subscriptions received: at 1 kHz, 50 messages of a
-# queue DEFAULT_DEPTH (1000) deep, so a recorder starved for 20 take periods loses nothing.
+# s between two takes of what the subscriptions received: at 1 kHz, 50 messages of a queue
+# as deep as the sensors' history (SENSOR_DEPTH, 5 s at 1 kHz): a recorder starved for that
+# long loses nothing.
 TAKE_PERIOD = 0.05
 
 
@@ -67,7 +69,7 @@ class Recorder:
 
     The messages are taken on a timer, every ``take_period``, from raw subscriptions that
     wake no executor (``PolledIntake``): an executor wake-up per message was most of the
-    recorder's CPU, and a queue as deep as ``DEFAULT_DEPTH`` holds many take periods.
+    recorder's CPU. Each queue is as deep as the sensors' history (``SENSOR_DEPTH``).
 
     Args:
         node: the node to subscribe with; the caller spins it.
@@ -134,7 +136,7 @@ class Recorder:
         except BagError as error:
             self._fail(error)
             return
-        self._intake.subscribe(topic, message_class, subscription_qos(offered))
+        self._intake.subscribe(topic, message_class, subscription_qos(offered, SENSOR_DEPTH))
         self._connections[topic] = connection
         self._logger.info(f"Subscribed to topic '{topic}' ({type_name})")
 
@@ -149,8 +151,8 @@ class Recorder:
             for topic, connection in self._connections.items():
                 if topic in self._caught_up:
                     continue
-                # One take empties the queue: it holds at most DEFAULT_DEPTH.
-                messages, infos = self._intake.take_with_info(topic, DEFAULT_DEPTH)
+                # One take empties the queue: it holds at most SENSOR_DEPTH.
+                messages, infos = self._intake.take_with_info(topic, SENSOR_DEPTH)
                 for data, info in zip(messages, infos, strict=True):
                     received = info.get('received_timestamp') or time.time_ns()
                     if self._stopped_at is not None and received > self._stopped_at:
