@@ -53,7 +53,7 @@ class SavitzkyGolayDifferentiator:
         # must multiply ring[(p + k) % N]: one pre-rolled (2, N) matrix per p.
         self._rolled = np.stack([np.stack([np.roll(smooth, p), np.roll(rate, p)])
                                  for p in range(window)])
-        self._ring = np.zeros(window)
+        self._history = np.empty(0)   # the last window − 1 grid values of the grid
         self.output = SampleBuffer(channels=2, queued=True)
         self.restarts = 0
         self._anchor = 0.0
@@ -95,33 +95,90 @@ class SavitzkyGolayDifferentiator:
 
     def add(self, time: float, value: float) -> None:
         """Feed one input sample; ``time`` must exceed the previous one's (else ignored)."""
-        last = self._last_time
-        if last is None or time - last > self.max_gap:
-            if last is not None:
-                self.restarts += 1
-            self._anchor, self._next, self._filled = time, 0, 0
-            self._push(value)
-        elif time > last:
-            dt = self.sample_period
-            slope = (value - self._last_value) / (time - last)
-            # A grid point within 1e-6 of a period after ``time`` is rounding, not future.
-            limit = time + 1e-6 * dt
-            grid = self._anchor + self._next * dt
-            while grid <= limit:
-                self._push(self._last_value + slope * (grid - last))
-                grid = self._anchor + self._next * dt
-        else:
-            return
-        self._last_time = time
-        self._last_value = value
+        self.add_batch(np.array([time], dtype=float), np.array([value], dtype=float))
 
-    def _push(self, value: float) -> None:
+    def add_batch(self, times: np.ndarray, values: np.ndarray) -> None:
+        """Feed input samples: times (k,) s, values (k,); a time not above every earlier one
+        is ignored. Any split of a stream into batches gives the same output, bit for bit.
+        """
+        times = np.asarray(times, dtype=float)
+        values = np.asarray(values, dtype=float)
+        last = -np.inf if self._last_time is None else self._last_time
+        # fmax: a NaN time (ignored) must not hide the later ones.
+        before = np.fmax.accumulate(np.concatenate(([last], times)))[:-1]
+        keep = times > before
+        times, values = times[keep], values[keep]
+        if not times.size:
+            return
+        previous = np.concatenate(([last], times[:-1]))
+        # A segment starts at the first sample after a (re)start and after every gap
+        # (the first sample ever: an infinite interval).
+        starts = np.flatnonzero(times - previous > self.max_gap).tolist()
+        bounds = [0, *starts, times.size]
+        for first, stop in zip(bounds[:-1], bounds[1:], strict=True):
+            if stop > first:
+                self._segment(times[first:stop], values[first:stop],
+                              restart=first in starts)
+                self._last_time = float(times[stop - 1])
+                self._last_value = float(values[stop - 1])
+
+    def _segment(self, times: np.ndarray, values: np.ndarray, restart: bool) -> None:
+        """Samples (k,) within max_gap of each other onto the grid, and the fits they
+        complete; ``restart``: the first one starts a new grid at its own time."""
+        dt = self.sample_period
+        if restart:
+            if self._last_time is not None:
+                self.restarts += 1
+            self._anchor, self._next, self._filled = float(times[0]), 0, 0
+            self._history = np.empty(0)
+            grid_values = [values[:1]]
+            last_times, last_values = times[:-1], values[:-1]
+            times, values = times[1:], values[1:]
+            self._next = 1
+        else:
+            grid_values = []
+            last_times = np.concatenate(([float(self._last_time or 0.0)], times[:-1]))
+            last_values = np.concatenate(([self._last_value], values[:-1]))
+        if times.size:
+            # Between consecutive samples, the grid points up to the later one (within
+            # 1e-6 of a period: rounding, not future), interpolated linearly: the same
+            # float operations, point by point, as a sample-by-sample loop.
+            slope = (values - last_values) / (times - last_times)
+            limit = times + 1e-6 * dt
+            anchor = self._anchor
+            last_index = np.floor((limit - anchor) / dt).astype(np.int64)
+            while np.any(up := anchor + (last_index + 1).astype(float) * dt <= limit):
+                last_index += up
+            while np.any(down := anchor + last_index.astype(float) * dt > limit):
+                last_index -= down
+            last_index = np.maximum.accumulate(last_index)
+            indices = np.arange(self._next, max(self._next, int(last_index[-1]) + 1))
+            interval = np.searchsorted(last_index, indices, side='left')
+            grid = anchor + indices.astype(float) * dt
+            grid_values.append(last_values[interval]
+                               + slope[interval] * (grid - last_times[interval]))
+            self._next += indices.size
+        self._emit(np.concatenate(grid_values) if grid_values else np.empty(0))
+
+    def _emit(self, new: np.ndarray) -> None:
+        """Fit the windows that end at the new grid values (m,) and append their centres."""
         n = self.window
-        position = self._filled % n
-        self._ring[position] = value
-        self._filled += 1
-        self._next += 1
-        if self._filled >= n:
-            smoothed, rate = self._rolled[self._filled % n] @ self._ring
-            centre = self._anchor + (self._next - 1 - (n - 1) // 2) * self.sample_period
-            self.output.append(centre, float(smoothed), float(rate))
+        if not new.size:
+            return
+        values = np.concatenate((self._history, new))
+        first = self._filled      # grid index of values[len(history)]
+        self._filled += new.size
+        self._history = values[-(n - 1):] if n > 1 else np.empty(0)
+        offset = first - (values.size - new.size)   # grid index of values[0]
+        # Grid index i completes a window when i >= n - 1: windows end at values[n-1:].
+        ends = np.arange(max(first, n - 1), self._filled)
+        if not ends.size:
+            return
+        windows = np.lib.stride_tricks.sliding_window_view(values, n)[ends - offset - (n - 1)]
+        # The sample-by-sample filter kept a ring (grid index i at i % n) and multiplied it
+        # by the coefficients rolled by (i + 1) % n: the same vectors, so the same sums.
+        shift = (ends + 1) % n
+        rings = np.take_along_axis(windows, (np.arange(n) - shift[:, None]) % n, axis=1)
+        fits = np.matmul(self._rolled[shift], rings[:, :, None])[:, :, 0]
+        centres = self._anchor + (ends - (n - 1) // 2).astype(float) * self.sample_period
+        self.output.extend(centres, fits[:, 0], fits[:, 1])

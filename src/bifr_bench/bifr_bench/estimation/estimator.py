@@ -25,26 +25,19 @@ samples and keeps the buffers short.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 
-import numpy as np
-
-from bifr_bench.estimation.closing import ORIGIN_SEARCH, CycleCloser
-from bifr_bench.estimation.cross_checks import CrossChecks
-from bifr_bench.estimation.cycles import CycleSegmenter, PendingCycle, PeriodGate
-from bifr_bench.estimation.diagnostics import DiagnosticsSnapshot, DropReason
-from bifr_bench.estimation.differentiator import SavitzkyGolayDifferentiator
-from bifr_bench.estimation.intake import StreamIntake
+from bifr_bench.estimation.closing import ORIGIN_SEARCH
+from bifr_bench.estimation.cycles import PendingCycle
+from bifr_bench.estimation.diagnostics import DiagnosticsSnapshot
+from bifr_bench.estimation.inputs import EstimatorInputs
 from bifr_bench.estimation.results import DeltaVBatch, EstimatorOutput
-from bifr_bench.estimation.settings import EstimatorSettings
-from bifr_bench.estimation.setups import FixedSetup, LoadCellTare, PendulumSetup, Setup
 from bifr_bench.estimation.signals import SampleBuffer
 
 # Samples kept before the oldest needed time, s: neighbours for interpolation.
 _TRIM_MARGIN = 0.1
 
 
-class Estimator:
+class Estimator(EstimatorInputs):
     """Online estimator of the bench: one instance per experiment run.
 
     Feed each stream in its stamp order (disorder is dropped and counted) with the
@@ -60,29 +53,7 @@ class Estimator:
         TypeError: ``settings`` is not an ``EstimatorSettings``.
     """
 
-    def __init__(self, settings: EstimatorSettings):
-        if not isinstance(settings, EstimatorSettings):
-            raise TypeError(f'settings must be EstimatorSettings, got {type(settings).__name__}')
-        self.settings = s = settings
-        self._intake = StreamIntake(s)
-        self._encoder = SampleBuffer()
-        self._differentiator = SavitzkyGolayDifferentiator(
-            s.encoder_sample_period, s.differentiator_window, s.differentiator_order,
-            s.encoder_max_gap)
-        self._flapping = SampleBuffer()
-        self._stroboscope = SampleBuffer()
-        self._tare = LoadCellTare(s)
-        self._setup: Setup = (PendulumSetup(s, self._encoder, self._differentiator)
-                              if s.setup == 'oscillatory' else FixedSetup(s, self._tare))
-        self._segmenter = CycleSegmenter(s.marker_max_gap, s.hysteresis_fraction,
-                                         s.min_hysteresis)
-        self._gate = PeriodGate(s.min_frequency, s.max_frequency, s.max_period_deviation)
-        self._checks = CrossChecks(s)
-        self._closer = CycleCloser(s, self._setup, self._flapping, self._stroboscope,
-                                   self._checks)
-        self._finishing = False
-
-    # ------------------------------------------------------------------ inputs
+    # ``__init__`` and the inputs (``add_*``, ``add_*_batch``): EstimatorInputs.
 
     @property
     def latency(self) -> float:
@@ -93,127 +64,6 @@ class Estimator:
     def delta_v_noise_gain(self) -> float:
         """m/s per rad: standard deviation of Δv per unit of white noise on γ, l·‖h‖₂."""
         return self.settings.rod_length * self._differentiator.noise_gain
-
-    def add_encoder(self, stamp: float, pendulum_angle: float) -> bool:
-        """Feed one encoder sample.
-
-        Args:
-            stamp: s, capture time.
-            pendulum_angle: γ, rad.
-
-        Returns:
-            Whether the sample was accepted (else it was counted as dropped).
-        """
-        sample = self._intake.floats('encoder', stamp, pendulum_angle)
-        if sample is None or not self._intake.screen('encoder', sample[0],
-                                                     math.isfinite(sample[1])):
-            return False
-        stamp, pendulum_angle = sample
-        self._encoder.append(stamp, pendulum_angle)
-        self._differentiator.add(stamp, pendulum_angle)
-        self._checks.compare(self._encoder, self._intake.data_time)
-        self._advance()
-        return True
-
-    def add_load_cell(self, stamp: float, force: float) -> bool:
-        """Feed one load-cell sample.
-
-        Args:
-            stamp: s, capture time.
-            force: N, along the cell's axis, > 0 in the thrust direction (raw: the
-                estimator subtracts ``load_cell_offset`` and the tare).
-
-        Returns:
-            Whether the sample was accepted.
-        """
-        sample = self._intake.floats('load_cell', stamp, force)
-        if sample is None or not self._intake.screen('load_cell', sample[0],
-                                                     math.isfinite(sample[1])):
-            return False
-        stamp, force = sample
-        self._tare.add_reading(stamp, force)
-        if self._setup.add_load_cell(stamp, force):
-            self._advance()
-        return True
-
-    def add_load_cell_zero(self, stamp: float, residual: float, uncertainty: float) -> bool:
-        """Feed a zero of the load cell read with the motor off (a tare, or the check after
-        the run; bifr_msgs/LoadCellZero).
-
-        A zero after the cycles of the current mean completes the tare protocol: the mean
-        is corrected linearly for the drift between the zero before and this one, and the
-        corrected estimate is queued at once.
-
-        Args:
-            stamp: s, middle of the window of readings at rest.
-            residual: N, mean of the readings as published after this zero (0 after a
-                tare; the drift since the tare for a check).
-            uncertainty: N, standard uncertainty of that mean.
-
-        Returns:
-            Whether the zero was accepted (finite numbers, u >= 0, stamps in order).
-        """
-        try:
-            stamp, residual, uncertainty = float(stamp), float(residual), float(uncertainty)
-        except (TypeError, ValueError):
-            return False
-        if not self._tare.add_zero(stamp, residual, uncertainty):
-            return False
-        self._closer.on_zero(stamp)
-        return True
-
-    def add_markers(self, stamp: float, ids: Sequence[int] | np.ndarray | None,
-                    positions: np.ndarray, visible: Sequence[bool] | np.ndarray) -> bool:
-        """Feed one motion-capture frame.
-
-        Args:
-            stamp: s, capture time.
-            ids: marker ids, shape (k,) (None: 1..6 in order). Missing ids count as
-                occluded; unknown or repeated ids make the frame malformed.
-            positions: m, tracker frame, shape (k, 3).
-            visible: shape (k,); an invisible marker's position is ignored.
-
-        Returns:
-            Whether the frame was accepted (its derived γ and φ may still be dropped).
-        """
-        frame = self._intake.markers(stamp, ids, positions, visible)
-        if frame is None:
-            return False
-        if frame.pendulum_angle is not None:
-            self._checks.add_marker_angle(frame.stamp, frame.pendulum_angle)
-            self._checks.compare(self._encoder, self._intake.data_time)
-            self._setup.add_markers(frame.stamp, frame.positions)
-        if frame.flapping_angle is not None:
-            self._flapping.append(frame.stamp, frame.flapping_angle)
-            maximum = self._segmenter.add(frame.stamp, frame.flapping_angle)
-            if maximum is not None:
-                self._gate.add(maximum, self._segmenter.epoch)
-        self._advance()
-        return True
-
-    def add_stroboscope(self, stamp: float, frequency: float) -> bool:
-        """Feed one stroboscope reading.
-
-        Args:
-            stamp: s, time of the reading.
-            frequency: f, Hz (> 0).
-
-        Returns:
-            Whether the reading was accepted.
-        """
-        sample = self._intake.floats('stroboscope', stamp, frequency)
-        if sample is None:
-            return False
-        stamp, frequency = sample
-        if math.isfinite(frequency) and frequency <= 0 and math.isfinite(stamp):
-            self._intake.counters['stroboscope'].drop(DropReason.OUT_OF_RANGE)
-            return False
-        if not self._intake.screen('stroboscope', stamp, math.isfinite(frequency)):
-            return False
-        self._stroboscope.append(stamp, frequency)
-        return True
-
-    # ----------------------------------------------------------------- outputs
 
     def poll(self, now: float | None = None) -> EstimatorOutput:
         """Collect what became available since the previous poll.

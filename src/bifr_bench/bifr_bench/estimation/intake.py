@@ -5,6 +5,12 @@ marker frame, or a marker the derived quantity needs not visible, is dropped and
 reason (:class:`~bifr_bench.estimation.diagnostics.DropReason`); a longer interval than the
 stream's ``max_gap`` between accepted samples is counted as a gap. Nothing here raises on
 data.
+
+The rules are applied to a batch of samples at once, vectorized, with the outcome of
+applying them sample by sample in order (a sample alone is a batch of one): a sample is
+accepted when its stamp and value are finite and its stamp exceeds every stamp accepted
+before it — the largest stamp of the valid samples before it, accepted or not, since a valid
+sample that was not accepted was not above that largest stamp either.
 """
 
 from __future__ import annotations
@@ -29,18 +35,24 @@ _STANDARD_IDS = np.array(MARKER_IDS)
 
 
 class MarkerSignals(NamedTuple):
-    """What an accepted motion-capture frame gives.
+    """What the accepted frames of a batch of motion-capture frames give.
 
     Attributes:
-        stamp: s.
-        pendulum_angle: γ from markers 1, 2, 5, 6, rad (None: not usable).
-        flapping_angle: φ from all six, rad (None: not usable).
-        positions: m, tracker frame, ordered by id, shape (6, 3); NaN where unusable.
+        accepted: per frame of the batch (n,), whether it was accepted.
+        stamp: s, of the m accepted frames, shape (m,).
+        pendulum: per accepted frame (m,), whether its γ is usable.
+        pendulum_angle: γ from markers 1, 2, 5, 6, rad, shape (m,).
+        flapping: per accepted frame (m,), whether its φ is usable.
+        flapping_angle: φ from all six, rad, shape (m,).
+        positions: m, tracker frame, ordered by id, shape (m, 6, 3); NaN where unusable.
     """
 
-    stamp: float
-    pendulum_angle: float | None
-    flapping_angle: float | None
+    accepted: np.ndarray
+    stamp: np.ndarray
+    pendulum: np.ndarray
+    pendulum_angle: np.ndarray
+    flapping: np.ndarray
+    flapping_angle: np.ndarray
     positions: np.ndarray
 
 
@@ -79,33 +91,65 @@ class StreamIntake:
 
     def screen(self, stream: str, stamp: float, valid_value: bool) -> bool:
         """Accept or drop a sample by its stamp (s) and value; count either way."""
-        counters = self.counters[stream]
-        if not math.isfinite(stamp):
-            counters.drop(DropReason.NAN)
-            return False
-        if stamp == counters.last_stamp:
-            counters.drop(DropReason.DUPLICATE_STAMP)
-            return False
-        if stamp < counters.last_stamp:
-            counters.drop(DropReason.OUT_OF_ORDER)
-            counters.backward_run += 1
-            return False
-        if not valid_value:
-            counters.drop(DropReason.NAN)
-            return False
-        self._accept(stream, stamp)
-        return True
+        return bool(self.screen_batch(stream, np.array([stamp], dtype=float),
+                                      np.array([valid_value]))[0])
 
-    def _accept(self, stream: str, stamp: float) -> None:
+    def screen_batch(self, stream: str, stamps: np.ndarray, valid_value: np.ndarray,
+                     rejected: tuple[DropReason, np.ndarray] | None = None) -> np.ndarray:
+        """Accept or drop samples by their stamps and values, in order; count either way.
+
+        Args:
+            stream: a key of ``counters``.
+            stamps: s, shape (n,).
+            valid_value: per sample (n,), whether its value is usable (finite).
+            rejected: (reason, per sample (n,)): samples dropped for that reason before
+                their stamps are looked at (a value out of range, a malformed frame).
+
+        Returns:
+            Per sample (n,), whether it was accepted.
+        """
         counters = self.counters[stream]
-        if counters.accepted and stamp - counters.last_stamp > self._max_gap[stream]:
+        stamps = np.asarray(stamps, dtype=float)
+        finite = np.isfinite(stamps)
+        reason, early = (rejected if rejected is not None else
+                                (DropReason.MALFORMED, np.zeros(stamps.shape, dtype=bool)))
+        candidate = finite & valid_value & ~early
+        # The newest accepted stamp before each sample (see the module's docstring).
+        newest = np.maximum.accumulate(np.concatenate(
+            ([counters.last_stamp], np.where(candidate, stamps, -np.inf))))[:-1]
+        looked_at = finite & ~early
+        duplicate = looked_at & (stamps == newest)
+        backward = looked_at & (stamps < newest)
+        accepted: np.ndarray = candidate & (stamps > newest)
+        nan = ~early & ~duplicate & ~backward & ~accepted
+        _count_drops(counters, ((reason, early),
+                                (DropReason.NAN, nan),
+                                (DropReason.DUPLICATE_STAMP, duplicate),
+                                (DropReason.OUT_OF_ORDER, backward)))
+        backward_run = counters.backward_run
+        self._accept(stream, stamps[accepted])
+        last = np.flatnonzero(accepted)
+        counters.backward_run = (int(np.count_nonzero(backward[last[-1]:])) if last.size
+                                 else backward_run + int(np.count_nonzero(backward)))
+        return accepted
+
+    def _accept(self, stream: str, stamps: np.ndarray) -> None:
+        """Count accepted samples: stamps (k,) s, increasing past the stream's last one."""
+        if not stamps.size:
+            return
+        counters = self.counters[stream]
+        steps = np.diff(stamps, prepend=counters.last_stamp)
+        if not counters.accepted:
+            steps[0] = 0.0
+        for step in steps[steps > self._max_gap[stream]].tolist():
+            # One by one, in order: the float sum of the sample-by-sample count.
             counters.gaps += 1
-            counters.gap_time += stamp - counters.last_stamp
-        counters.accepted += 1
-        counters.last_stamp = stamp
+            counters.gap_time += step
+        counters.accepted += stamps.size
+        counters.last_stamp = float(stamps[-1])
         counters.backward_run = 0
-        if stamp > self.data_time and stream != 'stroboscope':
-            self.data_time = stamp
+        if counters.last_stamp > self.data_time and stream != 'stroboscope':
+            self.data_time = counters.last_stamp
 
     def statuses(self, now: float, required: tuple[str, ...]
                  ) -> tuple[dict[str, StreamStatus], list[str]]:
@@ -133,57 +177,91 @@ class StreamIntake:
                                 else f'{name}: stale, last sample {age:.3f} s old')
         return streams, warnings
 
-    def markers(self, stamp: object, ids: Sequence[int] | np.ndarray | None,
-                positions: np.ndarray, visible: Sequence[bool] | np.ndarray
-                ) -> MarkerSignals | None:
-        """Screen one motion-capture frame (see ``Estimator.add_markers``) and derive γ
-        and φ from it; None when the frame is dropped."""
-        frame = marker_frame(ids, positions, visible)
-        time_s = math.nan
-        try:
-            time_s = float(stamp)  # type: ignore[arg-type]
-        except (TypeError, ValueError):
-            frame = None
-        if frame is None:
-            self.counters['markers'].drop(DropReason.MALFORMED)
-            return None
-        if not self.screen('markers', time_s, True):
-            return None
-        frame_positions, seen = frame
-        finite = np.isfinite(frame_positions).all(axis=1)
-        for k in range(MARKER_COUNT):
-            if not seen[k]:
-                self.marker_occlusions[k] += 1
-            elif not finite[k]:
-                self.marker_invalid[k] += 1
-        frame_positions[~(seen & finite)] = np.nan
-        pendulum_angle, flapping_angle = (float(a) for a in marker_angles(frame_positions))
-        pendulum = (pendulum_angle if self.derive('marker_pendulum_angle', time_s, seen, finite,
-                                                  PENDULUM_MARKERS, pendulum_angle) else None)
-        flapping = (flapping_angle if self.derive('flapping_angle', time_s, seen, finite,
-                                                  FLAPPING_MARKERS, flapping_angle) else None)
-        return MarkerSignals(time_s, pendulum, flapping, frame_positions)
+    def markers(self, stamps: np.ndarray, positions: np.ndarray, visible: np.ndarray,
+                malformed: np.ndarray | None = None) -> MarkerSignals:
+        """Screen motion-capture frames ordered by id (see ``Estimator.add_markers_batch``)
+        and derive γ and φ from the accepted ones.
 
-    def derive(self, stream: str, stamp: float, seen: np.ndarray, finite: np.ndarray,
-               needed: tuple[int, ...], value: float) -> bool:
-        """Count a quantity derived from a marker frame; whether it is usable.
+        Args:
+            stamps: s, shape (n,).
+            positions: m, shape (n, 6, 3).
+            visible: shape (n, 6).
+            malformed: per frame (n,), dropped as ``MALFORMED`` before anything else
+                (None: none).
+        """
+        stamps = np.asarray(stamps, dtype=float)
+        accepted = self.screen_batch(
+            'markers', stamps, np.ones(stamps.shape, dtype=bool),
+            None if malformed is None else (DropReason.MALFORMED, malformed))
+        time_s = stamps[accepted]
+        frame_positions = np.array(positions[accepted], dtype=float)
+        seen = np.asarray(visible[accepted], dtype=bool)
+        finite = np.isfinite(frame_positions).all(axis=2)
+        occluded = ~seen
+        invalid = seen & ~finite
+        for k in range(MARKER_COUNT):
+            self.marker_occlusions[k] += int(np.count_nonzero(occluded[:, k]))
+            self.marker_invalid[k] += int(np.count_nonzero(invalid[:, k]))
+        frame_positions[~(seen & finite)] = np.nan
+        pendulum_angle, flapping_angle = marker_angles(frame_positions)
+        pendulum = self.derive('marker_pendulum_angle', time_s, seen, finite,
+                               PENDULUM_MARKERS, pendulum_angle)
+        flapping = self.derive('flapping_angle', time_s, seen, finite, FLAPPING_MARKERS,
+                               flapping_angle)
+        return MarkerSignals(accepted, time_s, pendulum, pendulum_angle, flapping,
+                             flapping_angle, frame_positions)
+
+    def derive(self, stream: str, stamps: np.ndarray, seen: np.ndarray, finite: np.ndarray,
+               needed: tuple[int, ...], values: np.ndarray) -> np.ndarray:
+        """Count a quantity derived from marker frames; whether it is usable, per frame.
 
         Args:
             stream: the derived stream (diagnostics.DERIVED_STREAMS).
-            stamp: s, the frame's stamp.
-            seen, finite: per marker (6,), visible and with a finite position.
+            stamps: s, the frames' stamps, shape (m,), increasing.
+            seen, finite: per frame and marker (m, 6), visible and with a finite position.
             needed: 0-based positions of the markers the quantity needs.
-            value: the quantity.
+            values: the quantity, shape (m,).
         """
         counters = self.counters[stream]
-        if not all(seen[k] for k in needed):
-            counters.drop(DropReason.OCCLUDED)
-            return False
-        if not all(finite[k] for k in needed) or not math.isfinite(value):
-            counters.drop(DropReason.NAN)
-            return False
-        self._accept(stream, stamp)
-        return True
+        markers = list(needed)
+        occluded = np.asarray(~seen[:, markers].all(axis=1))
+        nan: np.ndarray = ~occluded & (~finite[:, markers].all(axis=1) | ~np.isfinite(values))
+        usable: np.ndarray = ~(occluded | nan)
+        _count_drops(counters, ((DropReason.OCCLUDED, occluded), (DropReason.NAN, nan)))
+        self._accept(stream, stamps[usable])
+        return usable
+
+
+def _count_drops(counters: StreamCounters,
+                 drops: tuple[tuple[DropReason, np.ndarray], ...]) -> None:
+    """Count dropped samples by reason (a mask (n,) per reason), each reason's key made
+    at its first sample as when counting them one by one."""
+    firsts = []
+    for reason, mask in drops:
+        where = np.flatnonzero(mask)
+        if where.size:
+            firsts.append((int(where[0]), reason, where.size))
+    for _, reason, count in sorted(firsts, key=lambda item: item[0]):
+        counters.dropped[reason.value] += count
+
+
+def columns(*arrays: object) -> tuple[np.ndarray, ...]:
+    """A batch's stamps and values as float arrays of one shape (n,).
+
+    Raises:
+        ValueError: an array is not one-dimensional, or their lengths differ (a caller's
+            mistake: a batch comes from a decoder, never malformed sample by sample).
+    """
+    result = tuple(np.asarray(a, dtype=float) for a in arrays)
+    if any(a.ndim != 1 or a.shape != result[0].shape for a in result):
+        raise ValueError(f'a batch needs arrays of one shape (n,), got '
+                         f'{[a.shape for a in result]}')
+    return result
+
+
+def one(sample: tuple[float, float]) -> tuple[np.ndarray, np.ndarray]:
+    """A (stamp, value) sample as a batch of one."""
+    return np.array([sample[0]]), np.array([sample[1]])
 
 
 def marker_frame(ids: Sequence[int] | np.ndarray | None, positions: np.ndarray,

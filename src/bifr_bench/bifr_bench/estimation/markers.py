@@ -23,22 +23,25 @@ PENDULUM_MARKERS = (0, 1, 4, 5)
 FLAPPING_MARKERS = (0, 1, 2, 3, 4, 5)
 
 
-# Component permutations for a cross product; np.cross costs ~100 µs per frame here.
-_NEXT, _PREVIOUS = [1, 2, 0], [2, 0, 1]
+# Written out per component: np.cross and np.sum over the last axis cost more than the
+# arithmetic on a frame or a few, and an explicit x + y + z sums in the same order whatever
+# the number of frames, so a frame gives the same bits alone and in a batch.
+
+
+def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return np.asarray(a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1] + a[..., 2] * b[..., 2])
 
 
 def _unit(vector: np.ndarray) -> np.ndarray:
-    norm = np.sqrt(np.sum(vector * vector, axis=-1, keepdims=True))
+    norm = np.sqrt(_dot(vector, vector))[..., None]
     # A zero-length baseline (coincident markers) gives NaN, never a wrong angle.
     return np.asarray(np.divide(vector, norm, out=np.full(vector.shape, np.nan), where=norm > 0))
 
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    return np.asarray(a[..., _NEXT] * b[..., _PREVIOUS] - a[..., _PREVIOUS] * b[..., _NEXT])
-
-
-def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    return np.asarray(np.sum(a * b, axis=-1))
+    return np.stack((a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1],
+                     a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2],
+                     a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]), axis=-1)
 
 
 def bench_axes(positions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:

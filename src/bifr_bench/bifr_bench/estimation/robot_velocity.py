@@ -69,10 +69,11 @@ class MarkerDeltaV:
         # Columns: p₂ (3), p₂ − p₁ (3), p₆ − p₅ (3), tracker frame, m.
         self.frames = SampleBuffer(9)
 
-    def add(self, stamp: float, positions: np.ndarray) -> None:
-        """One frame (s; positions (6, 3) m ordered by id, markers 1, 2, 5, 6 usable)."""
+    def add(self, stamps: np.ndarray, positions: np.ndarray) -> None:
+        """Frames: stamps (k,) s; positions (k, 6, 3) m ordered by id, markers 1, 2, 5, 6
+        usable."""
         p = positions
-        self.frames.append(stamp, *p[1], *(p[1] - p[0]), *(p[5] - p[4]))
+        self.frames.extend(stamps, *p[:, 1].T, *(p[:, 1] - p[:, 0]).T, *(p[:, 5] - p[:, 4]).T)
 
     def cycle(self, start: float, end: float, phase: np.ndarray) -> np.ndarray:
         """Δv, m/s, on the grid ``phase`` (t/τ) of the cycle [start, end] (s); NaN where

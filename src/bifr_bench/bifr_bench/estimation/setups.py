@@ -69,11 +69,12 @@ class Setup(Protocol):
     def steady_angle_tolerance(self) -> float | None:
         """rad: the steady rule's γ tolerance (None: γ is not part of it)."""
 
-    def add_load_cell(self, stamp: float, force: float) -> bool:
-        """Keep a (screened) load-cell sample; whether cycles may close on it."""
+    def add_load_cell(self, stamps: np.ndarray, force: np.ndarray) -> bool:
+        """Keep (screened) load-cell samples (s, N; (k,) each); whether cycles may close
+        on them."""
 
-    def add_markers(self, stamp: float, positions: np.ndarray) -> None:
-        """Keep a frame (s; (6, 3) m by id) whose markers 1, 2, 5, 6 are usable."""
+    def add_markers(self, stamps: np.ndarray, positions: np.ndarray) -> None:
+        """Keep frames (s, (k,); (k, 6, 3) m by id) whose markers 1, 2, 5, 6 are usable."""
 
     def ready(self, end: float) -> bool:
         """Whether this setup's stream has delivered past ``end`` (s)."""
@@ -109,21 +110,30 @@ class LoadCellTare:
         self.tare: float | None = None
         self.zeros: list[LoadCellZero] = []
 
-    def add_reading(self, stamp: float, force: float) -> None:
-        """One screened reading (s, N) while the tare window is open."""
-        if self.tare is not None:
+    def completing(self, stamps: np.ndarray) -> int | None:
+        """Index of the reading among ``stamps`` (s, (k,), increasing) that would complete
+        the tare (None: none of them)."""
+        if self.tare is not None or not stamps.size:
+            return None
+        start = self._start if self._start is not None else float(stamps[0])
+        index = int(np.searchsorted(stamps, start + self.settings.tare_duration, side='left'))
+        return index if index < stamps.size else None
+
+    def add_readings(self, stamps: np.ndarray, force: np.ndarray) -> None:
+        """Screened readings (s, N; (k,) each, stamps increasing) while the tare window is
+        open: the readings before ``tare_duration`` are averaged at the first after it."""
+        if self.tare is not None or not stamps.size:
             return
-        duration = self.settings.tare_duration
         if self._start is None:
-            self._start = stamp
-        if stamp < self._start + duration:
-            self._readings.append(force)
-        else:
+            self._start = float(stamps[0])
+        end = self.completing(stamps)
+        self._readings.extend(force[:end].tolist())
+        if end is not None:
             readings = np.array(self._readings)
             self.tare = float(readings.mean()) if readings.size else 0.0
             if readings.size:
-                self.zeros.append(LoadCellZero(self._start + 0.5 * duration, 0.0,
-                                               zero_standard_uncertainty(readings)))
+                middle = self._start + 0.5 * self.settings.tare_duration
+                self.zeros.append(LoadCellZero(middle, 0.0, zero_standard_uncertainty(readings)))
             self._readings = []
 
     def add_zero(self, stamp: float, residual: float, uncertainty: float) -> bool:
@@ -168,11 +178,11 @@ class FixedSetup:
         self.tare = tare
         self.load_cell = SampleBuffer()
 
-    def add_load_cell(self, stamp: float, force: float) -> bool:
-        self.load_cell.append(stamp, force)
+    def add_load_cell(self, stamps: np.ndarray, force: np.ndarray) -> bool:
+        self.load_cell.extend(stamps, force)
         return True
 
-    def add_markers(self, stamp: float, positions: np.ndarray) -> None:
+    def add_markers(self, stamps: np.ndarray, positions: np.ndarray) -> None:
         return None
 
     def ready(self, end: float) -> bool:
@@ -216,12 +226,12 @@ class PendulumSetup:
         self.differentiator = differentiator
         self.markers = MarkerDeltaV(settings) if settings.compliant else None
 
-    def add_load_cell(self, stamp: float, force: float) -> bool:
+    def add_load_cell(self, stamps: np.ndarray, force: np.ndarray) -> bool:
         return False   # the pendulum's thrust is from γ: the cell is unused
 
-    def add_markers(self, stamp: float, positions: np.ndarray) -> None:
+    def add_markers(self, stamps: np.ndarray, positions: np.ndarray) -> None:
         if self.markers is not None:
-            self.markers.add(stamp, positions)
+            self.markers.add(stamps, positions)
 
     def ready(self, end: float) -> bool:
         return self.differentiator.output.last_time >= end

@@ -1,7 +1,8 @@
 """Time series storage and the two operations cycles need: interval means and resampling.
 
-Samples arrive one at a time (stamp order is enforced upstream), so a buffer keeps plain
-Python lists — appending is O(1) and cheap — and hands out numpy arrays for windows.
+Samples arrive in batches (stamp order is enforced upstream), so a buffer keeps plain
+Python lists — appending, even a whole batch, is cheap — and hands out numpy arrays for
+windows.
 """
 
 from __future__ import annotations
@@ -41,6 +42,13 @@ class SampleBuffer:
         self.times.append(time)
         for column, value in zip(self.columns, values, strict=True):
             column.append(value)
+
+    def extend(self, times: np.ndarray, *values: np.ndarray) -> None:
+        """Append samples: times (k,) increasing past ``last_time``, one (k,) array per
+        channel (stored as Python floats, the numbers ``append`` stores)."""
+        self.times.extend(np.asarray(times, dtype=float).tolist())
+        for column, channel in zip(self.columns, values, strict=True):
+            column.extend(np.asarray(channel, dtype=float).tolist())
 
     def window(self, start: float, end: float) -> tuple[np.ndarray, list[np.ndarray]]:
         """Samples with stamps in [start, end] plus one neighbour on each side.
