@@ -24,6 +24,7 @@ from bifr_bench.bag.records import decoded_messages
 from bifr_bench.estimation import Estimator
 from bifr_bench.message_batches import CdrError
 from bifr_bench.ros.estimator_io import (
+    FEED_ORDER,
     INPUT_TOPICS,
     EstimatorIO,
     config_uncertainty,
@@ -91,33 +92,67 @@ def replay_bag(bag: Path | str, config: BenchModelConfig, setup: str,
 
 def _replay_bulk(bag: Path | str, prefix: str, io: EstimatorIO, run: OfflineRun,
                  config: BenchModelConfig, max_harmonic: int, poll_period: float) -> None:
-    """replay_bag's loop on bulk-decoded topics: the same samples, times and polls."""
+    """replay_bag's loop on bulk-decoded topics: the same samples, times and polls, each
+    topic's samples between two polls fed as one batch (as the node feeds what it took)."""
     raw = read_raw(bag, [prefix + t for t in INPUT_TOPICS])
     if not raw.order_topic.size:
         return
-    feeders, stamps = [], []
+    feeders, times = {}, {}
     for topic in raw.topics:
         try:
             batch = decode(raw.types[topic], raw.data[topic])
         except CdrError as error:
             raise BagError(f'{bag} is damaged: {topic}: {error}') from error
-        topic_stamps, feeder = io.batch_feeder(topic[len(prefix):], batch)
-        feeders.append(feeder)
-        stamps.append(topic_stamps)
-    first = stamps[int(raw.order_topic[0])][int(raw.order_row[0])]
+        topic_stamps, feeders[topic] = io.batch_feeder(topic[len(prefix):], batch)
+        times[topic] = topic_stamps
+    first = times[raw.topics[int(raw.order_topic[0])]][int(raw.order_row[0])]
     io.times(np.array([first]))   # the first record sets the origin, as in feed
-    times = [io.times(s) for s in stamps]
-    last_poll: float | None = None
+    for topic in raw.topics:
+        times[topic] = io.time_array(times[topic])
+    kinds = raw.order_topic
+    offsets = np.cumsum([0, *(times[t].size for t in raw.topics)])
+    now = np.concatenate([times[t] for t in raw.topics])[offsets[kinds] + raw.order_row]
+    # Rows of each topic among the first p records: counts[topic][p].
+    counts = {t: np.concatenate(([0], np.cumsum(kinds == k))) for k, t in enumerate(raw.topics)}
+    order = [prefix + t for t in FEED_ORDER if prefix + t in raw.topics]
+    zeros = kinds == (raw.topics.index(prefix + 'load_cell/zero')
+                      if prefix + 'load_cell/zero' in raw.topics else -1)
+
+    def feed(start: int, stop: int) -> None:
+        """Records [start, stop): each topic's as one batch, in FEED_ORDER — a zero, the
+        last of its records, after the others as in the recorded order."""
+        for topic in order:
+            a, b = int(counts[topic][start]), int(counts[topic][stop])
+            if b > a:
+                feeders[topic](a, b, times[topic][a:b])
+
+    start = 0
     poll = io.estimator.poll
-    for kind, row in zip(raw.order_topic.tolist(), raw.order_row.tolist(), strict=True):
-        now = times[kind][row]
-        feeders[kind](row, now)
-        if last_poll is None:
-            last_poll = now
-        if now - last_poll >= poll_period:
+    for position, polled in _breaks(now, zeros, poll_period):
+        feed(start, position + 1)
+        if polled:
             _collect(io, poll(), run, config, max_harmonic)
-            last_poll = now
+        start = position + 1
+    feed(start, kinds.size)
     _collect(io, io.estimator.finish(), run, config, max_harmonic)
+
+
+def _breaks(now: np.ndarray, zeros: np.ndarray, poll_period: float
+            ) -> list[tuple[int, bool]]:
+    """The records after which the node would poll (``poll_period`` s of stamps since the
+    last poll, the first record starting the count), and the zeros: (position, polled)."""
+    breaks: list[tuple[int, bool]] = []
+    last_poll: float | None = None
+    for position, (time, is_zero) in enumerate(zip(now.tolist(), zeros.tolist(),
+                                                   strict=True)):
+        if last_poll is None:
+            last_poll = time
+        polled = time - last_poll >= poll_period
+        if polled:
+            last_poll = time
+        if polled or is_zero:
+            breaks.append((position, polled))
+    return breaks
 
 
 def _sensor_messages(bag: Path | str, topics: list[str]) -> Iterator[tuple[str, Any]]:

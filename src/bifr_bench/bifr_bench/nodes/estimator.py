@@ -29,6 +29,7 @@ from bifr_bench.message_batches import CdrError
 from bifr_bench.parameters import Parameter, parameters_of
 from bifr_bench.ros.diagnostics import OK, WARN, DiagnosticsPublisher, Status
 from bifr_bench.ros.estimator_io import (
+    FEED_ORDER,
     INPUT_TOPICS,
     OUTPUT_TOPICS,
     EstimatorIO,
@@ -130,7 +131,7 @@ class EstimatorNode(Node):
 
     def _take_samples(self) -> None:
         """Decode and feed what each input topic queued since the last poll."""
-        for topic in INPUT_TOPICS:
+        for topic in FEED_ORDER:
             raw, infos = self.intake.take_with_info(topic, _TAKE_LIMIT)
             if not raw:
                 continue
@@ -149,8 +150,7 @@ class EstimatorNode(Node):
 
     def _feed_batch(self, topic: str, batch: Any) -> Any:
         stamps, feed = self.io.batch_feeder(topic, batch)
-        for row, t in enumerate(self.io.times(stamps)):
-            feed(row, t)
+        feed(0, stamps.size, self.io.time_array(stamps))
         return stamps
 
     def _observe_clocks(self, topic: str, stamps: Any, infos: list[dict[str, Any]]) -> None:

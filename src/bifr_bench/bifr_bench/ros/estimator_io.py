@@ -26,7 +26,9 @@ from bifr_bench.estimation import (
     EstimatorSettings,
     MeanThrustEstimate,
 )
-from bifr_bench.message_batches import JointStateBatch
+from bifr_bench.estimation.intake import MARKER_COUNT, marker_frame
+from bifr_bench.estimation.markers import MARKER_IDS
+from bifr_bench.message_batches import JointStateBatch, MarkerFrameBatch
 from bifr_bench.ros.time import to_nanoseconds, to_stamp
 from bifr_msgs.msg import (
     CycleKinematics,
@@ -39,8 +41,9 @@ from bifr_msgs.msg import (
 
 _HOUR_NS = 3600 * 1_000_000_000
 
-# What feeds one decoded sample: (row in its batch, core time s) -> accepted.
-RowFeeder = Callable[[int, float], bool]
+# What feeds rows [start, stop) of a decoded batch at their core times (s, (stop − start,)):
+# -> accepted, per row.
+BatchFeeder = Callable[[int, int, np.ndarray], np.ndarray]
 
 # The topics the estimator reads, relative to its namespace, and their types.
 INPUT_TOPICS = {
@@ -50,6 +53,11 @@ INPUT_TOPICS = {
     'stroboscope/frequency': StroboscopeFrequency,
     'load_cell/zero': LoadCellZero,
 }
+# The order in which the samples of one poll are fed: the stroboscope first (a cycle that
+# closes on the others' samples reads the stroboscope at its end), a zero at the end (it
+# completes the tare protocol of the cycles closed before it).
+FEED_ORDER = ('stroboscope/frequency', 'pendulum/joint_states', 'load_cell/wrench',
+              'mocap/markers', 'load_cell/zero')
 OUTPUT_TOPICS = {
     'estimator/delta_v': VibrationVelocity,
     'estimator/cycles': CycleKinematics,
@@ -199,50 +207,55 @@ class EstimatorIO:
                                                      message.zero_standard_uncertainty)
         raise KeyError(f'the estimator reads no topic {topic!r}')
 
-    def batch_feeder(self, topic: str, batch: Any) -> tuple[np.ndarray, RowFeeder]:
+    def batch_feeder(self, topic: str, batch: Any) -> tuple[np.ndarray, BatchFeeder]:
         """The stamps (int ns, shape (n,)) of a bulk-decoded batch of an input topic
-        (``bifr_bench.message_batches``) and what feeds its row ``i`` at core time ``t``.
+        (``bifr_bench.message_batches``) and what feeds its rows [start, stop) at core times
+        ``t`` (s, shape (stop − start,)) to the estimator's batch methods.
 
-        Row i gives the estimator exactly the numbers ``feed`` gives it for message i (the
-        same floats, the same joint lookup), so a batch fed row by row, in the messages'
+        The rows give the estimator exactly the numbers ``feed`` gives it for their messages
+        (the same floats, the same joint lookup, the same marker frames), and a batch method
+        gives the numbers of its samples fed one by one: so any split of the rows, fed in
         order, gives the numbers of feeding the messages one by one.
         """
         stamps = batch.header.stamp_ns
         estimator = self.estimator
         if topic == 'load_cell/wrench':
-            force = batch.force[:, 0].tolist()
-            return stamps, lambda i, t: estimator.add_load_cell(t, force[i])
+            force = batch.force[:, 0]
+            return stamps, lambda a, b, t: estimator.add_load_cell_batch(t, force[a:b])
         if topic == 'pendulum/joint_states':
-            angle = joint_angles(batch, self.joint_name).tolist()
-            return stamps, lambda i, t: estimator.add_encoder(t, angle[i])
+            angle = joint_angles(batch, self.joint_name)
+            return stamps, lambda a, b, t: estimator.add_encoder_batch(t, angle[a:b])
         if topic == 'mocap/markers':
-            ends = np.cumsum(batch.counts)
-            starts = (ends - batch.counts).tolist()
-            ends = ends.tolist()
-            ids = batch.id.astype(int)
-            positions, visible = batch.position, batch.visible
-            return stamps, lambda i, t: estimator.add_markers(
-                t, ids[starts[i]:ends[i]], positions[starts[i]:ends[i]],
-                visible[starts[i]:ends[i]])
+            positions, visible, malformed = marker_frames(batch)
+            return stamps, lambda a, b, t: estimator.add_markers_batch(
+                t, positions[a:b], visible[a:b], malformed[a:b])
         if topic == 'stroboscope/frequency':
-            frequency = batch.frequency.tolist()
-            return stamps, lambda i, t: estimator.add_stroboscope(t, frequency[i])
+            frequency = batch.frequency
+            return stamps, lambda a, b, t: estimator.add_stroboscope_batch(t, frequency[a:b])
         if topic == 'load_cell/zero':
             residual = batch.residual.tolist()
             uncertainty = batch.zero_standard_uncertainty.tolist()
-            return stamps, lambda i, t: estimator.add_load_cell_zero(t, residual[i],
-                                                                     uncertainty[i])
+
+            def zeros(a: int, b: int, t: np.ndarray) -> np.ndarray:
+                return np.array([estimator.add_load_cell_zero(time, residual[i], uncertainty[i])
+                                 for i, time in zip(range(a, b), t.tolist(), strict=True)],
+                                dtype=bool)
+            return stamps, zeros
         raise KeyError(f'the estimator reads no topic {topic!r}')
 
-    def times(self, stamps: np.ndarray) -> list[float]:
-        """Core times (s) of stamps in int ns, as ``feed`` computes them; the first stamp
-        sets the origin if none is set yet."""
+    def time_array(self, stamps: np.ndarray) -> np.ndarray:
+        """Core times (s, shape (n,)) of stamps in int ns, as ``feed`` computes them; the
+        first stamp sets the origin if none is set yet."""
         if stamps.size and self.origin_ns is None:
             first = int(stamps[0])
             self.origin_ns = first - first % _HOUR_NS
         # int64 → float64 is exact below 2⁵³ ns (104 days from the origin), as Python's
         # int → float in feed; the product rounds the same.
-        return ((stamps - (self.origin_ns or 0)).astype(np.float64) * 1e-9).tolist()
+        return np.asarray((stamps - (self.origin_ns or 0)).astype(np.float64) * 1e-9)
+
+    def times(self, stamps: np.ndarray) -> list[float]:
+        """``time_array`` as a list of floats."""
+        return list(self.time_array(stamps).tolist())
 
     def seconds(self, time: Any) -> float:
         """Core time of an rclpy Time (the node's clock), s since the origin."""
@@ -325,3 +338,30 @@ def joint_angles(batch: JointStateBatch, joint_name: str) -> np.ndarray:
         elif values.size == 1 and not row:
             angles[i] = values[0]
     return angles
+
+
+def marker_frames(batch: MarkerFrameBatch) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Every MarkerFrame message's markers as ``EstimatorIO.feed`` gives them, ordered by id.
+
+    Returns:
+        (positions (n, 6, 3) m, visible (n, 6), malformed (n,)): a malformed message's
+        row (unknown or repeated ids) is NaN and not visible.
+    """
+    count = batch.counts.size
+    ids = batch.id.astype(int)
+    if np.all(batch.counts == MARKER_COUNT) and np.array_equal(
+            ids.reshape(count, MARKER_COUNT), np.broadcast_to(MARKER_IDS, (count, MARKER_COUNT))):
+        return (batch.position.reshape(count, MARKER_COUNT, 3),
+                batch.visible.reshape(count, MARKER_COUNT), np.zeros(count, dtype=bool))
+    positions = np.full((count, MARKER_COUNT, 3), np.nan)
+    visible = np.zeros((count, MARKER_COUNT), dtype=bool)
+    malformed = np.zeros(count, dtype=bool)
+    ends = np.cumsum(batch.counts).tolist()
+    for i, (start, end) in enumerate(zip([0, *ends[:-1]], ends, strict=True)):
+        frame = marker_frame(ids[start:end], batch.position[start:end],
+                             batch.visible[start:end])
+        if frame is None:
+            malformed[i] = True
+        else:
+            positions[i], visible[i] = frame
+    return positions, visible, malformed
