@@ -9,10 +9,11 @@ reader here (and bifr_model's) sees the merged document.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from bifr_model.config import MODELS, read_section
+from bifr_model.config import MODELS, read_document
 from bifr_model.errors import ConfigError
 
 from bifr_bench.errors import StartupError
@@ -37,22 +38,42 @@ def resolve_config_path(robot_model: str, config_file: str) -> Path:
 def node_section(path: Path | str, *keys: str) -> dict[str, Any]:
     """Return the section ``keys`` (e.g. ``sensors``, ``load_cell``) of a file ({} if absent).
 
-    The first key is a top-level section (:func:`bifr_model.config.read_section`, an
-    overlay resolved), the others nested mappings in it.
+    The first key is a top-level section (as :func:`bifr_model.config.read_section` reads
+    it, an overlay resolved), the others nested mappings in it.
 
     Raises:
         StartupError: the file cannot be read, is not a mapping, or a section is not one.
     """
+    return node_sections(path, keys)[0]
+
+
+def node_sections(path: Path | str, *sections: tuple[str, ...]) -> list[dict[str, Any]]:
+    """``node_section(path, *keys)`` of each ``keys`` in ``sections``, the file read once.
+
+    Raises:
+        StartupError: as ``node_section``.
+    """
     try:
-        section: Any = read_section(path, keys[0])
+        document = read_document(path)
+        if not isinstance(document, Mapping):
+            raise ConfigError(f'{path}: the configuration must be a mapping of sections')
     except ConfigError as error:
         raise StartupError(f'config_file {str(path)!r}: {_without_path(str(error), path)}') \
             from error
-    for key in keys[1:]:
-        section = section.get(key) or {}
-        if not isinstance(section, dict):
-            raise StartupError(f'config_file {str(path)!r}: {".".join(keys)} is not a mapping')
-    return dict(section)
+    result = []
+    for keys in sections:
+        section: Any = document.get(keys[0], {})
+        if not isinstance(section, Mapping):
+            raise StartupError(f'config_file {str(path)!r}: section {keys[0]!r} = '
+                               f'{section!r} is not a mapping')
+        section = dict(section)
+        for key in keys[1:]:
+            section = section.get(key) or {}
+            if not isinstance(section, dict):
+                raise StartupError(f'config_file {str(path)!r}: {".".join(keys)} is not a '
+                                   'mapping')
+        result.append(dict(section))
+    return result
 
 
 def _without_path(message: str, path: Path | str) -> str:

@@ -120,14 +120,16 @@ def config_uncertainty(path: Any, config: BenchModelConfig) -> dict[str, float]:
     Raises:
         StartupError: the file cannot be read, or a value of the section is invalid.
     """
-    from bifr_bench.config import node_section
+    from bifr_bench.config import node_sections
     from bifr_bench.errors import StartupError
 
-    counts = node_section(path, 'sensors', 'pendulum').get('counts_per_revolution')
+    pendulum, mocap, uncertainty = node_sections(path, ('sensors', 'pendulum'),
+                                                 ('sensors', 'mocap'), ('uncertainty',))
+    counts = pendulum.get('counts_per_revolution')
     # Marker 2's place on the rod: the robot's Δv from the markers is extrapolated from it.
-    distances = node_section(path, 'sensors', 'mocap').get('rod_marker_distances')
+    distances = mocap.get('rod_marker_distances')
     try:
-        settings = uncertainty_settings(config, node_section(path, 'uncertainty'), counts)
+        settings = uncertainty_settings(config, uncertainty, counts)
     except ValueError as error:
         raise StartupError(f'config_file {str(path)!r}: {error}') from error
     if distances is not None:
