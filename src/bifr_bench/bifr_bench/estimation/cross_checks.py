@@ -30,6 +30,7 @@ class CrossChecks:
         self._disagreements: deque[float] = deque(maxlen=settings.disagreement_window)
         self._cycle_frequencies: deque[float] = deque(maxlen=settings.steady_cycles)
         self.frequency_disagreement = math.nan
+        self._statistics: tuple[float, float, int] | None = None
 
     @property
     def waiting(self) -> int:
@@ -108,6 +109,7 @@ class CrossChecks:
         else:
             return
         self._disagreements.append(marker_angle - encoder_angle)
+        self._statistics = None
 
     def add_cycle(self, frequency: float, stroboscope: float) -> None:
         """A closed cycle's 1/τ (Hz) and the stroboscope's reading at its end (Hz, NaN)."""
@@ -124,10 +126,13 @@ class CrossChecks:
 
     def angle_disagreement(self) -> tuple[float, float, int]:
         """(RMS, mean, count) of marker γ − encoder γ over the last frames, rad."""
-        differences = np.array(self._disagreements)
-        rms = float(np.sqrt(np.mean(differences ** 2))) if differences.size else math.nan
-        bias = float(np.mean(differences)) if differences.size else math.nan
-        return rms, bias, int(differences.size)
+        # Asked at every poll: computed again only after new comparisons.
+        if self._statistics is None:
+            differences = np.array(self._disagreements)
+            rms = float(np.sqrt(np.mean(differences ** 2))) if differences.size else math.nan
+            bias = float(np.mean(differences)) if differences.size else math.nan
+            self._statistics = (rms, bias, int(differences.size))
+        return self._statistics
 
     def warnings(self) -> list[str]:
         """The disagreements beyond their tolerances, one line each."""

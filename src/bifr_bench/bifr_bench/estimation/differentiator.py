@@ -54,6 +54,7 @@ class SavitzkyGolayDifferentiator:
         self._rolled = np.stack([np.stack([np.roll(smooth, p), np.roll(rate, p)])
                                  for p in range(window)])
         self._history = np.empty(0)   # the last window − 1 grid values of the grid
+        self._slots = np.arange(window)
         self.output = SampleBuffer(channels=2, queued=True)
         self.restarts = 0
         self._anchor = 0.0
@@ -174,11 +175,12 @@ class SavitzkyGolayDifferentiator:
         ends = np.arange(max(first, n - 1), self._filled)
         if not ends.size:
             return
-        windows = np.lib.stride_tricks.sliding_window_view(values, n)[ends - offset - (n - 1)]
         # The sample-by-sample filter kept a ring (grid index i at i % n) and multiplied it
         # by the coefficients rolled by (i + 1) % n: the same vectors, so the same sums.
+        # Ring slot r of the window ending at i holds grid index i - n + 1 + (r - i - 1) % n.
         shift = (ends + 1) % n
-        rings = np.take_along_axis(windows, (np.arange(n) - shift[:, None]) % n, axis=1)
+        rings = values[(ends - offset - (n - 1))[:, None]
+                       + (self._slots[None, :] - shift[:, None]) % n]
         fits = np.matmul(self._rolled[shift], rings[:, :, None])[:, :, 0]
         centres = self._anchor + (ends - (n - 1) // 2).astype(float) * self.sample_period
         self.output.extend(centres, fits[:, 0], fits[:, 1])

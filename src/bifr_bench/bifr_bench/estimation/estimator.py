@@ -131,13 +131,11 @@ class Estimator(EstimatorInputs):
         return self._setup.ready(end)
 
     def _advance(self) -> None:
+        # Buffers are trimmed at polls only: a trim here, after a batch or after each of its
+        # samples, would leave buffers of other lengths behind (their diagnostics differ).
         pending = self._gate.pending
-        closed = False
         while pending and self._ready(pending[0]):
             self._closer.close(pending.popleft())
-            closed = True
-        if closed:
-            self._trim()
 
     def _trim(self) -> None:
         """Forget samples no cycle, comparison or interpolation can still need."""

@@ -107,26 +107,15 @@ class EstimatorInputs:
             Per sample (n,), whether it was accepted.
         """
         stamps, force = columns(stamps, force)
-        data_time = self._intake.data_time
         accepted = self._intake.screen_batch('load_cell', stamps, np.isfinite(force))
         times, force = stamps[accepted], force[accepted]
-        # A cycle closed before the reading that completes the tare has none, one closed
-        # from it on has it: the readings before it go first, on their own data time.
-        split = self._tare.completing(times)
-        if split:
-            newest = self._intake.data_time
-            self._intake.data_time = max(data_time, float(times[split - 1]))
-            self._feed_load_cell(times[:split], force[:split])
-            self._intake.data_time = newest
-            times, force = times[split:], force[split:]
-        self._feed_load_cell(times, force)
-        return accepted
-
-    def _feed_load_cell(self, stamps: np.ndarray, force: np.ndarray) -> None:
-        """Screened load-cell samples (s, N; (k,)) to the tare and the setup."""
-        self._tare.add_readings(stamps, force)
-        if stamps.size and self._setup.add_load_cell(stamps, force):
+        # The tare may complete inside the batch, before cycles close at its end: those the
+        # batch closes end after the reading that completes it (they wait for the cell to
+        # pass their end), or start in its window and have no zero either way.
+        self._tare.add_readings(times, force)
+        if times.size and self._setup.add_load_cell(times, force):
             self._advance()
+        return accepted
 
     def add_load_cell_zero(self, stamp: float, residual: float, uncertainty: float) -> bool:
         """Feed a zero of the load cell read with the motor off (a tare, or the check after
@@ -238,8 +227,9 @@ class EstimatorInputs:
         stamps, frequency = columns(stamps, frequency)
         valid = np.isfinite(frequency)
         out_of_range = valid & (frequency <= 0) & np.isfinite(stamps)
-        accepted = self._intake.screen_batch('stroboscope', stamps, valid,
-                                             (DropReason.OUT_OF_RANGE, out_of_range))
+        accepted = self._intake.screen_batch(
+            'stroboscope', stamps, valid,
+            (DropReason.OUT_OF_RANGE, out_of_range) if out_of_range.any() else None)
         self._stroboscope.extend(stamps[accepted], frequency[accepted])
         return accepted
 

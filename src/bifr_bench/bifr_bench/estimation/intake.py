@@ -110,6 +110,14 @@ class StreamIntake:
         """
         counters = self.counters[stream]
         stamps = np.asarray(stamps, dtype=float)
+        if rejected is None and stamps.size and valid_value.all():
+            steps = _steps(stamps, counters.last_stamp)
+            if (steps > 0).all() and math.isfinite(stamps[-1]):
+                # The usual batch: finite stamps, each above the one before, valid values.
+                # The rule below accepts them all; this is its outcome at a fraction of
+                # the cost.
+                self._accept(stream, stamps, steps)
+                return np.ones(stamps.shape, dtype=bool)
         finite = np.isfinite(stamps)
         reason, early = (rejected if rejected is not None else
                                 (DropReason.MALFORMED, np.zeros(stamps.shape, dtype=bool)))
@@ -133,15 +141,19 @@ class StreamIntake:
                                  else backward_run + int(np.count_nonzero(backward)))
         return accepted
 
-    def _accept(self, stream: str, stamps: np.ndarray) -> None:
-        """Count accepted samples: stamps (k,) s, increasing past the stream's last one."""
+    def _accept(self, stream: str, stamps: np.ndarray, steps: np.ndarray | None = None
+                ) -> None:
+        """Count accepted samples: stamps (k,) s, increasing past the stream's last one
+        (``steps``: their differences, the first from the last one, if known)."""
         if not stamps.size:
             return
         counters = self.counters[stream]
-        steps = np.diff(stamps, prepend=counters.last_stamp)
+        if steps is None:
+            steps = _steps(stamps, counters.last_stamp)
+        gaps = steps > self._max_gap[stream]
         if not counters.accepted:
-            steps[0] = 0.0
-        for step in steps[steps > self._max_gap[stream]].tolist():
+            gaps[0] = False
+        for step in steps[gaps].tolist() if gaps.any() else ():
             # One by one, in order: the float sum of the sample-by-sample count.
             counters.gaps += 1
             counters.gap_time += step
@@ -192,27 +204,32 @@ class StreamIntake:
         stamps = np.asarray(stamps, dtype=float)
         accepted = self.screen_batch(
             'markers', stamps, np.ones(stamps.shape, dtype=bool),
-            None if malformed is None else (DropReason.MALFORMED, malformed))
+            (DropReason.MALFORMED, malformed) if malformed is not None and malformed.any()
+            else None)
         time_s = stamps[accepted]
         frame_positions = np.array(positions[accepted], dtype=float)
         seen = np.asarray(visible[accepted], dtype=bool)
         finite = np.isfinite(frame_positions).all(axis=2)
-        occluded = ~seen
-        invalid = seen & ~finite
-        for k in range(MARKER_COUNT):
-            self.marker_occlusions[k] += int(np.count_nonzero(occluded[:, k]))
-            self.marker_invalid[k] += int(np.count_nonzero(invalid[:, k]))
-        frame_positions[~(seen & finite)] = np.nan
+        usable = seen & finite
+        if not usable.all():
+            occluded = np.count_nonzero(~seen, axis=0).tolist()
+            invalid = np.count_nonzero(seen & ~finite, axis=0).tolist()
+            for k in range(MARKER_COUNT):
+                self.marker_occlusions[k] += occluded[k]
+                self.marker_invalid[k] += invalid[k]
+            frame_positions[~usable] = np.nan
         pendulum_angle, flapping_angle = marker_angles(frame_positions)
+        everything = bool(usable.all())
         pendulum = self.derive('marker_pendulum_angle', time_s, seen, finite,
-                               PENDULUM_MARKERS, pendulum_angle)
+                               PENDULUM_MARKERS, pendulum_angle, everything)
         flapping = self.derive('flapping_angle', time_s, seen, finite, FLAPPING_MARKERS,
-                               flapping_angle)
+                               flapping_angle, everything)
         return MarkerSignals(accepted, time_s, pendulum, pendulum_angle, flapping,
                              flapping_angle, frame_positions)
 
     def derive(self, stream: str, stamps: np.ndarray, seen: np.ndarray, finite: np.ndarray,
-               needed: tuple[int, ...], values: np.ndarray) -> np.ndarray:
+               needed: tuple[int, ...], values: np.ndarray, everything: bool = False
+               ) -> np.ndarray:
         """Count a quantity derived from marker frames; whether it is usable, per frame.
 
         Args:
@@ -221,15 +238,29 @@ class StreamIntake:
             seen, finite: per frame and marker (m, 6), visible and with a finite position.
             needed: 0-based positions of the markers the quantity needs.
             values: the quantity, shape (m,).
+            everything: every marker of every frame is visible with a finite position.
         """
         counters = self.counters[stream]
         markers = list(needed)
+        if (everything or seen[:, markers].all() and finite[:, markers].all()) \
+                and np.isfinite(values).all():
+            self._accept(stream, stamps)   # (the masks below: all usable)
+            return np.ones(stamps.shape, dtype=bool)
         occluded = np.asarray(~seen[:, markers].all(axis=1))
         nan: np.ndarray = ~occluded & (~finite[:, markers].all(axis=1) | ~np.isfinite(values))
         usable: np.ndarray = ~(occluded | nan)
         _count_drops(counters, ((DropReason.OCCLUDED, occluded), (DropReason.NAN, nan)))
         self._accept(stream, stamps[usable])
         return usable
+
+
+def _steps(stamps: np.ndarray, last: float) -> np.ndarray:
+    """Differences of stamps (k,) s, the first from ``last``: np.diff(stamps, prepend=last)
+    without its cost on a few samples."""
+    steps = np.empty(stamps.shape)
+    steps[0] = stamps[0] - last
+    np.subtract(stamps[1:], stamps[:-1], out=steps[1:])
+    return steps
 
 
 def _count_drops(counters: StreamCounters,

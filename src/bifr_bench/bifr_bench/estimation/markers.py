@@ -28,6 +28,9 @@ FLAPPING_MARKERS = (0, 1, 2, 3, 4, 5)
 # the number of frames, so a frame gives the same bits alone and in a batch.
 
 
+_SIGNS = np.array([1.0, -1.0])
+
+
 def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.asarray(a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1] + a[..., 2] * b[..., 2])
 
@@ -39,9 +42,11 @@ def _unit(vector: np.ndarray) -> np.ndarray:
 
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    return np.stack((a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1],
-                     a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2],
-                     a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]), axis=-1)
+    product = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    product[..., 0] = a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1]
+    product[..., 1] = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
+    product[..., 2] = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+    return product
 
 
 def bench_axes(positions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -53,14 +58,21 @@ def bench_axes(positions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarra
     Returns:
         (x̂, ŷ, ẑ, d̂), each of shape (..., 3); NaN where a needed marker is NaN.
     """
+    x_hat, y_hat, z_hat, d_hat, _ = _axes(positions)
+    return x_hat, y_hat, z_hat, d_hat
+
+
+def _axes(positions: np.ndarray) -> tuple[np.ndarray, ...]:
+    """(x̂, ŷ, ẑ, d̂, ê), each (..., 3): bench_axes and the leading edge's direction."""
     positions = np.asarray(positions, dtype=float)
     if positions.shape[-2:] != (6, 3):
         raise ValueError(f'positions must have shape (..., 6, 3), got {positions.shape}')
-    x_hat = _unit(positions[..., 5, :] - positions[..., 4, :])
-    d_hat = _unit(positions[..., 1, :] - positions[..., 0, :])
+    # The three baselines at once: 5 → 6 (x̂), 1 → 2 (d̂), 3 → 4 (ê), shape (..., 3, 3).
+    baselines = _unit(positions[..., (5, 1, 3), :] - positions[..., (4, 0, 2), :])
+    x_hat, d_hat, edge = baselines[..., 0, :], baselines[..., 1, :], baselines[..., 2, :]
     y_hat = _unit(_cross(x_hat, d_hat))
     z_hat = _cross(x_hat, y_hat)
-    return x_hat, y_hat, z_hat, d_hat
+    return x_hat, y_hat, z_hat, d_hat, edge
 
 
 def marker_angles(positions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -74,11 +86,13 @@ def marker_angles(positions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         (pendulum_angle γ, flapping_angle φ), rad, each of shape (...). γ is NaN when a
         marker of 1, 2, 5, 6 is NaN; φ when any marker is.
     """
-    x_hat, y_hat, z_hat, d_hat = bench_axes(positions)
-    pendulum_angle = np.arctan2(_dot(d_hat, x_hat), -_dot(d_hat, z_hat))
-    edge = _unit(positions[..., 3, :] - positions[..., 2, :])
-    flapping_angle = np.arctan2(-_dot(edge, d_hat), _dot(edge, y_hat))
-    return pendulum_angle, flapping_angle
+    x_hat, y_hat, z_hat, d_hat, edge = _axes(positions)
+    axes = np.concatenate([v[..., None, :] for v in (x_hat, y_hat, z_hat, d_hat, edge)],
+                          axis=-2)
+    # γ = atan2(d̂·x̂, −d̂·ẑ) and φ = atan2(−ê·d̂, ê·ŷ), both at once (−1 × is negation).
+    dots = _dot(axes[..., (3, 3, 4, 4), :], axes[..., (0, 2, 3, 1), :])
+    angles = np.arctan2(dots[..., (0, 2)] * _SIGNS, dots[..., (1, 3)] * -_SIGNS)
+    return angles[..., 0], angles[..., 1]
 
 
 def pendulum_angle_from_markers(positions: np.ndarray) -> np.ndarray:

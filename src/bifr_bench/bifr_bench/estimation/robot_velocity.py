@@ -73,7 +73,8 @@ class MarkerDeltaV:
         """Frames: stamps (k,) s; positions (k, 6, 3) m ordered by id, markers 1, 2, 5, 6
         usable."""
         p = positions
-        self.frames.extend(stamps, *p[:, 1].T, *(p[:, 1] - p[:, 0]).T, *(p[:, 5] - p[:, 4]).T)
+        self.frames.extend_rows(stamps, np.concatenate((p[:, 1], p[:, 1] - p[:, 0],
+                                                        p[:, 5] - p[:, 4]), axis=1))
 
     def cycle(self, start: float, end: float, phase: np.ndarray) -> np.ndarray:
         """Δv, m/s, on the grid ``phase`` (t/τ) of the cycle [start, end] (s); NaN where

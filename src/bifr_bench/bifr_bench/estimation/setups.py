@@ -110,7 +110,7 @@ class LoadCellTare:
         self.tare: float | None = None
         self.zeros: list[LoadCellZero] = []
 
-    def completing(self, stamps: np.ndarray) -> int | None:
+    def _completing(self, stamps: np.ndarray) -> int | None:
         """Index of the reading among ``stamps`` (s, (k,), increasing) that would complete
         the tare (None: none of them)."""
         if self.tare is not None or not stamps.size:
@@ -126,7 +126,7 @@ class LoadCellTare:
             return
         if self._start is None:
             self._start = float(stamps[0])
-        end = self.completing(stamps)
+        end = self._completing(stamps)
         self._readings.extend(force[:end].tolist())
         if end is not None:
             readings = np.array(self._readings)

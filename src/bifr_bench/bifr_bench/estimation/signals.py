@@ -50,6 +50,13 @@ class SampleBuffer:
         for column, channel in zip(self.columns, values, strict=True):
             column.extend(np.asarray(channel, dtype=float).tolist())
 
+    def extend_rows(self, times: np.ndarray, rows: np.ndarray) -> None:
+        """Append samples: times (k,) increasing past ``last_time``, values (k, channels)."""
+        self.times.extend(np.asarray(times, dtype=float).tolist())
+        for column, channel in zip(self.columns, np.asarray(rows, dtype=float).T.tolist(),
+                                   strict=True):
+            column.extend(channel)
+
     def window(self, start: float, end: float) -> tuple[np.ndarray, list[np.ndarray]]:
         """Samples with stamps in [start, end] plus one neighbour on each side.
 
