@@ -2,7 +2,7 @@
 
 The offline path decodes each topic in bulk (``bifr_bench.message_batches``) and then feeds
 the samples in the bag's own order; ``read_raw`` gives both without building a message
-object per record.
+object per record (the records straight from the MCAP chunks: :mod:`bifr_bench.bag.chunks`).
 """
 
 from __future__ import annotations
@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
+from bifr_bench.bag.chunks import raw_messages
 from bifr_bench.bag.errors import BagError
 from bifr_bench.bag.records import checked_messages, open_bag
 
@@ -56,7 +57,9 @@ def read_raw(bag: Path | str, topics: list[str]) -> RawTopics:
         order_topic: list[int] = []
         order_row: list[int] = []
         if connections:   # (rosbags reads every topic when given none)
-            for connection, _, raw in checked_messages(bag, reader, connections):
+            records = raw_messages(reader, connections)
+            for connection, _, raw in checked_messages(bag, reader, connections,
+                                                       messages=records):
                 rows = data[connection.topic]
                 order_topic.append(index[connection.topic])
                 order_row.append(len(rows))

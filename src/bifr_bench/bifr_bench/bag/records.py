@@ -54,7 +54,8 @@ def _hint(path: Path) -> str:
 
 def checked_messages(path: Path | str, reader: Reader, connections: Sequence[Connection],
                      decode: Callable[[Connection, bytes], Any] | None = None,
-                     damage: tuple[type[Exception], ...] = DAMAGE
+                     damage: tuple[type[Exception], ...] = DAMAGE,
+                     messages: Iterator[tuple[Connection, int, Any]] | None = None
                      ) -> Iterator[tuple[Connection, int, Any]]:
     """``reader.messages(connections)``, decoded by ``decode`` if given, with damage reported.
 
@@ -62,14 +63,15 @@ def checked_messages(path: Path | str, reader: Reader, connections: Sequence[Con
     (OverflowError, checksum mismatch, CDR errors) or loses messages silently; here each
     becomes one BagError naming the bag, and the count of every topic is checked against
     the bag's own. ``damage``: the exceptions that mean a damaged file (the decoder's own
-    added).
+    added). ``messages``: what to read instead of ``reader.messages(connections)`` (the
+    same records, :func:`bifr_bench.bag.chunks.raw_messages`).
 
     Raises:
         BagError: the file is damaged, or holds fewer messages than its index says.
     """
     path = Path(path)
     counts: Counter[int] = Counter()
-    stream = reader.messages(connections=connections)
+    stream = messages if messages is not None else reader.messages(connections=connections)
     while True:
         try:
             item = next(stream, None)
