@@ -147,15 +147,17 @@ class SavitzkyGolayDifferentiator:
             slope = (values - last_values) / (times - last_times)
             limit = times + 1e-6 * dt
             anchor = self._anchor
+            # The last grid index at or before each limit: the quotient, corrected where
+            # its rounding put it one off (the loops end at once but for that).
             last_index = np.floor((limit - anchor) / dt).astype(np.int64)
-            while np.any(up := anchor + (last_index + 1).astype(float) * dt <= limit):
+            while (up := anchor + (last_index + 1) * dt <= limit).any():
                 last_index += up
-            while np.any(down := anchor + last_index.astype(float) * dt > limit):
+            while (down := anchor + last_index * dt > limit).any():
                 last_index -= down
             last_index = np.maximum.accumulate(last_index)
             indices = np.arange(self._next, max(self._next, int(last_index[-1]) + 1))
             interval = np.searchsorted(last_index, indices, side='left')
-            grid = anchor + indices.astype(float) * dt
+            grid = anchor + indices * dt
             grid_values.append(last_values[interval]
                                + slope[interval] * (grid - last_times[interval]))
             self._next += indices.size
@@ -182,5 +184,5 @@ class SavitzkyGolayDifferentiator:
         rings = values[(ends - offset - (n - 1))[:, None]
                        + (self._slots[None, :] - shift[:, None]) % n]
         fits = np.matmul(self._rolled[shift], rings[:, :, None])[:, :, 0]
-        centres = self._anchor + (ends - (n - 1) // 2).astype(float) * self.sample_period
+        centres = self._anchor + (ends - (n - 1) // 2) * self.sample_period
         self.output.extend(centres, fits[:, 0], fits[:, 1])

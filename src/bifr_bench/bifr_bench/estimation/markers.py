@@ -42,7 +42,7 @@ def _unit(vector: np.ndarray) -> np.ndarray:
 
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    product = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    product = np.empty(a.shape)   # (a and b: vectors of the same frames)
     product[..., 0] = a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1]
     product[..., 1] = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
     product[..., 2] = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]

@@ -113,7 +113,7 @@ def _replay_bulk(bag: Path | str, prefix: str, io: EstimatorIO, run: OfflineRun,
     offsets = np.cumsum([0, *(times[t].size for t in raw.topics)])
     now = np.concatenate([times[t] for t in raw.topics])[offsets[kinds] + raw.order_row]
     # Rows of each topic among the first p records: counts[topic][p].
-    counts = {t: np.concatenate(([0], np.cumsum(kinds == k))) for k, t in enumerate(raw.topics)}
+    counts = {t: [0, *np.cumsum(kinds == k).tolist()] for k, t in enumerate(raw.topics)}
     order = [prefix + t for t in FEED_ORDER if prefix + t in raw.topics]
     zeros = kinds == (raw.topics.index(prefix + 'load_cell/zero')
                       if prefix + 'load_cell/zero' in raw.topics else -1)
@@ -122,7 +122,7 @@ def _replay_bulk(bag: Path | str, prefix: str, io: EstimatorIO, run: OfflineRun,
         """Records [start, stop): each topic's as one batch, in FEED_ORDER — a zero, the
         last of its records, after the others as in the recorded order."""
         for topic in order:
-            a, b = int(counts[topic][start]), int(counts[topic][stop])
+            a, b = counts[topic][start], counts[topic][stop]
             if b > a:
                 feeders[topic](a, b, times[topic][a:b])
 
