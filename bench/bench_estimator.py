@@ -2,11 +2,14 @@
 
 Run: ``python bench/bench_estimator.py [--duration S]`` (after ``source tools/env.sh``).
 The synthetic bench of the estimator's tests (src/bifr_bench/test/estimation) is used.
+Each stream is fed one sample at a time (``add_*``: a batch of one) and in the batches a
+node takes at each 20 ms poll (``add_*_batch``); the load average is printed.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
 from pathlib import Path
@@ -25,10 +28,19 @@ def per_sample(label: str, feed, count: int) -> None:
     print(f'{label:<28} {count:>7} samples  {1e6 * elapsed / count:7.1f} µs/sample')
 
 
+def batches(t, period: float = 0.02) -> list[slice]:
+    """The rows of stamps ``t`` (s, increasing) taken at each poll of ``period`` s."""
+    import numpy as np
+    bounds = np.flatnonzero(np.diff(np.floor(t / period))) + 1
+    edges = [0, *bounds.tolist(), t.size]
+    return [slice(a, b) for a, b in zip(edges[:-1], edges[1:], strict=True)]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument('--duration', type=float, default=10.0, help='s of bench time')
     duration = parser.parse_args().duration
+    print(f'load average {os.getloadavg()[0]:.1f}')
     run = sig.oscillatory_run(duration=duration)
     settings = sig.settings()
 
@@ -46,6 +58,16 @@ def main() -> None:
     per_sample('markers (γ, φ, segmentation)',
                lambda: [estimator.add_markers(tm[k], ids, positions[k], visible[k])
                         for k in range(tm.size)], tm.size)
+    estimator = Estimator(settings)
+    per_sample('encoder, 20 ms batches', lambda: [estimator.add_encoder_batch(t[b], g[b])
+                                                  for b in batches(t)], t.size)
+    estimator = Estimator(settings)
+    per_sample('load cell, 20 ms batches', lambda: [estimator.add_load_cell_batch(tl[b], f[b])
+                                                    for b in batches(tl)], tl.size)
+    estimator = Estimator(settings)
+    per_sample('markers, 20 ms batches',
+               lambda: [estimator.add_markers_batch(tm[b], positions[b], visible[b])
+                        for b in batches(tm)], tm.size)
 
     start = time.perf_counter()
     outputs = run_offline(settings, encoder=run.encoder, load_cell=run.load_cell,
