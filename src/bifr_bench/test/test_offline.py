@@ -100,3 +100,44 @@ def test_bulk_decoding_replays_bit_for_bit_as_message_by_message(setup: str, mod
         assert [_bits(message_to_dict(m)) for m in ours] == \
             [_bits(message_to_dict(m)) for m in theirs], name
     assert bulk.rejected_predictions == reference.rejected_predictions
+
+
+def test_odd_marker_frames_are_fed_in_batches_as_one_by_one() -> None:
+    """Frames with their markers shuffled, some missing, or an id repeated (malformed) give
+    the estimator, through EstimatorIO.batch_feeder, what EstimatorIO.feed gives it."""
+    from rclpy.serialization import serialize_message
+
+    from bifr_bench.estimation import Estimator
+    from bifr_bench.ros.estimator_io import EstimatorIO, config_uncertainty, estimator_settings
+    from bifr_bench.small_batches import decode
+    from bifr_msgs.msg import Marker, MarkerFrame
+
+    rng = np.random.default_rng(7)
+    config = load_model_config(bench_config_path('A'))
+    settings = estimator_settings(config, 'oscillatory',
+                                  **config_uncertainty(bench_config_path('A'), config))
+    frames = []
+    for k in range(40):
+        ids = rng.permutation(6) + 1 if k % 3 else np.arange(1, 7)
+        if k % 7 == 1:
+            ids = ids[:4]                      # two markers missing
+        if k % 11 == 5:
+            ids[0] = ids[1]                    # a repeated id: malformed
+        frame = MarkerFrame()
+        frame.header.stamp.sec, frame.header.stamp.nanosec = 1_000_000, 5_000_000 * k
+        for marker_id in ids.tolist():
+            marker = Marker(id=marker_id, visible=bool(rng.random() > 0.1))
+            marker.position.x, marker.position.y, marker.position.z = rng.normal(size=3)
+            frame.markers.append(marker)
+        frames.append(frame)
+    one = EstimatorIO(Estimator(settings))
+    expected = [one.feed('mocap/markers', frame) for frame in frames]
+    batched = EstimatorIO(Estimator(settings))
+    batch = decode('bifr_msgs/msg/MarkerFrame', [serialize_message(f) for f in frames])
+    stamps, feed = batched.batch_feeder('mocap/markers', batch)
+    times = batched.time_array(stamps)
+    accepted = np.concatenate([feed(a, b, times[a:b]) for a, b in ((0, 13), (13, 14), (14, 40))])
+    assert accepted.tolist() == expected and not all(expected) and any(expected)
+    ours, theirs = batched.estimator.poll(), one.estimator.poll()
+    assert ours.diagnostics == theirs.diagnostics
+    assert ours.diagnostics.streams['markers'].dropped == {'malformed': 4}
