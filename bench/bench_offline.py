@@ -7,7 +7,8 @@ sensor topics and run both cores on them (best of 3), and the ratio (goal: >= 10
 the bulk path (raw records decoded with numpy, the default) and, measured in the same run,
 the message-by-message path it equals bit for bit; then the model node's per-cycle
 computation as a fraction of the flapping period. The load average is printed: the times
-are wall times of this process.
+are wall times of this process, and for the bulk path its CPU time too (best of 3 each),
+which a machine shared with other work inflates less.
 """
 
 from __future__ import annotations
@@ -32,6 +33,7 @@ def main(bags: list[str]) -> int:
     model_cost: dict[str, np.ndarray] = {}
     print(f'load average {os.getloadavg()[0]:.1f}')
     print(f'{"bag":24} {"duration s":>10} {"bulk s":>8} {"× real time":>12} '
+          f'{"bulk CPU s":>10} {"× (CPU)":>8} '
           f'{"per message s":>14} {"× real time":>12} {"cycles":>7}  (goal >= 100x)')
     for path in paths:
         setup, model = path.name.split('_')[:2]
@@ -39,14 +41,17 @@ def main(bags: list[str]) -> int:
             duration = reader.duration * 1e-9
         config = load_model_config(bench_config_path(model))
         best = {True: float('inf'), False: float('inf')}
+        cpu = float('inf')
         for _ in range(3):
             for bulk in best:
-                start = time.perf_counter()
+                start, start_cpu = time.perf_counter(), time.process_time()
                 run = replay_bag(path, config, setup, bulk=bulk)
                 best[bulk] = min(best[bulk], time.perf_counter() - start)
+                if bulk:
+                    cpu = min(cpu, time.process_time() - start_cpu)
         print(f'{path.name:24} {duration:10.2f} {best[True]:8.3f} '
-              f'{duration / best[True]:12.1f} {best[False]:14.3f} '
-              f'{duration / best[False]:12.1f} {len(run.cycles):7d}')
+              f'{duration / best[True]:12.1f} {cpu:10.3f} {duration / cpu:8.1f} '
+              f'{best[False]:14.3f} {duration / best[False]:12.1f} {len(run.cycles):7d}')
         fractions = []
         for cycle in run.cycles:
             if cycle.steady:
