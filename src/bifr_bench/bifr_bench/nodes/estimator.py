@@ -21,7 +21,7 @@ from bifr_model.config import MOUNT_KINDS
 from rclpy.clock import ROSClock
 from rclpy.node import Node
 
-from bifr_bench.config import ROBOT_MODELS, load_model_config, resolve_config_path
+from bifr_bench.config import config_parameters, load_model_config, resolve_config_path
 from bifr_bench.errors import StartupError
 from bifr_bench.estimation import DiagnosticsSnapshot, Estimator, SettingsError, stream_clocks
 from bifr_bench.estimation.settings import EstimatorSettings
@@ -29,6 +29,7 @@ from bifr_bench.message_batches import CdrError
 from bifr_bench.parameters import Parameter, parameters_of
 from bifr_bench.ros.diagnostics import OK, WARN, DiagnosticsPublisher, Status
 from bifr_bench.ros.estimator_io import (
+    FEED_ORDER,
     INPUT_TOPICS,
     OUTPUT_TOPICS,
     EstimatorIO,
@@ -41,14 +42,24 @@ from bifr_bench.ros.node_main import run_node
 from bifr_bench.ros.parameters import declare_parameters
 from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.small_batches import decode
+from bifr_bench.topics import (
+    ESTIMATOR_CYCLES,
+    ESTIMATOR_DELTA_V,
+    ESTIMATOR_MEAN_THRUST,
+    LOAD_CELL_WRENCH,
+    MOCAP_MARKERS,
+    PENDULUM_JOINT,
+    PENDULUM_JOINT_STATES,
+    STROBOSCOPE_FREQUENCY,
+)
 
 # Messages of one topic a poll takes at most: 1 s of a 1 kHz stream (after a stall, the
 # backlog is cleared over a few polls, and the timer keeps its turn).
 _TAKE_LIMIT = 1000
 # The streams whose stamps enter the same cycles (their hosts' clocks must agree), and the
 # stroboscope, whose offsets are only reported (docs/network.md).
-_ALIGNED_STREAMS = ('load_cell/wrench', 'pendulum/joint_states', 'mocap/markers')
-_CLOCK_STREAMS = _ALIGNED_STREAMS + ('stroboscope/frequency',)
+_ALIGNED_STREAMS = (LOAD_CELL_WRENCH, PENDULUM_JOINT_STATES, MOCAP_MARKERS)
+_CLOCK_STREAMS = (*_ALIGNED_STREAMS, STROBOSCOPE_FREQUENCY)
 # s of running time a watched stream that had received may stay silent, its publisher
 # alive, before its reader counts as deaf and the intake moves to a new participant. A
 # sensor that pauses while alive (all sensors stopped for 2 s in test_estimator_robustness,
@@ -59,11 +70,8 @@ _REVIVE_AFTER = 5.0
 PARAMETERS = [
     Parameter('setup', 'fixed', 'the test: "fixed" (load cell) or "oscillatory" (pendulum)',
               choices=SETUPS),
-    Parameter('robot_model', 'A', 'robot on the bench, selects the default config_file',
-              choices=ROBOT_MODELS),
-    Parameter('config_file', '', 'per-robot configuration file (empty: the installed one of '
-              'robot_model): rod length, masses, normalization'),
-    Parameter('joint_name', 'pendulum_hinge', "the encoder's joint in the JointState"),
+    *config_parameters(': rod length, masses, normalization'),
+    Parameter('joint_name', PENDULUM_JOINT, "the encoder's joint in the JointState"),
     Parameter('mount', '', "how the robot sits on the rod's end, as bench_sim's: rigid, spring "
               "or rod (empty: the config's bench.mount)", choices=('', *MOUNT_KINDS)),
     Parameter('poll_period', 0.02, 'time between two publications of the outputs, s',
@@ -130,7 +138,7 @@ class EstimatorNode(Node):
 
     def _take_samples(self) -> None:
         """Decode and feed what each input topic queued since the last poll."""
-        for topic in INPUT_TOPICS:
+        for topic in FEED_ORDER:
             raw, infos = self.intake.take_with_info(topic, _TAKE_LIMIT)
             if not raw:
                 continue
@@ -149,8 +157,7 @@ class EstimatorNode(Node):
 
     def _feed_batch(self, topic: str, batch: Any) -> Any:
         stamps, feed = self.io.batch_feeder(topic, batch)
-        for row, t in enumerate(self.io.times(stamps)):
-            feed(row, t)
+        feed(0, stamps.size, self.io.time_array(stamps))
         return stamps
 
     def _observe_clocks(self, topic: str, stamps: Any, infos: list[dict[str, Any]]) -> None:
@@ -176,12 +183,12 @@ class EstimatorNode(Node):
         # The stamps are capture times on this clock: a stream that stops grows old.
         output = self.io.estimator.poll(now=self.io.seconds(self.get_clock().now()))
         if output.delta_v is not None:
-            self.publishers_['estimator/delta_v'].publish(
+            self.publishers_[ESTIMATOR_DELTA_V].publish(
                 self.io.delta_v_message(output.delta_v))
         for cycle in output.cycles:
-            self.publishers_['estimator/cycles'].publish(self.io.cycle_message(cycle))
+            self.publishers_[ESTIMATOR_CYCLES].publish(self.io.cycle_message(cycle))
         for mean in output.mean_thrust:
-            self.publishers_['estimator/mean_thrust'].publish(self.io.mean_thrust_message(mean))
+            self.publishers_[ESTIMATOR_MEAN_THRUST].publish(self.io.mean_thrust_message(mean))
         self.snapshot = output.diagnostics
         jumped = [name for name, stream in self.snapshot.streams.items()
                   if stream.required and stream.clock_went_back]
