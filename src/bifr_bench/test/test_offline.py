@@ -9,7 +9,12 @@ import numpy as np
 import pytest
 
 from bifr_bench.config import bench_config_path, load_model_config
-from bifr_bench.experiments.offline import by_start, recorded_outputs, replay_bag
+from bifr_bench.experiments.offline import (
+    REPLAY_POLL_PERIOD,
+    by_start,
+    recorded_outputs,
+    replay_bag,
+)
 from bifr_bench.ros.messages import message_to_dict
 
 BAGS = Path(__file__).resolve().parents[3] / 'bags'
@@ -100,6 +105,22 @@ def test_bulk_decoding_replays_bit_for_bit_as_message_by_message(setup: str, mod
         assert [_bits(message_to_dict(m)) for m in ours] == \
             [_bits(message_to_dict(m)) for m in theirs], name
     assert bulk.rejected_predictions == reference.rejected_predictions
+
+
+@pytest.mark.parametrize('setup, model', [('fixed', 'A'), ('fixed', 'B'),
+                                          ('oscillatory', 'A'), ('oscillatory', 'B')])
+def test_a_replay_polled_as_often_as_the_node_gives_the_same_bits(setup: str, model: str
+                                                                 ) -> None:
+    """The replay's default poll period (REPLAY_POLL_PERIOD) against the node's 0.02 s and
+    a rare 1 s: every output message the same, to the bit."""
+    bag = BAGS / f'{setup}_{model}'
+    config = load_model_config(bench_config_path(model))
+    runs = [replay_bag(bag, config, setup, poll_period=p)
+            for p in (REPLAY_POLL_PERIOD, 0.02, 1.0)]
+    for name in ('cycles', 'mean_thrust', 'predictions'):
+        ours, *others = ([_bits(message_to_dict(m)) for m in getattr(run, name)] for run in runs)
+        assert ours, name
+        assert all(other == ours for other in others), name
 
 
 def test_odd_marker_frames_are_fed_in_batches_as_one_by_one() -> None:

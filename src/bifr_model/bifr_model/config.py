@@ -593,8 +593,17 @@ def _resolved(data: Any, path: str | Path) -> Any:
     if isinstance(robot, Mapping) and robot.get('model', model) != model:
         raise ConfigError(f'{path}: robot.model = {robot["model"]!r} contradicts '
                           f'{OVERLAY_KEY} = {model!r} (allowed: {model!r} or no robot.model)')
-    base = yaml.safe_load(default_config_path(model).read_text(encoding='utf-8'))
+    base = _safe_load(default_config_path(model).read_text(encoding='utf-8'))
     return _merged(base, {k: v for k, v in data.items() if k != OVERLAY_KEY})
+
+
+# libyaml's safe loader where PyYAML was built with it: the same documents, 10x faster (a
+# configuration file took 9 ms to parse in Python, a large share of a bag's replay).
+_SAFE_LOADER = getattr(yaml, 'CSafeLoader', yaml.SafeLoader)
+
+
+def _safe_load(text: str) -> Any:
+    return yaml.load(text, Loader=_SAFE_LOADER)
 
 
 def _read_yaml(path: str | Path) -> Any:
@@ -604,7 +613,7 @@ def _read_yaml(path: str | Path) -> Any:
         raise ConfigError(f'{str(path)!r}: cannot read the configuration '
                           f'({exc.strerror})') from None
     try:
-        data = yaml.safe_load(text)
+        data = _safe_load(text)
     except yaml.YAMLError as exc:
         raise ConfigError(f'{str(path)!r} is not valid YAML: {yaml_problem(exc)}') from None
     return _resolved(data, path)
@@ -682,7 +691,7 @@ def default_config(model: str) -> BenchModelConfig:
     """
     if model not in MODELS:
         raise ConfigError(f'model = {model!r} is not allowed (allowed: A, B)')
-    return config_from_dict(yaml.safe_load(default_config_path(model).read_text('utf-8')))
+    return config_from_dict(_safe_load(default_config_path(model).read_text('utf-8')))
 
 
 def default_config_path(model: str) -> Path:

@@ -53,8 +53,16 @@ class OfflineRun:
     rejected_predictions: int = 0
 
 
+# s of stamp time between two polls of a replay. The numbers do not depend on it (tested on
+# the sample bags against the node's 0.02 s); each poll costs a diagnostics snapshot and a
+# batch per stream, most of an oscillatory replay's time at 0.02 s (66x real time; 0.1 s:
+# 108x, CPU time, bench/bench_offline.py).
+REPLAY_POLL_PERIOD = 0.1
+
+
 def replay_bag(bag: Path | str, config: BenchModelConfig, setup: str,
-               namespace: str = '', max_harmonic: int = 10, poll_period: float = 0.02,
+               namespace: str = '', max_harmonic: int = 10,
+               poll_period: float = REPLAY_POLL_PERIOD,
                config_file: Path | str | None = None, bulk: bool = True,
                **method: Any) -> OfflineRun:
     """Run the estimator and the model on the sensor topics of a bag.
@@ -65,7 +73,8 @@ def replay_bag(bag: Path | str, config: BenchModelConfig, setup: str,
         setup: ``'fixed'`` or ``'oscillatory'``, the test recorded.
         namespace: the namespace the sensor topics were recorded under ('' for '/').
         max_harmonic: as the model node's parameter.
-        poll_period: s of stamp time between polls, as the node's timer (changes no number).
+        poll_period: s of stamp time between polls (changes no number: the node polls every
+            0.02 s of its clock; fewer polls cost less).
         config_file: the configuration file ``config`` was read from, for its
             uncertainty section, as the node reads it (None: the robot's installed file).
         bulk: decode each topic in bulk from the bag's raw records (``message_batches``)
