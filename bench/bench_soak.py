@@ -7,11 +7,12 @@ Runs `bifr launch bifr_bench oscillatory_test.launch.xml record:=true duration:=
 ends the run by itself after the given bench time; the other nodes then idle and report),
 samples every process's RSS and CPU every --sample-every seconds, and afterwards reads the
 whole bag back, decoding every message. Per topic it prints what the publisher says it
-published (its last /diagnostics in the bag), what the bag holds, and the difference; the
-samples missing inside the recorded stream (holes in the stamp grid) separately from those
-published before the recorder had matched the publisher. Per process: RSS at the first and
-last sample and its growth per minute, and mean CPU (% of one core). Not a test: it asserts
-nothing; run it on an otherwise idle machine and state the load beside the figures.
+published (its last /diagnostics in the bag), what the bag holds, the samples it lost
+(holes in the stream's stamp grid), and those published before the recorder had matched
+the publisher (the publisher's count against the grid up to its last report). Per process:
+RSS at the first and last sample and its growth per minute, and mean CPU (% of one core).
+Not a test: it asserts nothing; run it on an otherwise idle machine and state the load
+beside the figures.
 """
 
 from __future__ import annotations
@@ -71,12 +72,61 @@ def _sample(launch: psutil.Process, history: dict[str, list[tuple[float, int, fl
             continue
 
 
-def _last_reports(messages: list[object]) -> dict[str, dict[str, str]]:
+def _last_reports(messages: list[tuple[int, object]]
+                  ) -> tuple[dict[str, dict[str, str]], dict[str, int]]:
+    """Each node's last diagnostics (key: value) and when the recorder received it (ns)."""
     reports: dict[str, dict[str, str]] = {}
-    for message in messages:
+    received: dict[str, int] = {}
+    for timestamp, message in messages:
         for status in message.status:  # type: ignore[attr-defined]
-            reports[status.name.lstrip('/')] = {v.key: v.value for v in status.values}
-    return reports
+            name = status.name.lstrip('/')
+            reports[name] = {v.key: v.value for v in status.values}
+            received[name] = timestamp
+    return reports, received
+
+
+def _report_bag(bag: Path) -> None:
+    """Decode the whole bag and print what each publisher sent against what it holds."""
+    counts: Counter[str] = Counter()
+    stamps: dict[str, list[int]] = defaultdict(list)
+    received: dict[str, list[int]] = defaultdict(list)
+    diagnostics = []
+    for item in read_messages(bag):   # decodes every message: the bag's integrity
+        counts[item.topic] += 1
+        header = getattr(item.message, 'header', None)
+        if item.topic in SENSOR_TOPICS and header is not None:
+            stamps[item.topic].append(to_nanoseconds(header.stamp))
+            received[item.topic].append(item.timestamp)
+        if item.topic == topics.DIAGNOSTICS:
+            diagnostics.append((item.timestamp, item.message))
+    reports, reported_at = _last_reports(diagnostics)
+    print(f'\n{sum(counts.values())} messages decoded end to end\n')
+    # A sensor publishes on a regular grid of stamps, so a sample the recorder lost is a
+    # hole in the bag's grid. The samples published before the recorder matched are those
+    # of the publisher's count that the grid does not hold; bench_sim's end shuts the launch
+    # down (on_exit="shutdown"), so a sensor's last report is up to its 1 s diagnostics
+    # period older than its last sample: its count is compared with the grid up to the last
+    # sample received before that report (samples in flight then may count one way or other).
+    print(f'{"topic":28} {"published":>10} {"in bag":>10} {"lost":>6} {"before match":>12}'
+          '   (lost: holes in the grid; published, before match: at the last report)')
+    for topic, (node, period) in SENSOR_TOPICS.items():
+        published = int(reports.get(node, {}).get('published_samples', -1))
+        grid = np.asarray(stamps[topic])
+        until = np.asarray(received[topic]) <= reported_at.get(node, 0)
+        inside = int(round((grid[-1] - grid[0]) / period)) + 1 if grid.size else 0
+        inside_then = (int(round((grid[until][-1] - grid[0]) / period)) + 1
+                       if until.any() else 0)
+        print(f'{topic:28} {published:>10} {counts[topic]:>10} {inside - grid.size:>6} '
+              f'{published - inside_then:>12}')
+    estimator, model = reports.get('estimator', {}), reports.get('model', {})
+    print(f'{CYCLES:28} {estimator.get("cycles.completed", "?"):>10} {counts[CYCLES]:>10}')
+    print(f'{MEAN_THRUST:28} {estimator.get("cycles.steady", "?"):>10} '
+          f'{counts[MEAN_THRUST]:>10}')
+    print(f'{PREDICTION:28} {model.get("cycles_predicted", "?"):>10} {counts[PREDICTION]:>10}')
+    print(f'\nestimator: cycles incomplete {estimator.get("cycles.incomplete", "?")}, '
+          f'encoder gaps {estimator.get("encoder.gaps", "?")}, lost in transport '
+          f'{estimator.get("lost_in_transport.pendulum/joint_states", "?")} encoder samples; '
+          f'model rejected {model.get("cycles_rejected", "?")} cycles')
 
 
 def main() -> int:
@@ -127,36 +177,7 @@ def main() -> int:
         os.killpg(launched.pid, signal.SIGINT)
         launched.wait(timeout=60)
     print(f'launch ended with {launched.returncode}; reading {bag} back ...', flush=True)
-    counts: Counter[str] = Counter()
-    stamps: dict[str, list[int]] = defaultdict(list)
-    diagnostics = []
-    for item in read_messages(bag):   # decodes every message: the bag's integrity
-        counts[item.topic] += 1
-        header = getattr(item.message, 'header', None)
-        if item.topic in SENSOR_TOPICS and header is not None:
-            stamps[item.topic].append(to_nanoseconds(header.stamp))
-        if item.topic == topics.DIAGNOSTICS:
-            diagnostics.append(item.message)
-    reports = _last_reports(diagnostics)
-    print(f'\n{sum(counts.values())} messages decoded end to end\n')
-    print(f'{"topic":28} {"published":>10} {"in bag":>10} {"lost":>6} '
-          f'{"holes":>6} {"before match":>12}')
-    for topic, (node, period) in SENSOR_TOPICS.items():
-        published = int(reports.get(node, {}).get('published_samples', -1))
-        grid = np.asarray(stamps[topic])
-        inside = int(round((grid[-1] - grid[0]) / period)) + 1 if grid.size else 0
-        holes = inside - grid.size
-        print(f'{topic:28} {published:>10} {counts[topic]:>10} '
-              f'{published - counts[topic]:>6} {holes:>6} {published - inside:>12}')
-    estimator, model = reports.get('estimator', {}), reports.get('model', {})
-    print(f'{CYCLES:28} {estimator.get("cycles.completed", "?"):>10} {counts[CYCLES]:>10}')
-    print(f'{MEAN_THRUST:28} {estimator.get("cycles.steady", "?"):>10} '
-          f'{counts[MEAN_THRUST]:>10}')
-    print(f'{PREDICTION:28} {model.get("cycles_predicted", "?"):>10} {counts[PREDICTION]:>10}')
-    print(f'\nestimator: cycles incomplete {estimator.get("cycles.incomplete", "?")}, '
-          f'encoder gaps {estimator.get("encoder.gaps", "?")}, lost in transport '
-          f'{estimator.get("lost_in_transport.pendulum/joint_states", "?")} encoder samples; '
-          f'model rejected {model.get("cycles_rejected", "?")} cycles')
+    _report_bag(bag)
     # Growth over the second half: the first minutes fill the DDS histories (depth 5000)
     # and the estimator's buffers, a one-off; a leak goes on growing.
     print(f'\n{"process":28} {"RSS first":>10} {"RSS last":>10} {"growth, 2nd half":>17} '
