@@ -72,11 +72,11 @@ def _report_latency(delta_v, cycles, predictions, diagnostics) -> None:
     ends = [received - (to_nanoseconds(c.header.stamp) * 1e-9 + c.period)
             for c, received in zip(cycles.messages, cycles.receive_wall, strict=True)]
     print(f'  cycle (end of cycle)         {_percentiles(ends)}')
-    ends = {c.cycle_index: to_nanoseconds(c.header.stamp) * 1e-9 + c.period
-            for c in cycles.messages}
-    model = [received - ends[p.cycle_index]
+    cycle_ends = {c.cycle_index: to_nanoseconds(c.header.stamp) * 1e-9 + c.period
+                  for c in cycles.messages}
+    model = [received - cycle_ends[p.cycle_index]
              for p, received in zip(predictions.messages, predictions.receive_wall, strict=True)
-             if p.cycle_index in ends]
+             if p.cycle_index in cycle_ends]
     print(f'  model prediction (cycle end) {_percentiles(model)}')
     fractions = [float(v.value) for m in diagnostics for s in m.status for v in s.values
                  if v.key == 'compute_fraction_of_period_max']
@@ -168,8 +168,12 @@ def main() -> int:
     for name, fraction in used.items():
         print(f'{name:14} {100 * fraction:20.1f}')
     print(f'{"whole graph":14} {100 * sum(used.values()):20.1f}')
-    if args.all:
+    if args.all and args.time_scale != 1.0:
+        # Stamps are bench time, which runs K times faster than the wall clock.
+        print('\nlatency: not measured with --time-scale other than 1')
+    elif args.all:
         _report_latency(delta_v, cycles, predictions, diagnostics.messages)
+    if args.all:
         _report_estimator_losses(diagnostics.messages)
     costs = [float(v.value) for m in diagnostics.messages for s in m.status for v in s.values
              if v.key == 'physics_cost_fraction_of_real_time']
