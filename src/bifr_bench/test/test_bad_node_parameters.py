@@ -12,10 +12,12 @@ a real process.
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import importlib
 import importlib.metadata
 import math
+import os
 import subprocess
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
@@ -166,9 +168,38 @@ def _started(cls: type[Node], seen: dict[str, Any]) -> Callable[[], Node]:
     return make
 
 
+@contextlib.contextmanager
+def alone() -> Iterator[None]:
+    """Start-ups in this process join no peer (ROS_AUTOMATIC_DISCOVERY_RANGE=OFF: Fast DDS
+    then accepts no participant but its own).
+
+    Each case creates a DDS participant and deletes it milliseconds later, about 1400 times
+    in one process. Deleting a participant first waits, without a timeout, for any discovery
+    callback in flight (Fast DDS 2.14's ``set_listener(nullptr)``). That wait spins holding
+    the GIL, and beside a busy core it can starve the callback of the mutex it needs to end
+    (eProsima/Fast-DDS#6513): the process stops for good. It happened once in a full run
+    with a CPU hog, and again in two processes making and dropping 20000 participants each
+    on one domain beside a hog. With discovery off, two such processes beside a hog and a
+    peer on their domain ran 20000 each. A refusal needs no peer, and with none no callback
+    can be in flight.
+    """
+    before = os.environ.get('ROS_AUTOMATIC_DISCOVERY_RANGE')
+    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'OFF'
+    try:
+        yield
+    finally:
+        if before is None:
+            del os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE']
+        else:
+            os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = before
+
+
 def start_in_process(name: str, rules: tuple[str, ...]) -> tuple[int, dict[str, Any]]:
+    """Run node ``name``'s start-up here with ``--ros-args`` ``rules``: (status, what the
+    node held if it started)."""
     seen: dict[str, Any] = {}
-    status = run_node(_started(node_class(name), seen), ['--ros-args', *rules])
+    with alone():
+        status = run_node(_started(node_class(name), seen), ['--ros-args', *rules])
     return status, seen
 
 
@@ -248,7 +279,8 @@ def test_bench_sim_ends_after_a_duration_that_is_no_multiple_of_its_batch(
         seen['node'] = BenchSimNode()
         return seen['node']
 
-    status = run_node(make, ['--ros-args', '-p', f'duration:={duration}', '-p',
-                             'time_scale:=20.0', '-p', 'start_delay:=0.0'])
+    with alone():
+        status = run_node(make, ['--ros-args', '-p', f'duration:={duration}', '-p',
+                                 'time_scale:=20.0', '-p', 'start_delay:=0.0'])
     assert status == 0
     assert seen['node'].run.samples_done == samples
