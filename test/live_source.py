@@ -94,9 +94,8 @@ def run_bench_with_source(log_dir: Path, source: str, source_parameters: Mapping
                                                log_dir / f'{name}.log'))
         probe.spin_until(lambda: connected(diagnostics), 60, what)
         client = probe.node.create_client(Trigger, '/bench_sim/start_motor')
-        probe.spin_until(client.service_is_ready, 30, 'the motor service')
-        future = client.call_async(Trigger.Request())
-        probe.spin_until(future.done, 30, 'the motor started')
+        answer = probe.call(client, Trigger.Request(), 30)
+        assert answer.success, answer.message
         probe.spin_until(lambda: len(means.messages) >= STEADY_MEANS, 120,
                          f'{STEADY_MEANS} steady cycles')
         seen = len(diagnostics.messages)

@@ -56,9 +56,8 @@ def _run(log_dir: Path, setup: str, model: str, steady_cycles: int,
             wrench = probe.subscribe('/load_cell/wrench', WrenchStamped, raw=True)
             probe.spin_until(lambda: len(wrench.messages) > 1000, 30, '1 s of readings at rest')
         for client in sorted(clients, key=lambda c: c.srv_name != '/load_cell/tare'):
-            future = client.call_async(Trigger.Request())
-            probe.spin_until(future.done, 30, client.srv_name)
-            assert future.result().success, future.result().message
+            answer = probe.call(client, Trigger.Request(), 30)
+            assert answer.success, answer.message
         try:
             probe.spin_until(lambda: len(means.messages) >= steady_cycles, 90,
                              f'{steady_cycles} steady cycles')

@@ -91,10 +91,8 @@ def test_graph_with_static_peers_on_the_loopback(log_dir, monkeypatch):
                                                                    **params}),
                                                log_dir / f'{name}.log'))
         start = probe.node.create_client(Trigger, '/bench_sim/start_motor')
-        probe.spin_until(start.service_is_ready, 60, 'the start_motor service')
-        future = start.call_async(Trigger.Request())
-        probe.spin_until(future.done, 30, 'start_motor')
-        assert future.result().success, future.result().message
+        answer = probe.call(start, Trigger.Request(), 60)
+        assert answer.success, answer.message
         probe.spin_until(lambda: len(means.messages) >= 3, 120, '3 steady cycles')
         seen = len(_statuses(diagnostics.messages, 'estimator'))
         probe.spin_until(lambda: len(_statuses(diagnostics.messages, 'estimator')) > seen, 20,

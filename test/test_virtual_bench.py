@@ -168,9 +168,8 @@ def test_fixed_test_mean_load_cell_force_after_tare(log_dir: Path) -> None:
                          and start_motor.service_is_ready(), 30,
                          'readings at rest and the services')
         for client in (tare, start_motor):
-            future = client.call_async(Trigger.Request())
-            probe.spin_until(future.done, 30, f'the call of {client.srv_name}')
-            assert future.result().success, future.result().message
+            answer = probe.call(client, Trigger.Request(), 30)
+            assert answer.success, answer.message
         tared_after = time.monotonic()
 
         def full_speed_since() -> float:

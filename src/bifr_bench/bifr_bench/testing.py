@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import rclpy
+from rclpy.client import Client
 from rclpy.context import Context
 from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.executors import SingleThreadedExecutor
@@ -22,6 +23,7 @@ from rclpy.qos import QoSProfile
 
 from bifr_bench.processes import ManagedProcess, executable, node_command, reserve_domain
 from bifr_bench.ros.qos import reliable_qos
+from bifr_bench.ros.service_call import ServiceCall
 
 __all__ = ['Collector', 'GraphProbe', 'ManagedProcess', 'executable', 'node_command',
            'reliable_qos', 'reserve_domain']
@@ -92,6 +94,18 @@ class GraphProbe:
             if remaining <= 0:
                 raise TimeoutError(f'{what} not reached within {timeout} s')
             self.executor.spin_once(timeout_sec=min(remaining, 0.1))
+
+    def call(self, client: Client, request: Any, timeout: float) -> Any:
+        """Call ``client``'s service once a server is there and return its answer.
+
+        The request is sent again while no answer comes (:class:`ServiceCall`: an answer can
+        be lost while the graph starts). TimeoutError when there is no server within
+        ``timeout`` s, or then no answer within ``timeout`` s.
+        """
+        self.spin_until(client.service_is_ready, timeout, f'a server of {client.srv_name}')
+        call = ServiceCall(client, request)
+        self.spin_until(call.done, timeout, f'the answer of {client.srv_name}')
+        return call.result()
 
     def spin_for(self, duration: float) -> None:
         """Process callbacks for ``duration`` seconds (to collect a stream of messages)."""

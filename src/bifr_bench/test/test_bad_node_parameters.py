@@ -12,7 +12,6 @@ a real process.
 
 from __future__ import annotations
 
-import contextlib
 import functools
 import importlib
 import importlib.metadata
@@ -20,9 +19,11 @@ import math
 import os
 import subprocess
 from collections.abc import Callable, Iterator
+from contextlib import AbstractContextManager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
+from unittest import mock
 
 import pytest
 import yaml
@@ -168,30 +169,21 @@ def _started(cls: type[Node], seen: dict[str, Any]) -> Callable[[], Node]:
     return make
 
 
-@contextlib.contextmanager
-def alone() -> Iterator[None]:
+def alone() -> AbstractContextManager[Any]:
     """Start-ups in this process join no peer (ROS_AUTOMATIC_DISCOVERY_RANGE=OFF: Fast DDS
     then accepts no participant but its own).
 
-    Each case creates a DDS participant and deletes it milliseconds later, about 1400 times
-    in one process. Deleting a participant first waits, without a timeout, for any discovery
-    callback in flight (Fast DDS 2.14's ``set_listener(nullptr)``). That wait spins holding
-    the GIL, and beside a busy core it can starve the callback of the mutex it needs to end
-    (eProsima/Fast-DDS#6513): the process stops for good. It happened once in a full run
-    with a CPU hog, and again in two processes making and dropping 20000 participants each
-    on one domain beside a hog. With discovery off, two such processes beside a hog and a
-    peer on their domain ran 20000 each. A refusal needs no peer, and with none no callback
-    can be in flight.
+    Each case creates a DDS participant and deletes it milliseconds later, about 2100 times
+    in a run (split over the workers). Deleting a participant first waits, without a
+    timeout, for any discovery callback in flight (Fast DDS 2.14's
+    ``set_listener(nullptr)``). That wait spins holding the GIL, and beside a busy core it
+    can starve the callback of the mutex it needs to end (eProsima/Fast-DDS#6513): the
+    process stops for good. It happened once in a full run with a CPU hog, and again in two
+    processes making and dropping 20000 participants each on one domain beside a hog. With
+    discovery off, two such processes beside a hog and a peer on their domain ran 20000
+    each. A refusal needs no peer, and with none no callback can be in flight.
     """
-    before = os.environ.get('ROS_AUTOMATIC_DISCOVERY_RANGE')
-    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'OFF'
-    try:
-        yield
-    finally:
-        if before is None:
-            del os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE']
-        else:
-            os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = before
+    return mock.patch.dict(os.environ, {'ROS_AUTOMATIC_DISCOVERY_RANGE': 'OFF'})
 
 
 def start_in_process(name: str, rules: tuple[str, ...]) -> tuple[int, dict[str, Any]]:

@@ -24,6 +24,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(parsed: argparse.Namespace) -> int:
+    from bifr_bench.ros.service_call import ServiceCall
     from bifr_msgs.srv import EnterStroboscopeReading
 
     with command_node('bifr_strobe') as command:
@@ -34,12 +35,12 @@ def run(parsed: argparse.Namespace) -> int:
                 raise CliError(f'no stroboscope node offers {parsed.service} (is it running '
                                f'with source:=manual?)')
             command.executor.spin_once(timeout_sec=0.05)
-        future = client.call_async(EnterStroboscopeReading.Request(frequency=parsed.frequency))
-        while not future.done():
+        call = ServiceCall(client, EnterStroboscopeReading.Request(frequency=parsed.frequency))
+        while not call.done():
             if time.monotonic() > deadline or not command.running():
                 raise CliError(f'{parsed.service} did not answer within {parsed.timeout:g} s')
             command.executor.spin_once(timeout_sec=0.05)
-        response = future.result()
+        response = call.result()
         if not response.success:
             raise CliError(response.message)
         print(response.message, flush=True)

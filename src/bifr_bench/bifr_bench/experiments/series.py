@@ -253,12 +253,15 @@ def _call(node: Node, spin_until: Callable[[Callable[[], bool], str], None],
     """Call a std_srvs/Trigger service of the graph and insist on its success."""
     from std_srvs.srv import Trigger
 
+    from bifr_bench.ros.service_call import ServiceCall
+
     client = node.create_client(Trigger, service)
     spin_until(client.service_is_ready, f'the service {service}')
-    future = client.call_async(Trigger.Request())
-    spin_until(future.done, f'the answer of {service}')
-    if not future.result().success:
-        raise ExperimentError(f'{service}: {future.result().message}')
+    call = ServiceCall(client, Trigger.Request())
+    spin_until(call.done, f'the answer of {service}')
+    answer = call.result()
+    if not answer.success:
+        raise ExperimentError(f'{service}: {answer.message}')
 
 
 def _stop(launcher: subprocess.Popen[bytes]) -> None:

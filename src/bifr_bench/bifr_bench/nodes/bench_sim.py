@@ -165,29 +165,37 @@ class BenchSimNode(Node):
             clock = to_stamp(self.run.time, self.epoch_ns)
             self.clock_publisher.publish(Clock(clock=clock))
 
+    # A start or a stop that already happened succeeds, saying so: a client whose answer
+    # was lost asks again (bifr_bench.ros.service_call), and must hear the same.
     def _on_start_motor(self, request: Trigger.Request,
                         response: Trigger.Response) -> Trigger.Response:
-        if not self.run.start_motor():
+        run = self.run
+        if run.start_motor():
+            response.success = True
+            response.message = f'motor started at bench time {run.motor_start:g} s'
+            self.get_logger().info(response.message)
+        elif run.motor_stop is None:
+            response.success = True
+            response.message = f'the motor is running since bench time {run.motor_start:g} s'
+        else:
             response.success = False
-            response.message = (f'the motor already started at bench time '
-                                f'{self.run.motor_start:g} s')
-            return response
-        response.success = True
-        response.message = f'motor started at bench time {self.run.motor_start:g} s'
-        self.get_logger().info(response.message)
+            response.message = (f'the motor stopped for good at bench time '
+                                f'{run.motor_stop:g} s (a run starts it once)')
         return response
 
     def _on_stop_motor(self, request: Trigger.Request,
                        response: Trigger.Response) -> Trigger.Response:
-        if not self.run.stop_motor():
+        run = self.run
+        if run.stop_motor():
+            response.success = True
+            response.message = f'motor stopped at bench time {run.motor_stop:g} s'
+            self.get_logger().info(response.message)
+        elif run.motor_stop is not None:
+            response.success = True
+            response.message = f'the motor stopped at bench time {run.motor_stop:g} s'
+        else:
             response.success = False
-            response.message = ('the motor is not running' if self.run.motor_stop is None
-                                else f'the motor already stopped at bench time '
-                                f'{self.run.motor_stop:g} s')
-            return response
-        response.success = True
-        response.message = f'motor stopped at bench time {self.run.motor_stop:g} s'
-        self.get_logger().info(response.message)
+            response.message = 'the motor is not running: it has not started'
         return response
 
     def _status(self, period: float) -> Status:
