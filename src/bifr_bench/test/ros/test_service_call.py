@@ -3,6 +3,7 @@ again, a prompt one is not, and the bench's motor service answers a repeat as on
 
 from __future__ import annotations
 
+import re
 import sys
 import time
 from pathlib import Path
@@ -67,12 +68,17 @@ def test_an_answer_that_does_not_come_is_asked_again(log_dir: Path) -> None:
 def test_a_prompt_answer_is_asked_once(log_dir: Path) -> None:
     with _server(log_dir, hold=0), GraphProbe() as probe:
         client = probe.node.create_client(Trigger, '/held')
-        # A first call, so that the server has matched this client (its answer got here).
-        assert probe.call(client, Trigger.Request(), 30).success
+        probe.spin_until(client.service_is_ready, 30, 'the server')
+        # A first call, until its answer gets here: then the server has matched this client.
+        # (Its first answer can be lost so: it was, once in a fresh-clone run beside a CPU
+        # hog, and the server logged "client will not receive response".)
+        first = ServiceCall(client, Trigger.Request())
+        probe.spin_until(first.done, 30, 'the first answer')
         call = ServiceCall(client, Trigger.Request(), resend_period=20)
         probe.spin_until(call.done, 30, 'an answer')
         assert call.sends == 1
-        assert call.result().message == 'request 2'
+        # The server saw every request of the first call before this one.
+        assert call.result().message == f'request {first.sends + 1}'
 
 
 def test_result_before_an_answer_and_a_bad_period_are_refused() -> None:
@@ -90,13 +96,24 @@ def test_the_motor_service_answers_a_repeat_as_one_call(log_dir: Path) -> None:
     with ManagedProcess(command, log_dir / 'bench_sim.log'), GraphProbe() as probe:
         start = probe.node.create_client(Trigger, '/bench_sim/start_motor')
         stop = probe.node.create_client(Trigger, '/bench_sim/stop_motor')
-        answers = [probe.call(client, Trigger.Request(), 30)
-                   for client in (stop, start, start, stop, stop, start)]
+        probe.spin_until(lambda: start.service_is_ready() and stop.service_is_ready(), 30,
+                         'the motor services')
+        calls = []
+        for client in (stop, start, start, stop, stop, start):
+            calls.append(ServiceCall(client, Trigger.Request()))
+            probe.spin_until(calls[-1].done, 30, f'the answer of {client.srv_name}')
+    answers = [c.result() for c in calls]
     assert [a.success for a in answers] == [False, True, True, True, True, False], answers
     messages = [a.message for a in answers]
     assert messages[0] == 'the motor is not running: it has not started'
-    assert messages[1].startswith('motor started at bench time ')
-    assert messages[2] == messages[1].replace('motor started at', 'the motor is running since')
-    assert messages[3].startswith('motor stopped at bench time ')
-    assert messages[4] == 'the motor stopped at' + messages[3].removeprefix('motor stopped at')
-    assert messages[5].startswith('the motor stopped for good at bench time ')
+    # A call sent twice (its first answer lost) may hear the repeat's answer.
+    started = re.fullmatch(r'(motor started at|the motor is running since) bench time (\S+) s',
+                           messages[1])
+    assert started and (calls[1].sends > 1 or started[1] == 'motor started at'), messages
+    assert messages[2] == f'the motor is running since bench time {started[2]} s'
+    stopped = re.fullmatch(r'(motor stopped at|the motor stopped at) bench time (\S+) s',
+                           messages[3])
+    assert stopped and (calls[3].sends > 1 or stopped[1] == 'motor stopped at'), messages
+    assert messages[4] == f'the motor stopped at bench time {stopped[2]} s'
+    assert messages[5] == (f'the motor stopped for good at bench time {stopped[2]} s '
+                           '(a run starts it once)')
