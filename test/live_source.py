@@ -25,7 +25,14 @@ from diagnostic_msgs.msg import DiagnosticArray
 from std_srvs.srv import Trigger
 
 from bifr_bench.ros.time import to_seconds
-from bifr_bench.testing import Collector, GraphProbe, ManagedProcess, node_command, reliable_qos
+from bifr_bench.testing import (
+    Collector,
+    GraphProbe,
+    ManagedProcess,
+    node_command,
+    reliable_qos,
+    wait_for_the_cycles_of,
+)
 from bifr_msgs.msg import BenchState, CycleKinematics, MeanThrust
 
 MODEL = 'A'
@@ -41,12 +48,14 @@ class SourceRun:
         cycles: /estimator/cycles.
         means: /estimator/mean_thrust.
         diagnostics: /diagnostics.
+        last_mean: the last mean received, with every cycle it counts in ``cycles``.
     """
 
     states: list[BenchState]
     cycles: Collector
     means: Collector
     diagnostics: Collector
+    last_mean: MeanThrust
 
 
 def diagnostic(messages: list[DiagnosticArray], node: str, key: str) -> str:
@@ -102,13 +111,15 @@ def run_bench_with_source(log_dir: Path, source: str, source_parameters: Mapping
         probe.spin_until(lambda: sum(s.name.endswith('estimator') for m in
                                      diagnostics.messages[seen:] for s in m.status) > 0, 20,
                          "the estimator's next diagnostics")
-    return SourceRun(states, cycles, means, diagnostics)
+        last_mean = means.messages[-1]
+        wait_for_the_cycles_of(probe, last_mean, cycles)
+    return SourceRun(states, cycles, means, diagnostics, last_mean)
 
 
 def check_estimates_against_truth(run: SourceRun) -> None:
     """The last mean's T̄ and every steady cycle's Δv against the bench's truth, and γ from
     the markers against the encoder (test_estimator_graph's bounds)."""
-    mean = run.means.messages[-1]
+    mean = run.last_mean
     steady = [c for c in run.cycles.messages if c.steady
               and mean.first_cycle_index <= c.cycle_index <= mean.last_cycle_index]
     start = to_seconds(steady[0].header.stamp)

@@ -17,7 +17,7 @@ from std_srvs.srv import Trigger
 
 from bifr_bench.config import bench_config_path
 from bifr_bench.ros.time import to_seconds
-from bifr_bench.testing import GraphProbe, ManagedProcess, node_command
+from bifr_bench.testing import GraphProbe, ManagedProcess, node_command, wait_for_the_cycles_of
 from bifr_msgs.msg import BenchState, CycleKinematics, CyclePrediction, MeanThrust
 
 pytestmark = pytest.mark.slow
@@ -67,14 +67,19 @@ def _run(log_dir: Path, setup: str, model: str, steady_cycles: int,
                     if s.name.endswith('estimator')]
             raise AssertionError(f'{len(cycles.messages)} cycles, {len(means.messages)} '
                                  f'means; the estimator said: {last[-3:]}') from error
-        last = means.messages[-1].last_cycle_index
+        # The means up to this one are returned, not those that come while the test waits
+        # below: each cycle they hold is here and has had its prediction waited for (the
+        # model node answers in cycle order).
+        count = len(means.messages)
+        wait_for_the_cycles_of(probe, means.messages[count - 1], cycles)
+        last = means.messages[count - 1].last_cycle_index
         probe.spin_until(lambda: any(p.cycle_index == last for p in predictions.messages), 10,
                          'the prediction of the last cycle')
         # The estimator's diagnostics after the last cycle: wait for its next status.
         seen = _statuses(diagnostics.messages, 'estimator')
         probe.spin_until(lambda: _statuses(diagnostics.messages, 'estimator') > seen, 20,
                          "the estimator's next diagnostics")
-    return {'state': state.decoded(), 'cycles': cycles.messages, 'means': means.messages,
+    return {'state': state.decoded(), 'cycles': cycles.messages, 'means': means.messages[:count],
             'predictions': predictions.messages, 'diagnostics': diagnostics.messages}
 
 

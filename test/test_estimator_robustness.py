@@ -28,7 +28,13 @@ from bifr_bench.ros.qos import SENSOR_QOS
 from bifr_bench.ros.time import to_seconds, to_stamp
 from bifr_bench.sensors.encoder import quantize_angle
 from bifr_bench.sensors.mocap import MARKER_IDS, MocapModel, MocapSettings
-from bifr_bench.testing import Collector, GraphProbe, ManagedProcess, node_command
+from bifr_bench.testing import (
+    Collector,
+    GraphProbe,
+    ManagedProcess,
+    node_command,
+    wait_for_the_cycles_of,
+)
 from bifr_msgs.msg import CycleKinematics, Marker, MarkerFrame, MeanThrust
 
 pytestmark = pytest.mark.slow
@@ -180,6 +186,8 @@ def test_faults_are_counted_and_the_estimates_recover(log_dir: Path) -> None:
         probe.spin_until(lambda: _statuses(diagnostics.messages) > seen, 20,
                          "the estimator's next diagnostics")
         assert fed.estimator.poll() is None, 'the estimator must keep running'
+        last = means.messages[-1]
+        wait_for_the_cycles_of(probe, last, cycles)
 
     values = _last_values(diagnostics.messages)
     assert values['encoder.dropped.nan'] == '5'
@@ -194,10 +202,8 @@ def test_faults_are_counted_and_the_estimates_recover(log_dir: Path) -> None:
 
     # The clean cycles after the restart: the mean restarted and is right again.
     origin = origin_ns * 1e-9
-    after = [m for m in means.messages if to_seconds(m.header.stamp) - origin > STOPPED[1]]
-    assert after, 'mean thrust published again after the stop'
-    last = after[-1]
-    clean = [c for c in cycles.messages if c.steady
+    assert to_seconds(last.header.stamp) - origin > STOPPED[1], 'no mean after the stop'
+    clean = [c for c in cycles.messages if c.steady and c.cycle_index <= last.last_cycle_index
              and to_seconds(c.header.stamp) - origin > STOPPED[1]]
     assert clean
     first = to_seconds(clean[0].header.stamp) - origin
@@ -245,10 +251,11 @@ def test_a_clock_that_goes_back_restarts_the_estimator(log_dir: Path) -> None:
         probe.spin_until(lambda: _statuses(diagnostics.messages) > seen, 20,
                          "the estimator's next diagnostics")
         assert fed.estimator.poll() is None, 'the estimator must keep running'
+        last = means.messages[-1]
+        wait_for_the_cycles_of(probe, last, cycles)
     assert _last_values(diagnostics.messages)['estimator_restarts'] == '1'
     assert 'went back: the estimator starts afresh' in fed.estimator.output()
     # On the new clock the mean is right again.
-    last = means.messages[-1]
     clean = [c for c in cycles.messages if c.steady and new_clock(c)
              and c.cycle_index <= last.last_cycle_index][-last.cycle_count:]
     first = to_seconds(clean[0].header.stamp) - origin + jump

@@ -13,7 +13,7 @@ import pytest
 from diagnostic_msgs.msg import DiagnosticArray
 
 from bifr_bench.ros.time import to_seconds
-from bifr_bench.testing import GraphProbe, ManagedProcess, node_command
+from bifr_bench.testing import GraphProbe, ManagedProcess, node_command, wait_for_the_cycles_of
 from bifr_msgs.msg import CycleKinematics, MeanThrust
 
 pytestmark = pytest.mark.slow
@@ -141,6 +141,8 @@ def test_a_sensor_killed_and_restarted_is_a_reported_gap(log_dir: Path) -> None:
             probe.spin_until(lambda: len(_estimator_reports(diagnostics.messages)) > seen + 1,
                              20, "the estimator's diagnostics after them")
             assert nodes['estimator'].poll() is None, nodes['estimator'].output()[-3000:]
+            last = means.messages[-1]
+            wait_for_the_cycles_of(probe, last, cycles)
     report = _estimator_reports(diagnostics.messages)[-1]
     assert int(report['encoder.gaps']) >= 1, report
     assert any('encoder' in s.message and 'stale' in s.message for m in diagnostics.messages
@@ -149,7 +151,6 @@ def test_a_sensor_killed_and_restarted_is_a_reported_gap(log_dir: Path) -> None:
             and to_seconds(c.header.stamp) < restarted_at]
     assert hole and not any(c.steady for c in hole)
     # The last mean counts only steady cycles after the hole.
-    last = means.messages[-1]
     after = [c for c in cycles.messages if c.steady and to_seconds(c.header.stamp) > killed_at
              and c.cycle_index <= last.last_cycle_index]
     assert last.cycle_count <= len(after), (last.cycle_count, len(after))

@@ -26,7 +26,7 @@ from bifr_bench.ros.qos import reliable_qos
 from bifr_bench.ros.service_call import ServiceCall
 
 __all__ = ['Collector', 'GraphProbe', 'ManagedProcess', 'executable', 'node_command',
-           'reliable_qos', 'reserve_domain']
+           'reliable_qos', 'reserve_domain', 'wait_for_the_cycles_of']
 
 
 @dataclass
@@ -124,3 +124,17 @@ class GraphProbe:
 
     def __exit__(self, *exc_info: Any) -> None:
         self.close()
+
+
+
+def wait_for_the_cycles_of(probe: GraphProbe, mean: Any, cycles: Collector,
+                           timeout: float = 10.0) -> None:
+    """Spin until ``cycles`` (/estimator/cycles) holds every cycle that ``mean`` (a
+    /estimator/mean_thrust) counts.
+
+    Each topic arrives in order, but not in order with the other: the mean of a cycle can
+    come before the cycle.
+    """
+    probe.spin_until(lambda: any(c.cycle_index >= mean.last_cycle_index
+                                 for c in cycles.messages), timeout,
+                     f'cycle {mean.last_cycle_index}, the last one of the last mean')
