@@ -71,8 +71,9 @@ def _run(log_dir: Path, setup: str, model: str, steady_cycles: int,
         # below: each cycle they hold is here and has had its prediction waited for (the
         # model node answers in cycle order).
         count = len(means.messages)
-        wait_for_the_cycles_of(probe, means.messages[count - 1], cycles)
-        last = means.messages[count - 1].last_cycle_index
+        final = means.messages[count - 1]
+        wait_for_the_cycles_of(probe, final, cycles)
+        last = final.last_cycle_index
         probe.spin_until(lambda: any(p.cycle_index == last for p in predictions.messages), 10,
                          'the prediction of the last cycle')
         # The estimator's diagnostics after the last cycle: wait for its next status.

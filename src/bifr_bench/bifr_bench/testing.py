@@ -126,7 +126,6 @@ class GraphProbe:
         self.close()
 
 
-
 def wait_for_the_cycles_of(probe: GraphProbe, mean: Any, cycles: Collector,
                            timeout: float = 10.0) -> None:
     """Spin until ``cycles`` (/estimator/cycles) holds every cycle that ``mean`` (a

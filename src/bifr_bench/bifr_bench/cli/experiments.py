@@ -23,17 +23,24 @@ from bifr_bench.network import NetworkSettingsError, network_settings
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the options of ``experiments`` to ``parser``."""
+    add_series_arguments(parser, launch_example='frequency:=8.0')
+    parser.add_argument('-o', '--output', type=Path,
+                        help='directory for the bags, logs and table (default: '
+                        'output/experiments_DATE_TIME)')
+    parser.set_defaults(run=run)
+
+
+def add_series_arguments(parser: argparse.ArgumentParser, launch_example: str) -> None:
+    """Add the options every series of tests shares (``experiments``, ``sweep``): the
+    robots, the steady cycles per test and the launch arguments (``launch_example`` in the
+    help)."""
     parser.add_argument('--models', nargs='+', default=list(ROBOT_MODELS), choices=ROBOT_MODELS,
                         help=f'robots to test (default: {" ".join(ROBOT_MODELS)})')
     parser.add_argument('--cycles', type=int, default=STEADY_CYCLES,
                         help='steady flapping cycles measured per test '
                         f'(default: {STEADY_CYCLES})')
-    parser.add_argument('-o', '--output', type=Path,
-                        help='directory for the bags, logs and table (default: '
-                        'output/experiments_DATE_TIME)')
     parser.add_argument('launch_arguments', nargs='*', metavar='name:=value',
-                        help='passed to every launch file, e.g. frequency:=8.0')
-    parser.set_defaults(run=run)
+                        help=f'passed to every launch file, e.g. {launch_example}')
 
 
 def run(args: argparse.Namespace) -> int:

@@ -10,10 +10,9 @@ from bifr_model.bench_physics import SETUPS
 
 from bifr_bench.analysis.errors import AnalysisError
 from bifr_bench.cli.errors import CliError
-from bifr_bench.config import ROBOT_MODELS
+from bifr_bench.cli.experiments import add_series_arguments
 from bifr_bench.experiments.series import (
     RUN_TIMEOUT,
-    STEADY_CYCLES,
     ExperimentError,
     check_run_arguments,
 )
@@ -23,12 +22,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the options of ``sweep`` to ``parser``."""
     parser.add_argument('-f', '--frequencies', type=float, nargs='+', required=True,
                         metavar='F', help='flapping frequencies, Hz (e.g. 5 6 7 8)')
-    parser.add_argument('--models', nargs='+', default=list(ROBOT_MODELS), choices=ROBOT_MODELS,
-                        help=f'robots (default: {" ".join(ROBOT_MODELS)})')
+    add_series_arguments(parser, launch_example='source:=csv ...')
     parser.add_argument('--setups', nargs='+', default=list(SETUPS),
                         choices=SETUPS, help='tests (default: both)')
-    parser.add_argument('--cycles', type=int, default=STEADY_CYCLES,
-                        help=f'steady flapping cycles measured per run (default: {STEADY_CYCLES})')
     parser.add_argument('-o', '--output', type=Path, default=Path('output') / 'sweep',
                         help='sweep directory: bags/, logs/, summary.md, report/ (default: '
                         'output/sweep)')
@@ -39,8 +35,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         f'(default: {RUN_TIMEOUT:g})')
     parser.add_argument('--no-report', action='store_true',
                         help='do not build SWEEP_DIR/report from the bags at the end')
-    parser.add_argument('launch_arguments', nargs='*', metavar='name:=value',
-                        help='passed to every launch file, e.g. source:=csv ...')
     parser.set_defaults(run=run)
 
 

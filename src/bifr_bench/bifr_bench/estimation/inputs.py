@@ -10,6 +10,7 @@ last poll, the offline path what was recorded between two polls.
 
 from __future__ import annotations
 
+from abc import ABC, abstractmethod
 from collections.abc import Sequence
 
 import numpy as np
@@ -25,7 +26,7 @@ from bifr_bench.estimation.setups import FixedSetup, LoadCellTare, PendulumSetup
 from bifr_bench.estimation.signals import SampleBuffer
 
 
-class EstimatorInputs:
+class EstimatorInputs(ABC):
     """The parts of an estimator and the samples fed to them (the base of ``Estimator``,
     which closes the cycles: ``_advance``).
 
@@ -60,9 +61,9 @@ class EstimatorInputs:
 
     # ------------------------------------------------------------------ inputs
 
+    @abstractmethod
     def _advance(self) -> None:
         """Close the cycles that became ready (``Estimator``)."""
-        raise NotImplementedError
 
     def add_encoder(self, stamp: float, pendulum_angle: float) -> bool:
         """Feed one encoder sample: ``add_encoder_batch`` of one (stamp s, γ rad)."""

@@ -42,21 +42,24 @@ class DevTools:
     def __init__(self, browser: str, profile: str):
         commands_r, self._commands = os.pipe()
         self._answers, answers_w = os.pipe()
-
-        def plumb() -> None:  # in the child: the fds the protocol uses
-            # (through fds above 4 first: the pipes may themselves be fds 3 and 4)
-            high_r = fcntl.fcntl(commands_r, fcntl.F_DUPFD, 10)
-            high_w = fcntl.fcntl(answers_w, fcntl.F_DUPFD, 10)
-            os.dup2(high_r, 3)
-            os.dup2(high_w, 4)
-
-        self.process = subprocess.Popen(
-            [browser, *FLAGS, f'--user-data-dir={profile}', '--remote-debugging-pipe',
-             'about:blank'],
-            stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-            close_fds=False, preexec_fn=plumb)
+        # The child's ends, above fd 9 so that neither is fd 3 or 4 (one redirection would
+        # then overwrite the other), moved to 3 and 4 by bash as it execs Chromium: no
+        # preexec_fn, which can deadlock a child forked from a process with threads.
+        child_ends = [fcntl.fcntl(end, fcntl.F_DUPFD_CLOEXEC, 10)
+                      for end in (commands_r, answers_w)]
         os.close(commands_r)
         os.close(answers_w)
+        high_r, high_w = child_ends
+        plumb = f'exec "$@" 3<&{high_r} 4>&{high_w} {high_r}<&- {high_w}>&-'
+        try:
+            self.process = subprocess.Popen(
+                ['bash', '-c', plumb, 'bash', browser, *FLAGS, f'--user-data-dir={profile}',
+                 '--remote-debugging-pipe', 'about:blank'],
+                stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                pass_fds=child_ends)
+        finally:
+            for end in child_ends:
+                os.close(end)
         self._buffer = b''
         self._next_id = 0
         self.events: list[dict[str, Any]] = []
